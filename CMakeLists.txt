@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.10)
+project(wind_turbine_inspection)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs
+  message_generation
+  nav_msgs
+  sensor_msgs
+  std_msgs
+  std_srvs
+  visualization_msgs
+)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+
+catkin_python_setup()
+
+add_message_files(FILES
+  InspectionPlan.msg
+  LineSegment.msg
+  MissionState.msg
+  TurbineDetection.msg
+  Waypoint.msg
+)
+generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_slam
+  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs sensor_msgs std_msgs std_srvs visualization_msgs
+  DEPENDS EIGEN3 OpenCV
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+
+# --- C++ SLAM core: no ROS includes (include/wind_turbine_inspection/slam, src/slam) -----------------
+add_library(${PROJECT_NAME}_slam
+  src/slam/pinhole_camera.cpp
+)
+target_link_libraries(${PROJECT_NAME}_slam ${OpenCV_LIBS})
+target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
+
+# --- Python nodes and tools (relays with the configured interpreter in devel and install) -----------
+catkin_install_python(PROGRAMS
+  nodes/mission_recorder
+  nodes/run_demo
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+
+install(TARGETS ${PROJECT_NAME}_slam
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+)
+install(DIRECTORY config launch rviz
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+# --- Tests: gtest for the C++ core, rostest with a real master (pytest runs from tools/run-tests) ---
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_pinhole_camera test/gtest/test_pinhole_camera.cpp)
+  target_link_libraries(test_pinhole_camera ${PROJECT_NAME}_slam)
+  target_compile_options(test_pinhole_camera PRIVATE -Wall -Wextra)
+
+  find_package(rostest REQUIRED)
+  catkin_install_python(PROGRAMS
+    test/rostest/test_drone_link.py
+    test/rostest/test_inspection_launch.py
+    test/rostest/test_rviz_display.py
+    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+  )
+  add_rostest(test/rostest/drone_link.test)
+  add_rostest(test/rostest/inspection_launch.test)
+  add_rostest(test/rostest/rviz_display.test)
+endif()

@@ -1,0 +1,64 @@
+# wind_turbine_inspection: set-up, build, test, demo. Everything lands in .build/ (git-ignored).
+#   make demo   install what is missing, build, run the simulated inspection headless, write the report
+#   make test   install what is missing, build, run every test (pytest, gtest, rostest), print a summary
+# Both are idempotent and quick when nothing changed.
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+ROOT  := $(CURDIR)
+BUILD := $(ROOT)/.build
+VENV  := $(BUILD)/venv
+PY    := $(VENV)/bin/python
+WS    := $(BUILD)/ws
+ENV   := $(WS)/devel/env.sh
+export WTI_ROOT := $(ROOT)
+export WTI_VENV := $(VENV)
+export WTI_WS := $(WS)
+export WTI_TEST_ARTIFACTS := $(BUILD)/test-artifacts
+
+.PHONY: help setup apt venv build test demo lint bench clean distclean
+
+help:
+	@echo "make demo    set up, build, run the simulated inspection, write output/latest/"
+	@echo "make test    set up, build, run all tests and print one summary line"
+	@echo "make lint    catkin_lint, ruff, and a -Wall -Wextra -Werror C++ build"
+	@echo "make bench   run the benchmarks, JSON into .build/bench/, summary for docs/benchmarks.md"
+	@echo "make setup   only install the Debian packages and the Python venv"
+	@echo "make build   only build the catkin workspace in .build/ws"
+	@echo "make clean   remove the workspace build (keeps the venv); distclean removes all of .build"
+
+setup: apt venv
+
+apt:
+	@bash tools/install-apt tools/apt-packages.txt
+
+venv: $(VENV)/.installed
+
+$(VENV)/.installed: requirements.txt | apt
+	@echo "setup: Python venv in $(VENV)"
+	/usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(VENV)/bin/pip install --quiet --disable-pip-version-check -r requirements.txt
+	@touch $@
+
+build: setup
+	@bash tools/build-workspace
+
+test: build
+	@bash tools/run-tests
+
+demo: build
+	@$(ENV) rosrun wind_turbine_inspection run_demo --out $(ROOT)/output
+
+lint: build
+	@bash tools/run-lint
+
+bench: build
+	@$(ENV) $(PY) tools/run-benchmarks --out $(BUILD)/bench
+
+clean:
+	rm -rf $(WS) $(BUILD)/lint-ws $(BUILD)/test-artifacts
+
+distclean:
+	rm -rf $(BUILD)
