@@ -1,0 +1,10 @@
+"""The few types every part of the system speaks: the camera model, poses and frames.
+
+One camera model (`PinholeCamera`) serves the simulator, the detector, the planner and the
+evaluation; there is no second one.
+"""
+
+from wind_turbine_inspection.geometry.pinhole_camera import PinholeCamera
+from wind_turbine_inspection.geometry.transform import OPTICAL_MOUNT_RPY, Transform, wrap_angle
+
+__all__ = ["OPTICAL_MOUNT_RPY", "PinholeCamera", "Transform", "wrap_angle"]
