@@ -1,0 +1,40 @@
+<?xml version="1.0"?>
+<!-- The main entry: the inspection stack for one drone.
+     roslaunch wind_turbine_inspection inspection.launch drone:=sim|bebop2|ardrone2|tum_sim
+       rviz:=true        watch it in rviz (rviz/inspection.rviz)
+       record:=true      rosbag of all mission topics into output_dir
+       output_dir:=DIR   where photos, logs, bags and the report go
+       config:=FILE      YAML of parameter overrides, loaded after the defaults
+     With a real drone, start its driver first (see README.md). Nodes join this file as they are
+     built (docs/architecture.md lists what exists). -->
+<launch>
+  <arg name="drone" default="sim" doc="sim (built-in simulator), bebop2, ardrone2 or tum_sim"/>
+  <arg name="sim_interface" default="bebop2"
+       doc="drone:=sim only: which driver's conventions the simulator speaks (bebop2, ardrone2, tum_sim)"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/inspection.rviz"/>
+  <arg name="record" default="false" doc="record the mission topics (config/record.yaml) into output_dir"/>
+  <arg name="output_dir" default="$(env HOME)/.ros/wind_turbine_inspection" doc="folder for the run's outputs"/>
+  <arg name="config" default="" doc="optional YAML file of parameter overrides, loaded last"/>
+
+  <!-- The adapter the flight code uses: the real drone's, or the one the simulator impersonates. -->
+  <arg name="interface" value="$(eval sim_interface if drone == 'sim' else drone)"/>
+  <arg name="drone_config" value="$(find wind_turbine_inspection)/config/drones/$(arg interface).yaml"/>
+
+  <param name="/inspection/drone" value="$(arg drone)"/>
+  <param name="/inspection/output_dir" value="$(arg output_dir)"/>
+  <rosparam command="load" file="$(arg drone_config)" ns="/drone"/>
+
+  <group if="$(arg record)">
+    <rosparam command="load" file="$(find wind_turbine_inspection)/config/record.yaml"/>
+    <node pkg="wind_turbine_inspection" type="mission_recorder" name="mission_recorder" output="log"
+          required="false">
+      <param name="output_dir" value="$(arg output_dir)"/>
+    </node>
+  </group>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find wind_turbine_inspection)/rviz/inspection.rviz"/>
+
+  <!-- Overrides last, so they win over every default above. -->
+  <rosparam if="$(eval config != '')" command="load" file="$(arg config)"/>
+</launch>
