@@ -1,0 +1,1 @@
+"""Mission outputs: the run folder, summary.json and (later) report.html."""

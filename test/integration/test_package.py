@@ -1,0 +1,85 @@
+"""The built package through ROS's own tools: rospack finds it, rosmsg shows its messages, rosrun
+finds its nodes, and the demo runs and writes its summary."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+MESSAGES = {
+    "TurbineDetection": ["bool found", "float64 hub_u", "float64[] blade_angles", "float64[] blade_lengths_px",
+                         "float64 confidence", "string method", "LineSegment[] segments"],
+    "Waypoint": ["uint8 HUB=0", "uint8 BLADE_MID=1", "uint8 BLADE_TIP=2", "uint8 TRANSIT=3", "uint8 HOME=4",
+                 "geometry_msgs/Pose pose", "uint8 kind", "int32 blade", "bool capture"],
+    "InspectionPlan": ["geometry_msgs/Point hub", "geometry_msgs/Vector3 rotor_normal", "float64 blade_length",
+                       "float64 standoff", "Waypoint[] waypoints"],
+    "MissionState": ["string state", "string substate", "uint32 waypoint_index", "float64 error_yaw"],
+    "LineSegment": ["float64 u1", "int32 blade"],
+}
+
+
+def run(*cmd, timeout=60):
+    if "ROS_PACKAGE_PATH" not in os.environ:
+        pytest.fail("integration tests need the built environment: run them through make test "
+                    "(.build/ws/devel/env.sh sets ROS_PACKAGE_PATH)")
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+
+def test_rospack_finds_the_package():
+    result = run("rospack", "find", "wind_turbine_inspection")
+    assert result.returncode == 0, result.stderr
+    found = Path(result.stdout.strip())
+    assert (found / "package.xml").resolve() == ROOT / "package.xml"  # the workspace's link to this repository
+
+
+@pytest.mark.parametrize("name", sorted(MESSAGES))
+def test_rosmsg_shows_the_message(name):
+    result = run("rosmsg", "show", "--raw", f"wind_turbine_inspection/{name}")
+    assert result.returncode == 0, result.stderr
+    for line in MESSAGES[name]:
+        assert line in result.stdout, f"{name} lacks {line!r}"
+
+
+def test_generated_python_messages_import():
+    from wind_turbine_inspection.msg import InspectionPlan, TurbineDetection, Waypoint
+
+    plan = InspectionPlan(waypoints=[Waypoint(kind=Waypoint.BLADE_TIP, blade=2, capture=True)])
+    assert plan.waypoints[0].kind == 2
+    assert TurbineDetection()._has_header
+
+
+def test_rosrun_finds_the_nodes_through_relays_with_our_interpreter():
+    for node in ("run_demo", "mission_recorder"):
+        result = run("rosrun", "--prefix", "echo", "wind_turbine_inspection", node)
+        assert result.returncode == 0, result.stderr
+        relay = Path(result.stdout.split()[-1])
+        first_line = relay.read_text().splitlines()[0]
+        assert first_line == f"#!{sys.executable}", f"{relay} runs {first_line}, not the venv's python"
+
+
+def test_demo_runs_what_exists_and_writes_its_summary(tmp_path):
+    result = run("rosrun", "wind_turbine_inspection", "run_demo", "--out", str(tmp_path), "--seconds", "1",
+                 timeout=120)
+    assert result.returncode == 0, result.stdout + result.stderr
+    latest = tmp_path / "latest"
+    summary = json.loads((latest / "summary.json").read_text())
+    assert summary["success"] is False  # no mission yet, and it says so
+    assert summary["scenario"] == "paper_sim"
+    assert "not built" in summary["abort_reason"] and "simulator (issue 3)" in summary["abort_reason"]
+    checks = summary["demo"]["checks"]
+    assert all(check["ok"] for check in checks.values()), checks
+    assert {"launch", "drone_config", "recording"} <= set(checks)
+    assert list(latest.glob("mission_*.bag")), "the demo's recording is missing"
+    assert "not built yet (issue 3)" in result.stdout
+
+
+def test_demo_refuses_an_unwritable_output_folder(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    result = run("rosrun", "wind_turbine_inspection", "run_demo", "--out", str(blocker / "sub"))
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and "cannot create the output folder" in result.stderr
