@@ -15,6 +15,8 @@
   <arg name="record" default="false" doc="record the mission topics (config/record.yaml) into output_dir"/>
   <arg name="output_dir" default="$(env HOME)/.ros/wind_turbine_inspection" doc="folder for the run's outputs"/>
   <arg name="config" default="" doc="optional YAML file of parameter overrides, loaded last"/>
+  <arg name="scenario" default="paper_sim" doc="drone:=sim only: config/scenarios/NAME.yaml, a path, or random:SEED"/>
+  <arg name="speed" default="1.0" doc="drone:=sim only: simulated seconds per wall second (0 = as fast as possible)"/>
 
   <!-- The adapter the flight code uses: the real drone's, or the one the simulator impersonates. -->
   <arg name="interface" value="$(eval sim_interface if drone == 'sim' else drone)"/>
@@ -23,6 +25,12 @@
   <param name="/inspection/drone" value="$(arg drone)"/>
   <param name="/inspection/output_dir" value="$(arg output_dir)"/>
   <rosparam command="load" file="$(arg drone_config)" ns="/drone"/>
+
+  <!-- drone:=sim: the built-in simulator stands in for the driver. -->
+  <include if="$(eval drone == 'sim')" file="$(dirname)/include/simulator.launch.xml">
+    <arg name="scenario" value="$(arg scenario)"/>
+    <arg name="speed" value="$(arg speed)"/>
+  </include>
 
   <group if="$(arg record)">
     <rosparam command="load" file="$(find wind_turbine_inspection)/config/record.yaml"/>

@@ -35,9 +35,8 @@ command:
   max_vertical_speed: 0.7             # control_vz_max 700 mm/s
   max_yaw_rate_deg: 100.0             # control_yaw 1.75 rad/s
   linear_drag: 0.6
-  # ardrone_autonomy has no cmd_vel timeout: it flies the last command until a new one arrives,
-  # so the flight code must send a hover before it stops.
-  timeout: null
+  # No `timeout`: ardrone_autonomy flies the last command until a new one arrives, so the flight
+  # code must send a hover before it stops. (No nulls in these files: ROS parameters cannot hold them.)
   rate_hz: 20.0
   zero_twist_hovers: true             # all-zero Twist (angular.x/y included) = the drone's own hover mode
 

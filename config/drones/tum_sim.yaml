@@ -35,7 +35,7 @@ command:
   max_horizontal_speed: 2.0
   max_vertical_speed: 0.5
   max_yaw_rate_deg: 85.9437           # 1.5 rad/s
-  timeout: null                       # keeps the last velocity
+  # no `timeout`: the simulator keeps the last velocity
   rate_hz: 20.0
 
 flying_state:

@@ -241,6 +241,22 @@ def test_bad_drone_configs_are_rejected_naming_the_key(edit, path):
     assert err.value.path == path, str(err.value)
 
 
+@pytest.mark.parametrize("name", ["bebop2", "ardrone2", "tum_sim", "sim"])
+def test_drone_files_can_be_ros_parameters(name):
+    """rosparam load fails on nulls and non-string keys (XML-RPC), so the files must hold neither."""
+    def walk(value, path):
+        assert value is not None, f"{name}.yaml: {path} is null"
+        if isinstance(value, dict):
+            for key, item in value.items():
+                assert isinstance(key, str), f"{name}.yaml: {path}.{key} is not a string key"
+                walk(item, f"{path}.{key}")
+        elif isinstance(value, list):
+            for i, item in enumerate(value):
+                walk(item, f"{path}[{i}]")
+
+    walk(read_yaml_mapping(config_path("drones", f"{name}.yaml")), name)
+
+
 def test_unknown_drone_name():
     with pytest.raises(ConfigError, match="unknown drone 'mavic'"):
         load_adapter("mavic")

@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<!-- The built-in simulator node, on simulated time. Included by sim.launch and inspection.launch;
+     /drone (the impersonated driver's conventions) must be loaded by the includer. -->
+<launch>
+  <arg name="scenario" default="paper_sim"/>
+  <arg name="speed" default="1.0"/>
+  <arg name="sync_topics" default="[]"/>
+  <arg name="auto_takeoff" default="false"/>
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="wind_turbine_inspection" type="sim_node" name="sim" output="log" required="true">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="speed" value="$(arg speed)"/>
+    <rosparam param="sync_topics" subst_value="true">$(arg sync_topics)</rosparam>
+    <param name="auto_takeoff" value="$(arg auto_takeoff)"/>
+  </node>
+</launch>
