@@ -52,7 +52,9 @@ std::vector<cv::Point2f> PinholeCamera::undistort(const std::vector<cv::Point2f>
     return pixels;
   }
   std::vector<cv::Point2f> ideal;
-  cv::undistortPoints(pixels, ideal, K_, D_, cv::noArray(), K_);
+  // iterate to convergence: the default 5 iterations leave up to 0.5 px at a strong lens's corners
+  cv::undistortPoints(pixels, ideal, K_, D_, cv::noArray(), K_,
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-12));
   return ideal;
 }
 

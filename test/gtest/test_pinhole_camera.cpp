@@ -50,8 +50,8 @@ TEST(PinholeCamera, UndistortRecoversTheIdealPixelOfAnOpenCvDistortedProjection)
   for (size_t i = 0; i < points.size(); ++i) {
     const auto expected = camera.project(Eigen::Vector3d(points[i].x, points[i].y, points[i].z));
     ASSERT_TRUE(expected.has_value());
-    EXPECT_NEAR(ideal[i].x, expected->x(), 0.05) << "point " << i;
-    EXPECT_NEAR(ideal[i].y, expected->y(), 0.05) << "point " << i;
+    EXPECT_NEAR(ideal[i].x, expected->x(), 0.01) << "point " << i;
+    EXPECT_NEAR(ideal[i].y, expected->y(), 0.01) << "point " << i;
     // and the distortion really moved the pixel, or the comparison above proves nothing
     EXPECT_GT(std::hypot(distorted[i].x - expected->x(), distorted[i].y - expected->y()), 5.0) << "point " << i;
   }

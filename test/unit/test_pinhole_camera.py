@@ -48,6 +48,12 @@ def test_undistortion_moves_pixels_of_a_distorted_lens_only():
     assert moved[0] == pytest.approx(ideal, abs=1e-6)
 
 
+def test_undistortion_converges_at_the_corners_of_a_strong_lens():
+    corners = np.array([[0.0, 0.0], [639.0, 0.0], [0.0, 359.0], [639.0, 359.0]])
+    rays = ARDRONE2.rays(corners)
+    assert ARDRONE2.project(rays) == pytest.approx(corners, abs=0.01)  # OpenCV's 5 iterations: 0.5 px off
+
+
 def test_tum_simulator_camera_from_its_field_of_view():
     camera = PinholeCamera.from_horizontal_fov(640, 360, math.radians(81.0))
     assert camera.fx == pytest.approx(374.67, abs=0.01)
@@ -97,3 +103,20 @@ def test_rejects_unusable_calibrations(kwargs, field):
     with pytest.raises(ConfigError) as err:
         PinholeCamera(**{**base, **kwargs})
     assert err.value.path == field
+
+
+@pytest.mark.parametrize("name", ["bebop2", "ardrone2", "tum_sim"])
+def test_each_drone_calibration_projects_by_the_plumb_bob_formula(name):
+    """A known point through each default calibration, against the distortion model written out by hand."""
+    from wind_turbine_inspection.drones import load_adapter
+
+    camera = load_adapter(name).default_camera()
+    point = np.array([0.4, -0.25, 2.0])
+    x, y = point[0] / point[2], point[1] / point[2]
+    k1, k2, p1, p2, k3 = camera.distortion
+    r2 = x * x + y * y
+    radial = 1 + k1 * r2 + k2 * r2 ** 2 + k3 * r2 ** 3
+    xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x)
+    yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y
+    expected = [camera.fx * xd + camera.cx, camera.fy * yd + camera.cy]
+    assert camera.project(point[None, :])[0] == pytest.approx(expected, abs=1e-6)

@@ -1,6 +1,6 @@
 """The pinhole camera with lens distortion, as ROS describes it in sensor_msgs/CameraInfo.
 
-Projection and undistortion are OpenCV's (cv2.projectPoints, cv2.undistortPoints), so the
+Projection and undistortion are OpenCV's (cv2.projectPoints, cv2.undistortPointsIter), so the
 simulator, the planner and the C++ SLAM (which also uses OpenCV) agree on the model exactly.
 Pixel coordinates follow ROS and OpenCV: +u right, +v down, the centre of the top-left pixel at
 (0, 0). Camera coordinates are the optical frame: +z forward, +x right, +y down.
@@ -19,6 +19,9 @@ from wind_turbine_inspection.schema import ConfigError, read_yaml_mapping, requi
 
 # Distortion models OpenCV's standard model covers, with the coefficient counts ROS uses.
 _SUPPORTED_MODELS = {"plumb_bob": (4, 5, 8), "rational_polynomial": (8,)}
+# cv2.undistortPoints stops after 5 iterations, up to half a pixel off at the corners of a strong
+# lens (the AR.Drone's); iterate to convergence instead.
+_UNDISTORT_CRITERIA = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 200, 1e-12)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -142,12 +145,12 @@ class PinholeCamera:
         px = np.asarray(pixels, dtype=float).reshape(-1, 1, 2)
         if not self.is_distorted:
             return px.reshape(-1, 2).copy()
-        return cv2.undistortPoints(px, self.K, self.D, P=self.K).reshape(-1, 2)
+        return cv2.undistortPointsIter(px, self.K, self.D, None, self.K, _UNDISTORT_CRITERIA).reshape(-1, 2)
 
     def rays(self, pixels: np.ndarray) -> np.ndarray:
         """Camera-frame viewing directions (N x 3, z = 1) through the pixels, distortion removed."""
         px = np.asarray(pixels, dtype=float).reshape(-1, 1, 2)
-        normalised = cv2.undistortPoints(px, self.K, self.D).reshape(-1, 2)
+        normalised = cv2.undistortPointsIter(px, self.K, self.D, None, None, _UNDISTORT_CRITERIA).reshape(-1, 2)
         return np.hstack([normalised, np.ones((len(normalised), 1))])
 
     def back_project(self, pixels: np.ndarray, depth) -> np.ndarray:
