@@ -51,6 +51,7 @@ target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 catkin_install_python(PROGRAMS
   nodes/mission_recorder
   nodes/run_demo
+  nodes/record_dataset
   nodes/sim_node
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
@@ -78,12 +79,14 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_drone_link.py
     test/rostest/test_inspection_launch.py
     test/rostest/test_rviz_display.py
+    test/rostest/test_bag_replay.py
     test/rostest/test_sim_teleop.py
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   )
   add_rostest(test/rostest/drone_link.test)
   add_rostest(test/rostest/inspection_launch.test)
   add_rostest(test/rostest/rviz_display.test)
+  add_rostest(test/rostest/bag_replay.test)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=bebop2)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=ardrone2)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=tum_sim)

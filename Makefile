@@ -17,6 +17,7 @@ export WTI_ROOT := $(ROOT)
 export WTI_VENV := $(VENV)
 export WTI_WS := $(WS)
 export WTI_TEST_ARTIFACTS := $(BUILD)/test-artifacts
+export WTI_FIXTURES := $(BUILD)/fixtures
 
 .PHONY: help setup apt venv build test demo lint bench clean distclean
 

@@ -8,6 +8,9 @@
   <arg name="interface" default="bebop2" doc="bebop2, ardrone2 or tum_sim: the driver it impersonates"/>
   <arg name="speed" default="1.0" doc="simulated seconds per wall second; 0 = as fast as possible"/>
   <arg name="auto_takeoff" default="false"/>
+  <arg name="duration" default="0" doc="simulated seconds to run, 0 = until shut down"/>
+  <arg name="stats_file" default="" doc="JSON file for the run's speed figures (benchmarks)"/>
+  <arg name="wait_for_subscribers" default="[]" doc="topics that need a subscriber before time starts"/>
   <arg name="rviz" default="false"/>
 
   <rosparam command="load" file="$(find wind_turbine_inspection)/config/drones/$(arg interface).yaml" ns="/drone"/>
@@ -15,6 +18,9 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="auto_takeoff" value="$(arg auto_takeoff)"/>
+    <arg name="duration" value="$(arg duration)"/>
+    <arg name="stats_file" value="$(arg stats_file)"/>
+    <arg name="wait_for_subscribers" value="$(arg wait_for_subscribers)"/>
   </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find wind_turbine_inspection)/rviz/inspection.rviz"/>

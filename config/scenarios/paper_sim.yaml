@@ -18,7 +18,7 @@ environment:
   trees: 8
   clouds: 0.3
 lighting:
-  sun_azimuth_deg: 135.0
+  sun_azimuth_deg: 30.0     # behind the drone's left shoulder: the rotor's front is sunlit
   sun_elevation_deg: 45.0
   noise_std: 2.0
 start:

@@ -6,11 +6,17 @@
   <arg name="speed" default="1.0"/>
   <arg name="sync_topics" default="[]"/>
   <arg name="auto_takeoff" default="false"/>
+  <arg name="duration" default="0" doc="simulated seconds to run, 0 = until shut down"/>
+  <arg name="stats_file" default=""/>
+  <arg name="wait_for_subscribers" default="[]"/>
   <param name="/use_sim_time" value="true"/>
   <node pkg="wind_turbine_inspection" type="sim_node" name="sim" output="log" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="speed" value="$(arg speed)"/>
     <rosparam param="sync_topics" subst_value="true">$(arg sync_topics)</rosparam>
     <param name="auto_takeoff" value="$(arg auto_takeoff)"/>
+    <param name="duration" value="$(arg duration)"/>
+    <param name="stats_file" value="$(arg stats_file)"/>
+    <rosparam param="wait_for_subscribers" subst_value="true">$(arg wait_for_subscribers)</rosparam>
   </node>
 </launch>

@@ -62,19 +62,25 @@ def test_rosrun_finds_the_nodes_through_relays_with_our_interpreter():
 
 
 def test_demo_runs_what_exists_and_writes_its_summary(tmp_path):
-    result = run("rosrun", "wind_turbine_inspection", "run_demo", "--out", str(tmp_path), "--seconds", "1",
-                 timeout=120)
+    result = run("rosrun", "wind_turbine_inspection", "run_demo", "--out", str(tmp_path), "--hover", "1",
+                 timeout=180)
     assert result.returncode == 0, result.stdout + result.stderr
     latest = tmp_path / "latest"
     summary = json.loads((latest / "summary.json").read_text())
     assert summary["success"] is False  # no mission yet, and it says so
     assert summary["scenario"] == "paper_sim"
-    assert "not built" in summary["abort_reason"] and "simulator (issue 3)" in summary["abort_reason"]
+    components = summary["demo"]["components"]
+    assert components["simulator"]["built"] and not components["run_mission"]["built"]
+    for name, component in components.items():
+        if not component["built"]:
+            assert f"{name} (issue {component['issue']})" in summary["abort_reason"]
     checks = summary["demo"]["checks"]
     assert all(check["ok"] for check in checks.values()), checks
-    assert {"launch", "drone_config", "recording"} <= set(checks)
-    assert list(latest.glob("mission_*.bag")), "the demo's recording is missing"
-    assert "not built yet (issue 3)" in result.stdout
+    assert {"launch", "drone_config", "camera", "landed", "takeoff", "landing"} <= set(checks)
+    assert summary["demo"]["figures"]["takeoff_height_m"] > 0.8
+    frame = latest / "first_frame.png"
+    assert frame.is_file() and frame.stat().st_size > 50_000, "the demo's camera frame is missing"
+    assert "not built yet (issue 8)" in result.stdout
 
 
 def test_demo_refuses_an_unwritable_output_folder(tmp_path):

@@ -92,8 +92,8 @@ class TestSimTeleop(unittest.TestCase):
 
         self.link.land()
         self.wait(lambda: self.link.flying_state is FlyingState.LANDED, 20, "landing confirmed")
-        final, _ = self.pose()
-        self.assertLess(final[2], 0.05)
+        # ground truth at 100 Hz may trail the state message by a few messages
+        self.wait(lambda: self.pose()[0][2] < 0.01, 1.0, "the ground truth on the ground after landing")
 
 
 if __name__ == "__main__":

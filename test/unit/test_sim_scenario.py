@@ -88,3 +88,30 @@ def test_random_scenarios_are_plausible_and_deterministic(seed):
 
 def test_random_scenarios_differ():
     assert random_scenario(1) != random_scenario(2)
+
+
+def test_docs_describe_every_scenario_key():
+    """docs/simulator.md documents every key: it must not fall behind the schema."""
+    import dataclasses
+    import typing
+    from pathlib import Path
+
+    from wind_turbine_inspection.sim.scenario import DefectConfig, Scenario
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "simulator.md").read_text()
+
+    def keys(cls, prefix):
+        hints = typing.get_type_hints(cls)
+        for field in dataclasses.fields(cls):
+            name = f"{prefix}{field.name}"
+            if dataclasses.is_dataclass(hints[field.name]):
+                yield from keys(hints[field.name], f"{name}.")
+            elif field.name == "defects":
+                yield name
+                yield from keys(DefectConfig, f"{name}[].")
+            else:
+                yield name
+
+    missing = [k for k in keys(Scenario, "") if f"`{k}`" not in text and f"`{k}," not in text
+               and f", `{k}`" not in text]
+    assert not missing, f"docs/simulator.md lacks {missing}"

@@ -93,7 +93,7 @@ class EnvironmentConfig:
 
 @dataclasses.dataclass(frozen=True)
 class LightingConfig:
-    sun_azimuth_deg: float = 135.0  # compass-free: CCW from world +x (the direction from the turbine to the start)
+    sun_azimuth_deg: float = 30.0  # CCW from world +x (from the turbine towards the takeoff spot): front-lit
     sun_elevation_deg: float = 40.0
     brightness: float = 1.0  # scales the sun (direct light); the sky light stays
     exposure: float = 1.0  # the camera's gain: 1 = nominal

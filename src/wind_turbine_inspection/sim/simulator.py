@@ -114,4 +114,5 @@ class Simulator:
     def detection_truth(self):
         from wind_turbine_inspection.sim.detection_truth import detection_truth
 
-        return detection_truth(self.world.turbine, self.camera, self.camera_pose())
+        return detection_truth(self.world.turbine, self.camera, self.camera_pose(),
+                               defects=self.scenario.turbine.defects)

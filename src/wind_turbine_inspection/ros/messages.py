@@ -1,0 +1,77 @@
+"""Building standard ROS messages from the cores' types (images, camera_info, odometry, TF, detections)."""
+
+from __future__ import annotations
+
+import numpy as np
+from geometry_msgs.msg import TransformStamped
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import CameraInfo, Image
+
+from wind_turbine_inspection.geometry import PinholeCamera, Transform
+from wind_turbine_inspection.msg import TurbineDetection
+
+
+def fill_transform(msg, transform: Transform) -> None:
+    (msg.translation.x, msg.translation.y, msg.translation.z) = (float(v) for v in transform.translation)
+    (msg.rotation.x, msg.rotation.y, msg.rotation.z, msg.rotation.w) = (float(v) for v in transform.quaternion_xyzw)
+
+
+def fill_pose(msg, transform: Transform) -> None:
+    (msg.position.x, msg.position.y, msg.position.z) = (float(v) for v in transform.translation)
+    (msg.orientation.x, msg.orientation.y, msg.orientation.z,
+     msg.orientation.w) = (float(v) for v in transform.quaternion_xyzw)
+
+
+def rgb_image(rgb: np.ndarray, stamp, frame_id: str) -> Image:
+    msg = Image()
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    msg.height, msg.width = rgb.shape[:2]
+    msg.encoding, msg.is_bigendian, msg.step = "rgb8", 0, rgb.shape[1] * 3
+    msg.data = np.ascontiguousarray(rgb, dtype=np.uint8).tobytes()
+    return msg
+
+
+def depth_image(depth: np.ndarray, stamp, frame_id: str) -> Image:
+    msg = Image()
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    msg.height, msg.width = depth.shape
+    msg.encoding, msg.is_bigendian, msg.step = "32FC1", 0, depth.shape[1] * 4
+    msg.data = np.ascontiguousarray(depth, dtype=np.float32).tobytes()
+    return msg
+
+
+def camera_info(camera: PinholeCamera, stamp, frame_id: str) -> CameraInfo:
+    msg = CameraInfo()
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    for key, value in camera.camera_info_fields().items():
+        setattr(msg, key, value)
+    return msg
+
+
+def odometry(pose: Transform, body_velocity, stamp, frame_id: str, child: str, yaw_rate: float = 0.0) -> Odometry:
+    msg = Odometry()
+    msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, frame_id, child
+    fill_pose(msg.pose.pose, pose)
+    (msg.twist.twist.linear.x, msg.twist.twist.linear.y, msg.twist.twist.linear.z) = (float(v) for v in body_velocity)
+    msg.twist.twist.angular.z = float(yaw_rate)
+    return msg
+
+
+def transform_stamped(transform: Transform, stamp, parent: str, child: str) -> TransformStamped:
+    msg = TransformStamped()
+    msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, parent, child
+    fill_transform(msg.transform, transform)
+    return msg
+
+
+def detection_truth_msg(truth, camera: PinholeCamera, stamp, frame_id: str) -> TurbineDetection:
+    """The simulator's true hub and blades for one frame, as a TurbineDetection (method ground_truth)."""
+    msg = TurbineDetection()
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    msg.found = bool(truth.rotor_in_view)
+    msg.hub_u, msg.hub_v = (float(v) for v in np.nan_to_num(truth.hub_uv, nan=-1.0))
+    msg.blade_angles = [float(a) for a in truth.blade_angles]
+    msg.blade_lengths_px = [float(v) for v in np.nan_to_num(truth.blade_lengths_px, nan=0.0)]
+    msg.confidence, msg.method = 1.0, "ground_truth"
+    msg.image_width, msg.image_height = camera.width, camera.height
+    return msg

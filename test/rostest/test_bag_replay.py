@@ -1,0 +1,93 @@
+#!/usr/bin/env python3
+"""rosbag play of a simulator dataset (the fixture sim_hover_tum.bag): the camera stream arrives at
+its rate with increasing stamps, every image has a camera_info of the same stamp, size and frame,
+depth images copy an RGB image's header, ground truth arrives at 100 Hz, and the static camera
+mount comes through latched on /tf_static."""
+
+import os
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+import tf2_ros
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import CameraInfo, Image
+
+from wind_turbine_inspection.msg import TurbineDetection
+from wind_turbine_inspection.ros.params import drone_adapter_from_params
+
+
+class TestBagReplay(unittest.TestCase):
+    def test_replayed_dataset(self):
+        bag = rospy.get_param("~bag")
+        self.assertTrue(os.path.isfile(bag), f"fixture bag {bag} is missing: tools/make-fixtures renders it "
+                                             "(make test runs it first)")
+        adapter = drone_adapter_from_params("/drone")
+        lock = threading.Lock()
+        got = {"image": [], "info": [], "depth": [], "truth": [], "detection": []}
+
+        def keep(name):
+            def on_msg(msg):
+                with lock:
+                    got[name].append((time.monotonic(), msg))
+            return on_msg
+
+        rospy.Subscriber(adapter.topics.image, Image, keep("image"), queue_size=100)
+        rospy.Subscriber(adapter.topics.camera_info, CameraInfo, keep("info"), queue_size=100)
+        rospy.Subscriber("/sim/depth", Image, keep("depth"), queue_size=100)
+        rospy.Subscriber("/sim/ground_truth", Odometry, keep("truth"), queue_size=1000)
+        rospy.Subscriber("/sim/detection_truth", TurbineDetection, keep("detection"), queue_size=100)
+        buffer = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buffer)
+
+        deadline = time.monotonic() + 60.0
+        while time.monotonic() < deadline and len(got["image"]) < 70:
+            time.sleep(0.1)
+        time.sleep(1.0)  # let the last ones in
+        with lock:
+            images = [m for _, m in got["image"]]
+            infos = {m.header.stamp: m for _, m in got["info"]}
+            depths = [m for _, m in got["depth"]]
+            truths = [m for _, m in got["truth"]]
+            detections = [m for _, m in got["detection"]]
+
+        self.assertGreaterEqual(len(images), 70, f"only {len(images)} of the 75 frames arrived")
+        stamps = np.array([m.header.stamp.to_sec() for m in images])
+        self.assertTrue(np.all(np.diff(stamps) > 0), "image stamps do not increase")
+        rate = 1.0 / np.median(np.diff(stamps))
+        self.assertAlmostEqual(rate, rospy.get_param("~camera_rate"), delta=0.5)
+        for image in images:
+            info = infos.get(image.header.stamp)
+            self.assertIsNotNone(info, f"no camera_info stamped {image.header.stamp.to_sec():.3f}")
+            self.assertEqual((info.width, info.height), (image.width, image.height))
+            self.assertEqual(info.header.frame_id, image.header.frame_id)
+            self.assertEqual(image.header.frame_id, adapter.frames.camera)
+            self.assertEqual((image.encoding, image.step), ("rgb8", image.width * 3))
+            self.assertEqual(len(image.data), image.step * image.height)
+        self.assertEqual((images[0].width, images[0].height), (640, 360))
+
+        image_stamps = {m.header.stamp for m in images}
+        self.assertGreaterEqual(len(depths), 20)
+        for depth in depths:
+            self.assertIn(depth.header.stamp, image_stamps, "a depth image without the RGB image of its stamp")
+            self.assertEqual(depth.encoding, "32FC1")
+        depth_rate = 1.0 / np.median(np.diff([m.header.stamp.to_sec() for m in depths]))
+        self.assertAlmostEqual(depth_rate, rospy.get_param("~depth_rate"), delta=0.5)
+
+        truth_rate = 1.0 / np.median(np.diff([m.header.stamp.to_sec() for m in truths]))
+        self.assertAlmostEqual(truth_rate, 100.0, delta=2.0)
+        self.assertEqual(truths[0].header.frame_id, "world")
+        self.assertTrue(all(d.found for d in detections), "the hover view must see the whole rotor")
+
+        mount = buffer.lookup_transform(adapter.frames.base, adapter.frames.camera, rospy.Time(0),
+                                        rospy.Duration(5.0))
+        q = mount.transform.rotation
+        np.testing.assert_allclose([q.x, q.y, q.z, q.w], [-0.5, 0.5, -0.5, 0.5], atol=1e-6)
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_bag_replay")
+    rostest.rosrun("wind_turbine_inspection", "bag_replay", TestBagReplay)
