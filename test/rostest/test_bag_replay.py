@@ -4,6 +4,7 @@ its rate with increasing stamps, every image has a camera_info of the same stamp
 depth images copy an RGB image's header, ground truth arrives at 100 Hz, and the static camera
 mount comes through latched on /tf_static."""
 
+import json
 import os
 import threading
 import time
@@ -15,6 +16,7 @@ import rostest
 import tf2_ros
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image
+from std_msgs.msg import String
 
 from wind_turbine_inspection.msg import TurbineDetection
 from wind_turbine_inspection.ros.params import drone_adapter_from_params
@@ -27,7 +29,7 @@ class TestBagReplay(unittest.TestCase):
                                              "(make test runs it first)")
         adapter = drone_adapter_from_params("/drone")
         lock = threading.Lock()
-        got = {"image": [], "info": [], "depth": [], "truth": [], "detection": []}
+        got = {"image": [], "info": [], "depth": [], "truth": [], "detection": [], "defects": []}
 
         def keep(name):
             def on_msg(msg):
@@ -40,6 +42,7 @@ class TestBagReplay(unittest.TestCase):
         rospy.Subscriber("/sim/depth", Image, keep("depth"), queue_size=100)
         rospy.Subscriber("/sim/ground_truth", Odometry, keep("truth"), queue_size=1000)
         rospy.Subscriber("/sim/detection_truth", TurbineDetection, keep("detection"), queue_size=100)
+        rospy.Subscriber("/sim/defects", String, keep("defects"), queue_size=100)
         buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(buffer)
 
@@ -53,6 +56,7 @@ class TestBagReplay(unittest.TestCase):
             depths = [m for _, m in got["depth"]]
             truths = [m for _, m in got["truth"]]
             detections = [m for _, m in got["detection"]]
+            defects = [json.loads(m.data) for _, m in got["defects"]]
 
         self.assertGreaterEqual(len(images), 70, f"only {len(images)} of the 75 frames arrived")
         stamps = np.array([m.header.stamp.to_sec() for m in images])
@@ -81,6 +85,9 @@ class TestBagReplay(unittest.TestCase):
         self.assertAlmostEqual(truth_rate, 100.0, delta=2.0)
         self.assertEqual(truths[0].header.frame_id, "world")
         self.assertTrue(all(d.found for d in detections), "the hover view must see the whole rotor")
+        self.assertEqual(len(defects), len(detections))
+        self.assertEqual([d["kind"] for d in defects[0]], ["erosion", "crack", "lightning"])  # paper_sim's
+        self.assertTrue(all({"u", "v", "visible", "pixels_across", "blade"} <= set(d) for d in defects[0]))
 
         mount = buffer.lookup_transform(adapter.frames.base, adapter.frames.camera, rospy.Time(0),
                                         rospy.Duration(5.0))

@@ -54,6 +54,8 @@ def test_paper_real_is_a_3_m_model_among_trees():
     ({"name": "x", "start": {"distance_to_hub": 0.5}}, "start.distance_to_hub"),
     ({"name": "x", "wind": {"speed": 50}}, "wind.speed"),
     ({"name": "x", "seed": -3}, "seed"),
+    ({"name": "x", "camera": {"rate_hz": 0}}, "camera.rate_hz"),
+    ({"name": "x", "camera": {"distortion": [0.1]}}, "camera.distortion"),
     ({"turbine": {}}, "name"),
 ])
 def test_invalid_keys_are_rejected_naming_the_key(data, path):

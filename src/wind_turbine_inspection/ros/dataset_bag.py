@@ -19,6 +19,7 @@ from wind_turbine_inspection.drones import DroneAdapter
 from wind_turbine_inspection.geometry import PinholeCamera, Transform
 from wind_turbine_inspection.ros.messages import (
     camera_info,
+    defects_truth_json,
     depth_image,
     detection_truth_msg,
     odometry,
@@ -89,3 +90,5 @@ class DatasetBag:
 
     def write_detection_truth(self, stamp, truth, camera: PinholeCamera) -> None:
         self.write("/sim/detection_truth", detection_truth_msg(truth, camera, stamp, self.adapter.frames.camera), stamp)
+        if truth.defects:
+            self.write("/sim/defects", String(data=defects_truth_json(truth)), stamp)

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import json
+import math
+
 import numpy as np
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
@@ -62,6 +65,17 @@ def transform_stamped(transform: Transform, stamp, parent: str, child: str) -> T
     msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, parent, child
     fill_transform(msg.transform, transform)
     return msg
+
+
+def defects_truth_json(truth) -> str:
+    """The defects' visibility in one frame, as JSON (the /sim/defects message): index, blade, kind,
+    pixel, visible, pixels_across."""
+    def number(v):
+        return round(float(v), 2) if math.isfinite(float(v)) else None
+
+    return json.dumps([{"index": d.index, "blade": d.blade, "kind": d.kind, "u": number(d.uv[0]), "v": number(d.uv[1]),
+                        "visible": bool(d.visible), "pixels_across": number(d.pixels_across)}
+                       for d in truth.defects])
 
 
 def detection_truth_msg(truth, camera: PinholeCamera, stamp, frame_id: str) -> TurbineDetection:

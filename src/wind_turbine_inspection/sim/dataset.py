@@ -36,11 +36,13 @@ class DatasetOptions:
     ground_truth_rate_hz: float = 100.0
     duration: Optional[float] = None  # s, default: the whole trajectory
 
-    def validate_against(self, camera_rate: float) -> None:
-        if not (camera_rate > 0):
-            raise ValueError(f"camera rate must be > 0, got {camera_rate}")
-        if self.depth_rate_hz < 0:
+    def __post_init__(self):
+        if self.camera_rate_hz is not None and not self.camera_rate_hz > 0:
+            raise ValueError(f"camera rate must be > 0, got {self.camera_rate_hz}")
+        if not self.depth_rate_hz >= 0:
             raise ValueError(f"depth rate must be >= 0, got {self.depth_rate_hz}")
+        if not self.ground_truth_rate_hz > 0:
+            raise ValueError(f"ground truth rate must be > 0, got {self.ground_truth_rate_hz}")
         if self.duration is not None and not self.duration > 0:
             raise ValueError(f"duration must be > 0, got {self.duration}")
 
@@ -62,7 +64,6 @@ def dataset_samples(scenario: Scenario, adapter: DroneAdapter, config: SimConfig
     world = build_world(scenario)
     camera = scenario_camera(adapter.default_camera(), scenario.camera)
     camera_rate = options.camera_rate_hz or scenario.camera.rate_hz or adapter.config.camera.rate_hz
-    options.validate_against(camera_rate)
     sensors = config.sensors(adapter.config.adapter)
     renderer = renderer or SceneRenderer(scenario, camera, world=world)
     mount = adapter.camera_mount()

@@ -136,6 +136,13 @@ class CameraConfig:
     distortion: Optional[Tuple[float, ...]] = None
     rate_hz: Optional[float] = None
 
+    def validate(self) -> None:
+        for name in ("width", "height", "fx", "fy", "rate_hz"):
+            value = getattr(self, name)
+            require(value is None or value > 0, name, f"must be > 0, got {value}")
+        require(self.distortion is None or len(self.distortion) in (4, 5, 8), "distortion",
+                "plumb_bob takes 4, 5 or 8 coefficients")
+
 
 @dataclasses.dataclass(frozen=True)
 class WindConfig:

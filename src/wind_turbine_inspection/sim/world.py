@@ -25,13 +25,10 @@ class World:
 
 def build_world(scenario: Scenario) -> World:
     t, start = scenario.turbine, scenario.start
+    # the scenario's sizes carry the model's names; its angles are in degrees
+    sizes = {f.name: getattr(t, f.name) for f in dataclasses.fields(TurbineModel) if hasattr(t, f.name)}
     # Towards the drone from the hub is +x; the rotor faces rotor_yaw away from that.
-    turbine = TurbineModel(
-        hub_height=t.hub_height, blade_length=t.blade_length, facing_yaw=math.radians(t.rotor_yaw_deg),
-        phase=math.radians(t.phase_deg), n_blades=t.n_blades, blade_root_chord=t.blade_root_chord,
-        blade_tip_chord=t.blade_tip_chord, hub_radius=t.hub_radius, nacelle_length=t.nacelle_length,
-        nacelle_width=t.nacelle_width, nacelle_height=t.nacelle_height, tower_base_radius=t.tower_base_radius,
-        tower_top_radius=t.tower_top_radius)
+    turbine = TurbineModel(**sizes, facing_yaw=math.radians(t.rotor_yaw_deg), phase=math.radians(t.phase_deg))
     hub_ground = turbine.hub * np.array([1.0, 1.0, 0.0])
     # facing -x (towards the hub), the drone's right is +y
     position = hub_ground + np.array([start.distance_to_hub, start.lateral_offset, 0.0])
