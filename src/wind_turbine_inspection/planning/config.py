@@ -1,0 +1,57 @@
+"""The planner's parameters (config/planning.yaml)."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from typing import Literal, Optional, Union
+
+from wind_turbine_inspection.paths import resolve_config_file
+from wind_turbine_inspection.schema import load_yaml, require
+
+
+@dataclasses.dataclass(frozen=True)
+class PlanningConfig:
+    distance_to_hub: float = 10.0  # m, D: the takeoff-to-hub estimate the hub is back-projected at
+    standoff: float = 3.0  # m in front of the rotor plane
+    points_per_blade: int = 2  # inspection points per blade: 1 = tip, 2 = mid + tip, n = evenly to the tip
+    blade_length: float = 0.0  # m; 0 = measure it from the detection
+    # perpendicular: the paper's rotor plane, facing the line of sight; fit: the plane's yaw found from
+    # the blades' spacing and lengths (estimate.py explains)
+    rotor_plane: Literal["perpendicular", "fit"] = "fit"
+    max_rotor_yaw_deg: float = 45.0  # the fit searches within +- this
+    length_weight: float = 1.0  # weight of the blades' length mismatch against their spacing in the fit
+    include_home: bool = True  # end with a HOME point above the takeoff spot
+    ground_z: float = 0.0  # m, the ground's height in the map frame (map = base_link at SLAM start)
+    min_altitude: float = 1.0  # m above the ground, for every waypoint and transit
+    max_altitude: float = 40.0  # m above the ground
+    geofence_radius: float = 60.0  # m, horizontal, around the home position
+    min_clearance: float = 1.5  # m from every modelled surface of the turbine, waypoints and transits
+    # Nominal proportions of the parts a detection does not measure, relative to the blade length
+    # (the simulator's turbine: chord 0.14 L at the root, hub radius 0.1 L, tower radius 0.1 L).
+    root_chord_ratio: float = 0.15
+    tip_chord_ratio: float = 0.05
+    hub_radius_ratio: float = 0.11
+    tower_radius_ratio: float = 0.11
+    nacelle_length_ratio: float = 0.5
+
+    def validate(self) -> None:
+        require(1.0 <= self.distance_to_hub <= 500.0, "distance_to_hub", "must be within 1..500 m")
+        require(self.standoff > 0.0, "standoff", "must be > 0")
+        require(1 <= self.points_per_blade <= 20, "points_per_blade", "must be within 1..20")
+        require(self.blade_length >= 0.0, "blade_length", "must be >= 0 (0 = from the detection)")
+        require(0.0 < self.max_rotor_yaw_deg <= 80.0, "max_rotor_yaw_deg", "must be within (0, 80]")
+        require(self.length_weight >= 0.0, "length_weight", "must be >= 0")
+        require(0.0 <= self.min_altitude < self.max_altitude, "max_altitude", "must be above min_altitude")
+        require(self.geofence_radius > 0.0, "geofence_radius", "must be > 0")
+        require(0.0 < self.min_clearance < self.standoff, "min_clearance",
+                f"must be positive and below the standoff ({self.standoff} m)")
+        for name in ("root_chord_ratio", "tip_chord_ratio", "hub_radius_ratio", "tower_radius_ratio",
+                     "nacelle_length_ratio"):
+            require(0.0 < getattr(self, name) < 1.0, name, "must be within (0, 1)")
+
+
+def load_planning_config(name_or_path: Optional[Union[str, os.PathLike]] = None) -> PlanningConfig:
+    """config/planning.yaml by default, or the given file."""
+    path = resolve_config_file(name_or_path or "planning", "")
+    return load_yaml(PlanningConfig, path)

@@ -1,0 +1,73 @@
+"""The paper's inspection pattern on an (estimated) turbine: the hub, then for each blade the points
+along it out to the tip and back to the hub, each `standoff` in front of the rotor plane, facing it
+so the camera looks perpendicular to the blade surface; a HOME point at the end."""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from typing import Optional, Sequence, Tuple
+
+import numpy as np
+
+from wind_turbine_inspection.geometry import TurbineModel
+from wind_turbine_inspection.planning.config import PlanningConfig
+
+
+class WaypointKind(enum.IntEnum):
+    """The same values as the Waypoint message's constants."""
+
+    HUB = 0
+    BLADE_MID = 1
+    BLADE_TIP = 2
+    TRANSIT = 3
+    HOME = 4
+
+
+@dataclasses.dataclass(frozen=True)
+class PlannedWaypoint:
+    position: Tuple[float, float, float]  # base_link target, map frame
+    yaw: float  # rad
+    kind: WaypointKind
+    blade: int = -1
+    capture: bool = False
+
+
+@dataclasses.dataclass(frozen=True)
+class Plan:
+    turbine: TurbineModel
+    standoff: float
+    distance_to_hub: float
+    waypoints: Tuple[PlannedWaypoint, ...]
+
+    @property
+    def positions(self) -> np.ndarray:
+        return np.array([w.position for w in self.waypoints])
+
+
+def blade_fractions(points_per_blade: int) -> Sequence[float]:
+    """Where along the blade the inspection points are: evenly out to the tip (2 -> mid, tip)."""
+    return [(k + 1) / points_per_blade for k in range(points_per_blade)]
+
+
+def plan_inspection(turbine: TurbineModel, config: PlanningConfig,
+                    home: Optional[Sequence[float]] = None) -> Plan:
+    normal = turbine.normal
+    facing = math.atan2(-normal[1], -normal[0])
+
+    def front(point) -> Tuple[float, float, float]:
+        p = np.asarray(point, dtype=float) + normal * config.standoff
+        return (float(p[0]), float(p[1]), float(p[2]))
+
+    hub = front(turbine.hub)
+    waypoints = [PlannedWaypoint(hub, facing, WaypointKind.HUB, -1, True)]
+    for i in range(turbine.n_blades):
+        for fraction in blade_fractions(config.points_per_blade):
+            kind = WaypointKind.BLADE_TIP if fraction >= 1.0 else WaypointKind.BLADE_MID
+            waypoints.append(PlannedWaypoint(front(turbine.blade_point(i, fraction)), facing, kind, i, True))
+        waypoints.append(PlannedWaypoint(hub, facing, WaypointKind.HUB, i, False))  # back to the hub
+    if config.include_home and home is not None:
+        waypoints.append(PlannedWaypoint(tuple(float(v) for v in home), facing, WaypointKind.HOME, -1, False))
+    return Plan(turbine=turbine, standoff=config.standoff, distance_to_hub=config.distance_to_hub,
+                waypoints=tuple(waypoints))

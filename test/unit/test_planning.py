@@ -1,0 +1,162 @@
+"""Planning: back-projection, the waypoint pattern at every phase, safety checks, and the plan against
+the simulator's true turbine."""
+
+import math
+
+import numpy as np
+import pytest
+
+from wind_turbine_inspection.drones import load_adapter
+from wind_turbine_inspection.geometry import PinholeCamera, Transform, TurbineModel
+from wind_turbine_inspection.planning import (
+    Observation,
+    PlanningConfig,
+    PlanRejected,
+    WaypointKind,
+    check_plan,
+    estimate_turbine,
+    load_planning_config,
+    plan_inspection,
+)
+from wind_turbine_inspection.planning.estimate import ObservationError, fit_phase
+from wind_turbine_inspection.schema import ConfigError
+from wind_turbine_inspection.sim.detection_truth import detection_truth
+from wind_turbine_inspection.sim.scenario import load_scenario
+from wind_turbine_inspection.sim.trajectories import detection_pose
+from wind_turbine_inspection.sim.world import build_world
+
+IDEAL = PinholeCamera(640, 360, 400.0, 400.0, 320.0, 180.0)
+MOUNT = Transform.from_xyz_rpy([0.0, 0.0, 0.0], (-math.pi / 2, 0.0, -math.pi / 2))
+
+
+def camera_facing(yaw=math.pi, position=(10.0, 0.0, 6.0)):
+    return Transform.from_xyz_yaw(position, yaw) @ MOUNT
+
+
+def test_back_projection_puts_the_hub_at_d_along_the_pixel_ray():
+    pose = camera_facing()  # at x = 10 looking along -x
+    config = PlanningConfig(distance_to_hub=10.0, blade_length=3.0, rotor_plane="perpendicular")
+    for uv in [(320.0, 180.0), (420.0, 130.0), (100.0, 300.0)]:
+        obs = Observation(uv, (math.pi / 2, math.pi / 2 + 2.094, math.pi / 2 + 4.189))
+        turbine = estimate_turbine(obs, IDEAL, pose, config)
+        ray = pose.rotation.apply(IDEAL.rays([uv])[0])
+        offset = turbine.hub - pose.translation
+        assert np.linalg.norm(np.cross(offset, ray)) < 1e-9  # on the ray
+        assert np.hypot(*offset[:2]) == pytest.approx(10.0)  # D horizontally
+        sight = -offset[:2] / np.linalg.norm(offset[:2])
+        assert turbine.normal[:2] @ sight == pytest.approx(1.0)  # the paper's plane faces the drone
+
+
+def test_back_projection_undistorts_the_hub_pixel():
+    camera = load_adapter("ardrone2").default_camera()  # strong distortion
+    pose = camera_facing()
+    true_hub = np.array([0.0, 2.0, 7.5])
+    uv = camera.project(pose.inverse().apply(true_hub)[None, :])[0]
+    obs = Observation(tuple(uv), (0.5, 0.5 + 2.094, 0.5 + 4.189))
+    turbine = estimate_turbine(obs, camera, pose, PlanningConfig(blade_length=3.0),
+                               takeoff_xy=pose.translation[:2])
+    # D is horizontal from the camera here: the true hub is 10.2 m away, so compare directions
+    direction = (turbine.hub - pose.translation) / np.linalg.norm(turbine.hub - pose.translation)
+    expected = (true_hub - pose.translation) / np.linalg.norm(true_hub - pose.translation)
+    assert direction @ expected == pytest.approx(1.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("phase_deg", [0, 25, 60, 90, 133, 200, 281, 359])
+def test_waypoint_pattern_for_phases_all_round(phase_deg):
+    turbine = TurbineModel(hub_height=6.0, blade_length=3.5, facing_yaw=0.0, phase=math.radians(phase_deg))
+    config = PlanningConfig(standoff=3.0, points_per_blade=2)
+    plan = plan_inspection(turbine, config, home=(11.0, 0.0, 6.0))
+    kinds = [w.kind for w in plan.waypoints]
+    blade_pattern = [WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP, WaypointKind.HUB]
+    assert kinds == [WaypointKind.HUB] + blade_pattern * 3 + [WaypointKind.HOME]
+    assert [w.blade for w in plan.waypoints[1:10]] == [0, 0, 0, 1, 1, 1, 2, 2, 2]
+    assert [w.capture for w in plan.waypoints] == [True] + [True, True, False] * 3 + [False]
+    for w in plan.waypoints[:-1]:
+        p = np.asarray(w.position)
+        assert (p - turbine.hub) @ turbine.normal == pytest.approx(3.0)  # standoff in front of the rotor
+        assert abs(math.cos(w.yaw) + 1.0) < 1e-9  # facing the rotor (it faces +x)
+    tip = np.asarray(plan.waypoints[2].position)
+    assert tip == pytest.approx(turbine.blade_tip(0) + turbine.normal * 3.0)
+    mid = np.asarray(plan.waypoints[1].position)
+    assert mid == pytest.approx(turbine.blade_point(0, 0.5) + turbine.normal * 3.0)
+    check_plan(plan, PlanningConfig(), home=(11.0, 0.0, 6.0), start=(11.0, 0.0, 6.0))
+
+
+def test_fit_phase_averages_evenly_spaced_blades():
+    assert math.degrees(fit_phase([math.radians(a) for a in (91, 209, 331)], 3)) == pytest.approx(90.333, abs=1e-3)
+    # blades are unlabelled: any of the three equivalent phases will do
+    phase = math.degrees(fit_phase([math.radians(a) for a in (359, 119, 241)], 3))
+    assert (phase - 359.667 + 60.0) % 120.0 - 60.0 == pytest.approx(0.0, abs=1e-3)
+
+
+@pytest.mark.parametrize("obs, words", [
+    (Observation((320.0, 180.0), (1.0, 2.0)), "2 blades"),
+    (Observation((math.nan, 180.0), (1.0, 3.0, 5.0)), "NaN"),
+    (Observation((320.0, 180.0), (1.0, math.inf, 5.0)), "NaN"),
+])
+def test_bad_detections_make_no_turbine(obs, words):
+    with pytest.raises(ObservationError, match=words):
+        estimate_turbine(obs, IDEAL, camera_facing(), PlanningConfig(blade_length=3.0))
+
+
+def test_no_length_anywhere_is_refused():
+    obs = Observation((320.0, 180.0), (1.0, 3.0, 5.0))
+    with pytest.raises(ObservationError, match="no blade length"):
+        estimate_turbine(obs, IDEAL, camera_facing(), PlanningConfig())
+
+
+def test_safety_checks_name_the_waypoint():
+    turbine = TurbineModel(hub_height=6.0, blade_length=3.5, facing_yaw=0.0, phase=math.pi / 2)
+    home = (11.0, 0.0, 6.0)
+    plan = plan_inspection(turbine, PlanningConfig(standoff=1.0, min_clearance=0.5), home=home)
+    with pytest.raises(PlanRejected, match=r"waypoint 0: .* from the hub, less than the 1.5 m clearance"):
+        check_plan(plan, PlanningConfig(standoff=3.0, min_clearance=1.5), home=home)
+    low = TurbineModel(hub_height=4.0, blade_length=3.5, facing_yaw=0.0, phase=-math.pi / 2)
+    with pytest.raises(PlanRejected, match="below the 1 m minimum") as err:
+        check_plan(plan_inspection(low, PlanningConfig(), home=home), PlanningConfig(), home=home)
+    assert err.value.waypoint == 2  # the tip of blade 0, pointing down: 0.5 m above the ground
+    with pytest.raises(PlanRejected, match="outside the 5 m geofence"):
+        check_plan(plan_inspection(turbine, PlanningConfig(), home=home), PlanningConfig(geofence_radius=5.0),
+                   home=home)
+    # a transit through the rotor: from behind the turbine to the front
+    with pytest.raises(PlanRejected, match="the transit to it passes"):
+        check_plan(plan_inspection(turbine, PlanningConfig(), home=home), PlanningConfig(), home=home,
+                   start=(-5.0, 0.0, 6.0))
+
+
+def test_config_file_and_bad_values():
+    config = load_planning_config()
+    assert config.standoff == 3.0 and config.points_per_blade == 2
+    with pytest.raises(ConfigError):
+        PlanningConfig(min_clearance=5.0).validate()
+
+
+def observe(world, camera, pose):
+    truth = detection_truth(world.turbine, camera, pose)
+    assert truth.rotor_in_view
+    return Observation(tuple(truth.hub_uv), tuple(truth.blade_angles), tuple(truth.blade_lengths_px))
+
+
+@pytest.mark.parametrize("scenario", ["paper_sim", "random:1", "random:4", "random:7"])
+def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
+    """Issue 6: hub within 2 % of D, every waypoint's clearance to the true blades within 0.2 m of the standoff."""
+    world = build_world(load_scenario(scenario))
+    adapter = load_adapter("bebop2")
+    camera = adapter.default_camera()
+    position, yaw = detection_pose(world)
+    pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
+    d = world.scenario.start.distance_to_hub
+    config = PlanningConfig(distance_to_hub=d)
+    takeoff = world.takeoff.translation[:2]
+    turbine = estimate_turbine(observe(world, camera, pose), camera, pose, config, takeoff_xy=takeoff)
+    assert np.linalg.norm(turbine.hub - world.turbine.hub) < 0.02 * d
+    plan = plan_inspection(turbine, config, home=position)
+    truth = world.turbine
+    for w in plan.waypoints:
+        if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP):
+            start = truth.hub + truth.blade_direction(w.blade) * truth.hub_radius
+            axis = truth.blade_tip(w.blade) - start
+            p = np.asarray(w.position)
+            t = np.clip((p - start) @ axis / (axis @ axis), 0.0, 1.0)
+            to_axis = float(np.linalg.norm(p - (start + t * axis)))
+            assert abs(to_axis - config.standoff) < 0.2, (w, to_axis)
