@@ -17,7 +17,9 @@ find_package(catkin REQUIRED COMPONENTS
   visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
+find_package(Ceres REQUIRED)
+find_package(Threads REQUIRED)
 
 catkin_python_setup()
 
@@ -27,6 +29,9 @@ add_message_files(FILES
   MissionState.msg
   TurbineDetection.msg
   Waypoint.msg
+)
+add_service_files(FILES
+  DetectTurbine.srv
 )
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
@@ -42,17 +47,40 @@ include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
 # --- C++ SLAM core: no ROS includes (include/wind_turbine_inspection/slam, src/slam) -----------------
 add_library(${PROJECT_NAME}_slam
+  src/slam/camera_rig.cpp
+  src/slam/features.cpp
+  src/slam/frame.cpp
+  src/slam/key_frame.cpp
+  src/slam/local_bundle_adjuster.cpp
+  src/slam/local_mapper.cpp
+  src/slam/map.cpp
+  src/slam/map_point.cpp
+  src/slam/matcher.cpp
+  src/slam/orb_extractor.cpp
   src/slam/pinhole_camera.cpp
+  src/slam/pose_optimizer.cpp
+  src/slam/pose_parameterization.cpp
+  src/slam/relocaliser.cpp
+  src/slam/slam_config.cpp
+  src/slam/system.cpp
+  src/slam/tracker.cpp
+  src/slam/trajectory.cpp
+  src/slam/triangulation.cpp
 )
-target_link_libraries(${PROJECT_NAME}_slam ${OpenCV_LIBS})
+target_link_libraries(${PROJECT_NAME}_slam ${OpenCV_LIBS} Ceres::ceres Threads::Threads)
 target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 
 # --- Python nodes and tools (relays with the configured interpreter in devel and install) -----------
 catkin_install_python(PROGRAMS
+  nodes/detect_images
+  nodes/detector_node
   nodes/mission_recorder
-  nodes/run_demo
+  nodes/plan_inspection
+  nodes/planner_node
   nodes/record_dataset
+  nodes/run_demo
   nodes/sim_node
+  nodes/truth_localiser
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
@@ -80,6 +108,10 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_inspection_launch.py
     test/rostest/test_rviz_display.py
     test/rostest/test_bag_replay.py
+    test/rostest/test_detector_bad_input.py
+    test/rostest/test_detector_replay.py
+    test/rostest/test_planner_bad_input.py
+    test/rostest/test_planner_replay.py
     test/rostest/test_sim_teleop.py
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   )
@@ -87,6 +119,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/inspection_launch.test)
   add_rostest(test/rostest/rviz_display.test)
   add_rostest(test/rostest/bag_replay.test)
+  add_rostest(test/rostest/detector_bad_input.test)
+  add_rostest(test/rostest/detector_replay.test)
+  add_rostest(test/rostest/planner_bad_input.test)
+  add_rostest(test/rostest/planner_replay.test)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=bebop2)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=ardrone2)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=tum_sim)

@@ -18,6 +18,12 @@
   <arg name="scenario" default="paper_sim" doc="drone:=sim only: config/scenarios/NAME.yaml, a path, or random:SEED"/>
   <arg name="speed" default="1.0" doc="drone:=sim only: simulated seconds per wall second (0 = as fast as possible)"/>
 
+  <arg name="localisation" default="$(eval 'truth' if drone == 'sim' else 'none')"
+       doc="truth (simulator only: ground truth stands in for SLAM) or none (until the SLAM node lands)"/>
+  <arg name="distance_to_hub" default="10.0" doc="D, the takeoff-to-hub distance estimate (m)"/>
+  <arg name="detection_config" default="$(eval 'sim' if drone in ('sim', 'tum_sim') else 'outdoor')"
+       doc="config/detection/NAME.yaml or a path"/>
+
   <!-- The adapter the flight code uses: the real drone's, or the one the simulator impersonates. -->
   <arg name="interface" value="$(eval sim_interface if drone == 'sim' else drone)"/>
   <arg name="drone_config" value="$(find wind_turbine_inspection)/config/drones/$(arg interface).yaml"/>
@@ -31,6 +37,20 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="speed" value="$(arg speed)"/>
   </include>
+
+  <!-- Perception: hub and blades from the camera (HSV + Hough on simulator images, Lab + LSD outdoors). -->
+  <node pkg="wind_turbine_inspection" type="detector_node" name="detector" output="log">
+    <param name="config" value="$(arg detection_config)"/>
+  </node>
+
+  <!-- Planning: back-projection at D, the paper's pattern, safety checks; latched plan. -->
+  <node pkg="wind_turbine_inspection" type="planner_node" name="planner" output="log">
+    <param name="distance_to_hub" value="$(arg distance_to_hub)"/>
+  </node>
+
+  <!-- Localisation. SLAM (issue 5) is not a node yet; in the simulator its ground truth can stand in. -->
+  <node if="$(eval localisation == 'truth')" pkg="wind_turbine_inspection" type="truth_localiser"
+        name="truth_localiser" output="log"/>
 
   <group if="$(arg record)">
     <rosparam command="load" file="$(find wind_turbine_inspection)/config/record.yaml"/>

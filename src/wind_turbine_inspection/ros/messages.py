@@ -89,3 +89,22 @@ def detection_truth_msg(truth, camera: PinholeCamera, stamp, frame_id: str) -> T
     msg.confidence, msg.method = 1.0, "ground_truth"
     msg.image_width, msg.image_height = camera.width, camera.height
     return msg
+
+
+def detection_msg(detection, stamp, frame_id: str, width: int, height: int) -> TurbineDetection:
+    """A detector's Detection as a TurbineDetection (stamp = the image's)."""
+    from wind_turbine_inspection.msg import LineSegment
+
+    msg = TurbineDetection()
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    msg.found = bool(detection.found)
+    if detection.found:
+        msg.hub_u, msg.hub_v = (float(v) for v in detection.hub_uv)
+        msg.blade_angles = [float(a) for a in detection.blade_angles]
+        msg.blade_lengths_px = [float(v) for v in detection.blade_lengths_px]
+        msg.confidence = float(detection.confidence)
+    msg.method = detection.method
+    msg.segments = [LineSegment(u1=float(s.u1), v1=float(s.v1), u2=float(s.u2), v2=float(s.v2), blade=int(s.blade))
+                    for s in detection.segments]
+    msg.image_width, msg.image_height = int(width), int(height)
+    return msg

@@ -1,0 +1,80 @@
+"""Benchmark: how the planned hub and waypoints err when D (the takeoff-to-hub distance) is off.
+
+For paper_sim and random scenarios 1..10, the true detection of the simulator (exact hub pixel and
+blade angles, from the detection view) is planned with D scaled by 0.8 .. 1.2, and the plan is
+compared with the same plan on the true turbine: hub error, the largest waypoint error, and the
+smallest clearance to the true turbine (target: standoff 3 m; issue 6).
+
+Run: .build/ws/devel/env.sh .build/venv/bin/python bench/plan_sensitivity.py --out .build/bench
+"""
+
+import argparse
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from wind_turbine_inspection.drones import load_adapter
+from wind_turbine_inspection.geometry import Transform
+from wind_turbine_inspection.planning import Observation, estimate_turbine, load_planning_config, plan_inspection
+from wind_turbine_inspection.sim.detection_truth import detection_truth
+from wind_turbine_inspection.sim.scenario import load_scenario
+from wind_turbine_inspection.sim.trajectories import detection_pose
+from wind_turbine_inspection.sim.world import build_world
+
+SCALES = (0.8, 0.9, 1.0, 1.1, 1.2)
+
+
+def run(scenario_name: str, rotor_plane: str):
+    world = build_world(load_scenario(scenario_name))
+    adapter = load_adapter("bebop2")
+    camera = adapter.default_camera()
+    position, yaw = detection_pose(world)
+    pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
+    truth = detection_truth(world.turbine, camera, pose)
+    observation = Observation(tuple(truth.hub_uv), tuple(truth.blade_angles), tuple(truth.blade_lengths_px))
+    d = world.scenario.start.distance_to_hub
+    base = dataclasses.replace(load_planning_config(), rotor_plane=rotor_plane)
+    ideal = plan_inspection(world.turbine, dataclasses.replace(base, distance_to_hub=d), home=position)
+    rows = []
+    for scale in SCALES:
+        config = dataclasses.replace(base, distance_to_hub=d * scale)
+        turbine = estimate_turbine(observation, camera, pose, config, takeoff_xy=world.takeoff.translation[:2])
+        plan = plan_inspection(turbine, config, home=position)
+        blade_points = [i for i, w in enumerate(plan.waypoints) if w.blade >= 0 or w.kind.name == "HUB"]
+        errors = np.linalg.norm(plan.positions[blade_points] - ideal.positions[blade_points], axis=1)
+        clearance = world.turbine.distance(plan.positions[blade_points])
+        rows.append({"scale": scale, "hub_error_m": float(np.linalg.norm(turbine.hub - world.turbine.hub)),
+                     "hub_error_of_d": float(np.linalg.norm(turbine.hub - world.turbine.hub) / d),
+                     "max_waypoint_error_m": float(errors.max()), "min_clearance_m": float(clearance.min())})
+    return rows
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--out", required=True, type=Path)
+    args = parser.parse_args()
+    scenarios = ["paper_sim"] + [f"random:{s}" for s in range(1, 11)]
+    results = {}
+    for rotor_plane in ("fit", "perpendicular"):
+        table = {name: run(name, rotor_plane) for name in scenarios}
+        results[rotor_plane] = table
+        print(f"plan_sensitivity: rotor_plane {rotor_plane}, medians over {len(scenarios)} scenarios "
+              "(paper_sim and random 1-10):")
+        print("   D scale | hub error (m) | hub error / D | max waypoint error (m) | min clearance (m)")
+        for k, scale in enumerate(SCALES):
+            column = [table[n][k] for n in scenarios]
+            med = {key: float(np.median([r[key] for r in column])) for key in column[0] if key != "scale"}
+            worst_clearance = min(r["min_clearance_m"] for r in column)
+            print(f"   {scale:7.1f} | {med['hub_error_m']:13.3f} | {100 * med['hub_error_of_d']:11.2f} % | "
+                  f"{med['max_waypoint_error_m']:22.3f} | {med['min_clearance_m']:.3f} (worst {worst_clearance:.3f})")
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "plan_sensitivity.json").write_text(json.dumps(results, indent=2) + "\n")
+    print(f"plan_sensitivity: wrote {args.out / 'plan_sensitivity.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
