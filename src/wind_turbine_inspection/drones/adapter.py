@@ -36,7 +36,8 @@ class DroneAdapter:
         if command.semantics == "normalised_tilt":
             self.mapping: Union[NormalisedTilt, Velocity] = NormalisedTilt(
                 max_tilt=math.radians(command.max_tilt_deg), max_vertical_speed=command.max_vertical_speed,
-                max_yaw_rate=math.radians(command.max_yaw_rate_deg), linear_drag=command.linear_drag)
+                max_yaw_rate=math.radians(command.max_yaw_rate_deg), linear_drag=command.linear_drag,
+                velocity_time_constant=command.velocity_time_constant)
         else:
             self.mapping = Velocity(max_horizontal_speed=command.max_horizontal_speed,
                                     max_vertical_speed=command.max_vertical_speed,
@@ -56,11 +57,14 @@ class DroneAdapter:
 
     # --- commands -----------------------------------------------------------------------------
 
-    def command(self, cmd: BodyVelocity) -> TwistCommand:
-        """The Twist that makes this drone fly `cmd`; a non-finite request gives the hover command."""
+    def command(self, cmd: BodyVelocity, measured: Optional[BodyVelocity] = None) -> TwistCommand:
+        """The Twist that makes this drone fly `cmd`; a non-finite request gives the hover command.
+        `measured` (the body velocity now) lets a tilt-commanded drone reach the speed faster."""
         if not cmd.is_finite():
             return self.hover()
-        return self.mapping.to_twist(cmd)
+        if measured is not None and not measured.is_finite():
+            measured = None
+        return self.mapping.to_twist(cmd, measured)
 
     def hover(self) -> TwistCommand:
         """The Twist that holds the drone where it is: all zero for every driver we know."""

@@ -8,7 +8,10 @@ their cmd_vel means:
   maximum vertical speed and the maximum yaw rate configured on the drone (`NormalisedTilt`).
   A tilt is not a velocity: a quadrotor holding altitude at tilt theta accelerates at
   g*tan(theta) and is slowed by drag, so with linear drag k (1/s) it settles at
-  v = g*tan(theta)/k. `NormalisedTilt` inverts that steady state: theta = atan(k*v/g).
+  v = g*tan(theta)/k. `NormalisedTilt` inverts that steady state: theta = atan(k*v/g). Drag alone
+  takes 1/k seconds (2 s for the Bebop) to reach the speed; given the drone's measured velocity it
+  closes an inner velocity loop instead, asking for the tilt that reaches the speed with the time
+  constant `velocity_time_constant`: g*tan(theta) = (v_wanted - v)/tau + k*v.
 - tum_simulator reads it as the velocity itself, in m/s and rad/s (`Velocity`).
 
 Each mapping also interprets a Twist the way its drone does (`interpret`), which the built-in
@@ -19,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Optional
 
 GRAVITY = 9.80665  # m/s^2
 
@@ -83,6 +87,7 @@ class NormalisedTilt:
     max_vertical_speed: float  # m/s
     max_yaw_rate: float  # rad/s
     linear_drag: float  # 1/s, k in dv/dt = g*tan(theta) - k*v
+    velocity_time_constant: float = 0.6  # s, of the inner velocity loop when the velocity is measured
 
     def steady_speed(self, tilt: float) -> float:
         """The horizontal speed a constant tilt settles at."""
@@ -92,11 +97,18 @@ class NormalisedTilt:
     def max_horizontal_speed(self) -> float:
         return self.steady_speed(self.max_tilt)
 
-    def to_twist(self, cmd: BodyVelocity) -> TwistCommand:
-        def tilt_fraction(v: float) -> float:
-            return _clamp(math.atan(self.linear_drag * _clamp(v, 1e6) / GRAVITY) / self.max_tilt, 1.0)
+    def to_twist(self, cmd: BodyVelocity, measured: Optional[BodyVelocity] = None) -> TwistCommand:
+        """`measured`: the drone's body velocity now, for the inner velocity loop (None: steady state)."""
+        def tilt_fraction(v: float, now: Optional[float]) -> float:
+            wanted = _clamp(v, 1e6)
+            if now is None or not math.isfinite(now):
+                accel = self.linear_drag * wanted
+            else:
+                accel = (wanted - now) / self.velocity_time_constant + self.linear_drag * now
+            return _clamp(math.atan(accel / GRAVITY) / self.max_tilt, 1.0)
 
-        return TwistCommand(linear_x=tilt_fraction(cmd.vx), linear_y=tilt_fraction(cmd.vy),
+        vx_now, vy_now = (measured.vx, measured.vy) if measured is not None else (None, None)
+        return TwistCommand(linear_x=tilt_fraction(cmd.vx, vx_now), linear_y=tilt_fraction(cmd.vy, vy_now),
                             linear_z=_clamp(cmd.vz / self.max_vertical_speed, 1.0),
                             angular_z=_clamp(cmd.yaw_rate / self.max_yaw_rate, 1.0))
 
@@ -116,7 +128,8 @@ class Velocity:
     max_vertical_speed: float  # m/s
     max_yaw_rate: float  # rad/s
 
-    def to_twist(self, cmd: BodyVelocity) -> TwistCommand:
+    def to_twist(self, cmd: BodyVelocity, measured: Optional[BodyVelocity] = None) -> TwistCommand:
+        """`measured` is ignored: the simulator's own controller holds the velocity."""
         return TwistCommand(linear_x=_clamp(cmd.vx, self.max_horizontal_speed),
                             linear_y=_clamp(cmd.vy, self.max_horizontal_speed),
                             linear_z=_clamp(cmd.vz, self.max_vertical_speed),

@@ -51,6 +51,7 @@ class CommandConfig:
     rate_hz: float  # how often the flight code publishes cmd_vel
     max_tilt_deg: Optional[float] = None  # normalised_tilt: the drone's configured maximum tilt
     linear_drag: Optional[float] = None  # normalised_tilt: 1/s, for the tilt <-> steady speed relation
+    velocity_time_constant: float = 0.6  # normalised_tilt: s, of the inner velocity loop (commands.py)
     max_horizontal_speed: Optional[float] = None  # velocity: m/s per axis
     # Seconds without a new cmd_vel after which the driver hovers by itself; None = it keeps the last one.
     timeout: Optional[float] = None
@@ -61,6 +62,7 @@ class CommandConfig:
         require(self.max_vertical_speed > 0, "max_vertical_speed", "must be > 0")
         require(self.max_yaw_rate_deg > 0, "max_yaw_rate_deg", "must be > 0")
         require(self.rate_hz > 0, "rate_hz", "must be > 0")
+        require(self.velocity_time_constant > 0, "velocity_time_constant", "must be > 0")
         if self.semantics == "normalised_tilt":
             require(self.max_tilt_deg is not None and 0 < self.max_tilt_deg < 60, "max_tilt_deg",
                     "normalised_tilt needs a maximum tilt in (0, 60) degrees")

@@ -1,0 +1,25 @@
+# The mission executive (src/wind_turbine_inspection/control/executive.py, docs/mission.md).
+detection_altitude: 6.0            # m above the takeoff spot where the turbine is detected (paper_sim's hub height)
+detections_needed: 3               # consistent detections before planning
+consistency_px: 10.0               # their hubs within this of the median ...
+consistency_deg: 4.0               # ... and their blade angles within this
+failed_detections_before_search: 3
+search_yaw_deg: 25.0               # the search looks left and right ...
+search_altitude_step: 2.0          # ... and higher and lower
+search_max_altitude: 20.0
+search_min_altitude: 2.0
+pose_timeout: 0.5                  # s without a fresh pose, or SLAM lost: HOLD
+state_timeout: 2.0                 # s without the drone's flying state while airborne: HOLD
+hold_recover_time: 1.0
+land_resend_period: 3.0
+min_battery_percent: 15.0          # below: return home and land
+timeouts:                          # s per state; running out aborts (HOLD too)
+  TAKEOFF: 20.0
+  CLIMB: 60.0
+  SEARCH: 120.0
+  DETECT: 20.0
+  PLAN: 10.0
+  INSPECT: 900.0
+  RETURN_HOME: 120.0
+  LAND: 40.0
+  HOLD: 15.0

@@ -1,0 +1,358 @@
+"""The mission executive: an explicit state machine over the whole inspection.
+
+IDLE -> TAKEOFF -> CLIMB -> DETECT (N consistent detections; SEARCH within limits when the turbine is
+not found) -> PLAN -> INSPECT (the waypoint state machine over the plan, a photo at every capture
+waypoint once settled) -> RETURN_HOME -> LAND -> DONE. HOLD (hover, zero command) while the pose is
+stale or the localisation lost or the drone's state silent, and back once they recover; ABORT ->
+LAND on a timeout, a failed plan, a lost search, low battery or an operator's abort; EMERGENCY on
+request (motors cut). Every waiting state has a timeout.
+
+`Executive.step(inputs)` is pure in its inputs and the executive's own memory: the node feeds it the
+clock, the drone's flying state, the pose, and the answers to the requests it made; it returns the
+command to send and the actions to take. Takeoff and landing are confirmed by the drone's own
+flying state, never assumed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from typing import List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from wind_turbine_inspection.control.gains import ControlConfig
+from wind_turbine_inspection.control.mission_config import MissionConfig
+from wind_turbine_inspection.control.waypoint_controller import Errors, Phase, PoseEstimate, Target, WaypointController
+from wind_turbine_inspection.drones.commands import BodyVelocity
+from wind_turbine_inspection.drones.flying_state import FlyingState
+
+
+class State(enum.Enum):
+    IDLE = "IDLE"
+    TAKEOFF = "TAKEOFF"
+    CLIMB = "CLIMB"
+    SEARCH = "SEARCH"
+    DETECT = "DETECT"
+    PLAN = "PLAN"
+    INSPECT = "INSPECT"
+    RETURN_HOME = "RETURN_HOME"
+    LAND = "LAND"
+    DONE = "DONE"
+    HOLD = "HOLD"
+    ABORT = "ABORT"
+    EMERGENCY = "EMERGENCY"
+
+
+FLYING_STATES = (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN, State.INSPECT, State.RETURN_HOME)
+FINAL_STATES = (State.DONE, State.EMERGENCY)
+
+
+class Action(enum.Enum):
+    TAKEOFF = "takeoff"
+    LAND = "land"
+    EMERGENCY = "emergency"
+    REQUEST_DETECTION = "request_detection"
+    REQUEST_PLAN = "request_plan"
+    CAPTURE = "capture"  # payload: the waypoint index
+
+
+@dataclasses.dataclass(frozen=True)
+class DetectionResult:
+    found: bool
+    hub_uv: Tuple[float, float] = (math.nan, math.nan)
+    blade_angles: Tuple[float, ...] = ()
+    message: str = ""
+
+
+@dataclasses.dataclass(frozen=True)
+class MissionWaypoint:
+    position: Tuple[float, float, float]
+    yaw: float
+    kind: str  # HUB, BLADE_MID, BLADE_TIP, TRANSIT, HOME
+    blade: int = -1
+    capture: bool = False
+
+
+@dataclasses.dataclass(frozen=True)
+class Inputs:
+    now: float
+    flying_state: FlyingState
+    state_age: float  # s since the drone last reported its flying state (inf: never)
+    pose: Optional[PoseEstimate]  # base_link in map, None when there is none
+    localisation_ok: bool = True
+    detection: Optional[DetectionResult] = None  # the answer to a REQUEST_DETECTION, when it came this tick
+    plan: Optional[Sequence[MissionWaypoint]] = None  # the answer to a REQUEST_PLAN
+    plan_error: Optional[str] = None
+    start: bool = False
+    abort: bool = False
+    emergency: bool = False
+    battery_percent: Optional[float] = None
+
+
+@dataclasses.dataclass(frozen=True)
+class Outputs:
+    state: State
+    substate: str  # the waypoint phase while a controller flies, else ""
+    command: Optional[BodyVelocity]  # None: send the drone's hover
+    actions: Tuple[Tuple[Action, object], ...]
+    waypoint_index: int
+    waypoint_count: int
+    errors: Optional[Errors]
+    message: str
+    transition: Optional[str] = None  # "A -> B: why", when the state changed this tick
+
+
+class Executive:
+    def __init__(self, mission: MissionConfig, control: ControlConfig, auto_start: bool = False):
+        self.mission = mission
+        self.control = control
+        self.auto_start = auto_start
+        self.controller = WaypointController(control)
+        self.state = State.IDLE
+        self.entered: Optional[float] = None
+        self.resume_state: Optional[State] = None
+        self.good_since: Optional[float] = None
+        self.ground: Optional[PoseEstimate] = None  # the pose on the ground before takeoff
+        self.home: Optional[Target] = None  # where the detection view is (above the takeoff spot)
+        self.target: Optional[Target] = None
+        self.search_targets: Optional[List[Target]] = None  # None: no search planned yet
+        self.detections: List[DetectionResult] = []
+        self.failed_detections = 0
+        self.detection_pending = False
+        self.plan: Tuple[MissionWaypoint, ...] = ()
+        self.index = 0
+        self.captured = set()
+        self.abort_reason: Optional[str] = None
+        self.last_land_sent = -math.inf
+        self.last_takeoff_sent = -math.inf
+        self.last_time: Optional[float] = None
+        self.message = "waiting for the start"
+
+    # --- the tick -------------------------------------------------------------------------------
+
+    def step(self, i: Inputs) -> Outputs:
+        dt = 0.0 if self.last_time is None else max(0.0, i.now - self.last_time)
+        self.last_time = i.now
+        actions: List[Tuple[Action, object]] = []
+        transitions: List[str] = []
+        if self.entered is None:
+            self.entered = i.now
+
+        def go(state: State, why: str) -> None:
+            transitions.append(f"{self.state.value} -> {state.value}: {why}")
+            self.state, self.entered, self.message = state, i.now, why
+            self.controller.reset()
+            if state is State.PLAN:
+                actions.append((Action.REQUEST_PLAN, None))  # the planner is asked once, on entry
+
+        pose_ok = i.pose is not None and i.pose.is_finite() and i.localisation_ok \
+            and i.now - i.pose.stamp <= self.mission.pose_timeout
+        if i.flying_state is FlyingState.LANDED and pose_ok and self.state in (State.IDLE, State.TAKEOFF):
+            self.ground = i.pose
+
+        # --- what overrides every state -------------------------------------------------------
+        if i.emergency and self.state is not State.EMERGENCY:
+            go(State.EMERGENCY, "emergency requested: motors cut")
+            actions.append((Action.EMERGENCY, None))
+        elif self.state in FINAL_STATES:
+            pass
+        elif i.flying_state is FlyingState.EMERGENCY and self.state is not State.IDLE:
+            go(State.EMERGENCY, "the drone reports an emergency")
+        elif i.abort and self.state not in (State.LAND, State.IDLE):
+            self._abort(go, "aborted by the operator")
+        elif i.abort and self.state is State.IDLE:
+            go(State.DONE, "aborted before takeoff")
+        elif self.state in FLYING_STATES or self.state is State.HOLD:
+            self._supervise(i, pose_ok, go)
+
+        # --- the state's own work -----------------------------------------------------------------
+        command: Optional[BodyVelocity] = None
+        errors: Optional[Errors] = None
+        substate = ""
+        state = self.state
+        timeout = self.mission.timeouts.get(state.value)
+        timed_out = timeout is not None and i.now - self.entered > timeout
+        if timed_out and state not in (State.HOLD, State.LAND):  # HOLD times out in _supervise
+            self._abort(go, f"{state.value} timed out after {timeout:g} s")
+            state = self.state
+
+        if state is State.IDLE:
+            if (i.start or self.auto_start) and i.flying_state is FlyingState.LANDED:
+                go(State.TAKEOFF, "start")
+            elif i.start or self.auto_start:
+                self.message = f"waiting for the drone to report landed (it reports {i.flying_state.value})"
+        if self.state is State.TAKEOFF:
+            if i.flying_state.airborne:
+                go(State.CLIMB, "takeoff confirmed by the drone")
+            elif i.now - self.last_takeoff_sent >= 3.0 and i.flying_state is FlyingState.LANDED:
+                actions.append((Action.TAKEOFF, None))  # again every 3 s: a message may be lost
+                self.last_takeoff_sent = i.now
+        elif state in FLYING_STATES:
+            command, errors, substate = self._fly(i, dt, go, actions)
+        if self.state is State.LAND:
+            if i.flying_state is FlyingState.LANDED:
+                suffix = f" ({self.abort_reason})" if self.abort_reason else ""
+                go(State.DONE, "landing confirmed by the drone" + suffix)
+            elif i.now - self.last_land_sent >= self.mission.land_resend_period or self.last_land_sent < self.entered:
+                actions.append((Action.LAND, None))  # at once, then again until the drone reports landed
+                self.last_land_sent = i.now
+                if timed_out:
+                    self.message = f"landing not confirmed after {timeout:g} s: still sending land"
+        return Outputs(state=self.state, substate=substate, command=command, actions=tuple(actions),
+                       waypoint_index=self.index, waypoint_count=len(self.plan), errors=errors,
+                       message=self.message, transition="; ".join(transitions) or None)
+
+    # --- supervision --------------------------------------------------------------------------------
+
+    def _abort(self, go, reason: str) -> None:
+        self.abort_reason = self.abort_reason or reason
+        go(State.ABORT, reason)
+        go(State.LAND, f"abort: {reason}")
+
+    def _supervise(self, i: Inputs, pose_ok: bool, go) -> None:
+        if i.flying_state in (FlyingState.LANDED,) and self.state in FLYING_STATES:
+            self.abort_reason = self.abort_reason or "the drone landed by itself"
+            go(State.DONE, "the drone reports landed while flying the mission")
+            return
+        fresh_state = i.state_age <= self.mission.state_timeout
+        problem = None
+        if not fresh_state:
+            problem = f"the drone's flying state is silent ({i.state_age:.1f} s)"
+        elif i.pose is None:
+            problem = "no pose"
+        elif not i.localisation_ok:
+            problem = "localisation lost"
+        elif not pose_ok:
+            problem = "the pose is stale or not finite"
+        if self.state is State.HOLD:
+            if problem is None:
+                self.good_since = i.now if self.good_since is None else self.good_since
+                if i.now - self.good_since >= self.mission.hold_recover_time:
+                    resume = self.resume_state or State.CLIMB
+                    self.resume_state = None
+                    go(resume, f"recovered, resuming {resume.value}")
+                    if resume is State.DETECT:
+                        self.detections, self.detection_pending = [], False
+            else:
+                self.good_since = None
+                self.message = f"holding: {problem}"
+                if i.now - self.entered > self.mission.timeout("HOLD"):
+                    self._abort(go, f"held {self.mission.timeout('HOLD'):g} s: {problem}")
+            return
+        if problem is not None:
+            self.resume_state, self.good_since = self.state, None
+            go(State.HOLD, f"holding: {problem}")
+            return
+        if i.battery_percent is not None and i.battery_percent < self.mission.min_battery_percent \
+                and self.state is not State.RETURN_HOME:
+            self.abort_reason = self.abort_reason or f"low battery ({i.battery_percent:.0f} %)"
+            go(State.RETURN_HOME, f"battery at {i.battery_percent:.0f} %: returning home")
+
+    # --- flying states ----------------------------------------------------------------------------
+
+    def _fly(self, i: Inputs, dt: float, go, actions) -> Tuple[Optional[BodyVelocity], Optional[Errors], str]:
+        pose = i.pose
+        state = self.state
+        if self.home is None:
+            ground = self.ground or PoseEstimate((pose.position[0], pose.position[1], pose.position[2] - 1.0),
+                                                 pose.yaw, pose.stamp)
+            self.home = Target((ground.position[0], ground.position[1],
+                                ground.position[2] + self.mission.detection_altitude), ground.yaw)
+        if state is State.CLIMB:
+            self.target = self.home
+        if state is State.INSPECT:
+            self.target = Target(self.plan[self.index].position, self.plan[self.index].yaw)
+        elif state is State.RETURN_HOME:
+            homes = [w for w in self.plan if w.kind == "HOME"]
+            self.target = Target(homes[-1].position, homes[-1].yaw) if homes else self.home
+        if self.target is None:
+            self.target = self.home
+        command, phase, errors = self.controller.step(pose, self.target, i.now, dt)
+        settled = phase is Phase.SETTLED
+
+        if state is State.CLIMB and settled:
+            go(State.DETECT, "at the detection altitude")
+        elif state is State.DETECT:
+            self._detect(i, go, actions)
+        elif state is State.SEARCH and settled:
+            go(State.DETECT, f"search pose reached ({len(self.search_targets)} left)")
+        elif state is State.PLAN:
+            if i.plan is not None:
+                self.plan, self.index, self.captured = tuple(i.plan), 0, set()
+                if not self.plan:
+                    self._abort(go, "the planner returned an empty plan")
+                else:
+                    go(State.INSPECT, f"plan of {len(self.plan)} waypoints")
+            elif i.plan_error is not None:
+                self._abort(go, i.plan_error)
+        elif state is State.INSPECT and settled:
+            waypoint = self.plan[self.index]
+            if waypoint.capture and self.index not in self.captured:
+                actions.append((Action.CAPTURE, self.index))
+                self.captured.add(self.index)
+            self.index += 1
+            self.controller.reset()
+            if self.index >= len(self.plan):
+                go(State.LAND, "inspection complete")
+                self.index = len(self.plan) - 1
+            elif self.plan[self.index].kind == "HOME":
+                go(State.RETURN_HOME, "inspection complete, returning home")
+            else:
+                self.message = f"waypoint {self.index} of {len(self.plan)} ({self.plan[self.index].kind})"
+        elif state is State.RETURN_HOME and settled:
+            go(State.LAND, "home")
+        return command, errors, phase.value
+
+    def _detect(self, i: Inputs, go, actions) -> None:
+        if i.detection is not None:
+            self.detection_pending = False
+            if i.detection.found:
+                self.detections.append(i.detection)
+                self.failed_detections = 0
+            else:
+                self.failed_detections += 1
+        if len(self.detections) >= self.mission.detections_needed:
+            recent = self.detections[-self.mission.detections_needed:]
+            if self._consistent(recent):
+                go(State.PLAN, f"{len(recent)} consistent detections")
+                return
+        if self.failed_detections >= self.mission.failed_detections_before_search:
+            self.failed_detections = 0
+            if self.search_targets is None:
+                self._plan_search()
+            if self.search_targets:
+                self.target = self.search_targets.pop(0)
+                go(State.SEARCH, "the turbine is not in view: searching")
+            else:
+                self._abort(go, "the turbine was not found within the search limits")
+            return
+        if not self.detection_pending:
+            actions.append((Action.REQUEST_DETECTION, None))
+            self.detection_pending = True
+
+    def _consistent(self, detections: Sequence[DetectionResult]) -> bool:
+        hubs = np.array([d.hub_uv for d in detections])
+        if np.any(np.linalg.norm(hubs - np.median(hubs, axis=0), axis=1) > self.mission.consistency_px):
+            return False
+        reference = sorted(detections[-1].blade_angles)
+        for d in detections:
+            if len(d.blade_angles) != len(reference):
+                return False
+            for a, b in zip(sorted(d.blade_angles), reference):
+                if abs(math.degrees((a - b + math.pi) % (2 * math.pi) - math.pi)) > self.mission.consistency_deg:
+                    return False
+        return True
+
+    def _plan_search(self) -> None:
+        """Look left and right, then higher and lower, from the detection view, within the limits."""
+        m, home = self.mission, self.home
+        yaw = math.radians(m.search_yaw_deg)
+        ground_z = home.position[2] - m.detection_altitude
+        targets = [Target(home.position, home.yaw + yaw), Target(home.position, home.yaw - yaw)]
+        for dz in (m.search_altitude_step, -m.search_altitude_step, 2 * m.search_altitude_step):
+            z = home.position[2] + dz
+            if m.search_min_altitude <= z - ground_z <= m.search_max_altitude:
+                targets.append(Target((home.position[0], home.position[1], z), home.yaw))
+        self.search_targets = targets

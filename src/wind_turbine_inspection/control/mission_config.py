@@ -1,0 +1,56 @@
+"""The mission executive's parameters (config/mission.yaml): altitudes, detection consistency, the
+search pattern and a timeout for every state."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from typing import Dict, Optional, Union
+
+from wind_turbine_inspection.paths import resolve_config_file
+from wind_turbine_inspection.schema import load_yaml, require
+
+# Every state that waits on something has a timeout (s); the executive aborts when it runs out.
+DEFAULT_TIMEOUTS = {"TAKEOFF": 20.0, "CLIMB": 60.0, "SEARCH": 120.0, "DETECT": 20.0, "PLAN": 10.0,
+                    "INSPECT": 900.0, "RETURN_HOME": 120.0, "LAND": 40.0, "HOLD": 15.0}
+
+
+@dataclasses.dataclass(frozen=True)
+class MissionConfig:
+    detection_altitude: float = 6.0  # m above the takeoff spot where the turbine is detected
+    detections_needed: int = 3  # consistent detections before planning
+    consistency_px: float = 10.0  # hub pixels of the consistent detections within this of their median
+    consistency_deg: float = 4.0  # and blade angles within this
+    failed_detections_before_search: int = 3
+    search_yaw_deg: float = 25.0  # the search looks this far left and right ...
+    search_altitude_step: float = 2.0  # ... and this much higher and lower
+    search_max_altitude: float = 20.0
+    search_min_altitude: float = 2.0
+    pose_timeout: float = 0.5  # s without a fresh pose (or with SLAM lost): HOLD
+    state_timeout: float = 2.0  # s without the drone's flying state while airborne: HOLD
+    hold_recover_time: float = 1.0  # s of good pose before leaving HOLD
+    land_resend_period: float = 3.0  # s between land commands until the drone reports landed
+    min_battery_percent: float = 15.0  # below: return home and land
+    timeouts: Dict[str, float] = dataclasses.field(default_factory=lambda: dict(DEFAULT_TIMEOUTS))
+
+    def validate(self) -> None:
+        require(self.detection_altitude > 0.5, "detection_altitude", "must be > 0.5 m")
+        require(self.detections_needed >= 1, "detections_needed", "must be >= 1")
+        require(self.consistency_px > 0 and self.consistency_deg > 0, "consistency_px", "must be > 0")
+        require(self.failed_detections_before_search >= 1, "failed_detections_before_search", "must be >= 1")
+        require(self.search_min_altitude < self.search_max_altitude, "search_max_altitude",
+                "must be above search_min_altitude")
+        for name in ("pose_timeout", "state_timeout", "hold_recover_time", "land_resend_period"):
+            require(getattr(self, name) > 0, name, "must be > 0")
+        require(0.0 <= self.min_battery_percent < 100.0, "min_battery_percent", "must be within 0..100")
+        for state, seconds in self.timeouts.items():
+            require(state in DEFAULT_TIMEOUTS, f"timeouts.{state}",
+                    f"not a state with a timeout ({', '.join(DEFAULT_TIMEOUTS)})")
+            require(seconds > 0, f"timeouts.{state}", "must be > 0")
+
+    def timeout(self, state: str) -> float:
+        return self.timeouts.get(state, DEFAULT_TIMEOUTS[state])
+
+
+def load_mission_config(name_or_path: Optional[Union[str, os.PathLike]] = None) -> MissionConfig:
+    return load_yaml(MissionConfig, resolve_config_file(name_or_path or "mission", ""))

@@ -1,0 +1,131 @@
+"""The paper's per-waypoint state machine: ALTITUDE (P on z) -> ROTATION (PI on yaw) -> TRANSLATION
+(PI on the horizontal position), iterating until the three errors are inside their thresholds
+together for the settle time (SETTLED).
+
+Improvements on the paper, kept small: the altitude P keeps running in the later phases (so a
+rotation or a translation does not drift the height), the yaw PI keeps running during
+TRANSLATION, the horizontal PI holds the drone where the waypoint began during ALTITUDE and
+ROTATION (a tilt-commanded drone drifts with the wind otherwise), and a phase falls back to an
+earlier one when that error grows past `fallback_factor` times its threshold (a gust), resetting
+the integrators it re-enters.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+from typing import Optional, Tuple
+
+import numpy as np
+
+from wind_turbine_inspection.control.controllers import PIState, VectorPIState, p_control, pi_control, pi_control_2d
+from wind_turbine_inspection.control.gains import ControlConfig
+from wind_turbine_inspection.drones.commands import BodyVelocity
+from wind_turbine_inspection.geometry import wrap_angle
+
+
+class Phase(enum.Enum):
+    ALTITUDE = "ALTITUDE"
+    ROTATION = "ROTATION"
+    TRANSLATION = "TRANSLATION"
+    SETTLED = "SETTLED"
+
+
+@dataclasses.dataclass(frozen=True)
+class PoseEstimate:
+    position: Tuple[float, float, float]  # base_link in the map frame
+    yaw: float
+    stamp: float  # s
+
+    def is_finite(self) -> bool:
+        return all(math.isfinite(v) for v in (*self.position, self.yaw, self.stamp))
+
+
+@dataclasses.dataclass(frozen=True)
+class Target:
+    position: Tuple[float, float, float]
+    yaw: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Errors:
+    z: float  # target - current, m
+    yaw: float  # target - current, wrapped, rad
+    horizontal: float  # m
+    horizontal_world: Tuple[float, float]  # target - current in the map frame
+
+    @classmethod
+    def between(cls, pose: PoseEstimate, target: Target) -> Errors:
+        d = np.asarray(target.position, dtype=float) - np.asarray(pose.position, dtype=float)
+        return cls(float(d[2]), wrap_angle(target.yaw - pose.yaw), float(np.hypot(d[0], d[1])),
+                   (float(d[0]), float(d[1])))
+
+
+class WaypointController:
+    """Holds the phase and the integrators of the waypoint being flown; `step` is called at the control rate."""
+
+    def __init__(self, config: ControlConfig):
+        self.config = config
+        self.reset()
+
+    def reset(self) -> None:
+        self.phase = Phase.ALTITUDE
+        self._yaw_state = PIState()
+        self._xy_state = VectorPIState()
+        self._inside_since: Optional[float] = None
+        self._station: Optional[np.ndarray] = None  # where the waypoint began: held until TRANSLATION
+
+    def _enter(self, phase: Phase) -> None:
+        """Move to an earlier or the next phase; the integrator of the phase entered starts afresh."""
+        if phase is Phase.ROTATION:
+            self._yaw_state = PIState()
+        if phase is Phase.TRANSLATION:
+            self._xy_state = VectorPIState()
+        self._inside_since = None
+        self.phase = phase
+
+    def step(self, pose: PoseEstimate, target: Target, now: float, dt: float) -> Tuple[BodyVelocity, Phase, Errors]:
+        t = self.config.thresholds
+        e = Errors.between(pose, target)
+        if self._station is None:
+            self._station = np.asarray(pose.position[:2], dtype=float)
+        yaw_threshold = math.radians(t.yaw_deg)
+        fall = self.config.fallback_factor
+        z_ok, yaw_ok, xy_ok = abs(e.z) < t.altitude, abs(e.yaw) < yaw_threshold, e.horizontal < t.horizontal
+
+        # transitions (at most one step back, or forward one phase per tick)
+        if self.phase is Phase.ALTITUDE:
+            if z_ok:
+                self._enter(Phase.ROTATION)
+        elif abs(e.z) > fall * t.altitude:
+            self._enter(Phase.ALTITUDE)
+        elif self.phase is Phase.ROTATION:
+            if yaw_ok:
+                self._enter(Phase.TRANSLATION)
+        elif abs(e.yaw) > fall * yaw_threshold:
+            self._enter(Phase.ROTATION)
+        elif self.phase in (Phase.TRANSLATION, Phase.SETTLED):
+            if z_ok and yaw_ok and xy_ok:
+                if self._inside_since is None:
+                    self._inside_since = now
+                if now - self._inside_since >= t.settle_time:
+                    self.phase = Phase.SETTLED
+            else:
+                self._inside_since = None
+                if self.phase is Phase.SETTLED and e.horizontal > fall * t.horizontal:
+                    self.phase = Phase.TRANSLATION
+
+        # outputs
+        vz = p_control(e.z, self.config.altitude)
+        yaw_rate = 0.0
+        if self.phase is not Phase.ALTITUDE:
+            yaw_rate, self._yaw_state = pi_control(e.yaw, self._yaw_state, self.config.yaw, dt)
+        if self.phase in (Phase.TRANSLATION, Phase.SETTLED):
+            horizontal = np.array(e.horizontal_world)
+        else:  # station keeping until the translation
+            horizontal = self._station - np.asarray(pose.position[:2], dtype=float)
+        world, self._xy_state = pi_control_2d(horizontal, self._xy_state, self.config.horizontal, dt)
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        vx, vy = c * world[0] + s * world[1], -s * world[0] + c * world[1]  # into the body frame
+        return BodyVelocity(vx=float(vx), vy=float(vy), vz=float(vz), yaw_rate=float(yaw_rate)), self.phase, e

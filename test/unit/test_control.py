@@ -1,0 +1,153 @@
+"""The controllers and the waypoint state machine on the simulated quadrotor: step responses converge
+in a stated time with bounded overshoot, saturation and anti-windup behave, gains are validated."""
+
+import math
+
+import numpy as np
+import pytest
+
+from wind_turbine_inspection.control.controllers import PIState, VectorPIState, p_control, pi_control, pi_control_2d
+from wind_turbine_inspection.control.gains import ControlConfig, PGains, PIGains, load_control_config
+from wind_turbine_inspection.control.waypoint_controller import Phase, PoseEstimate, Target, WaypointController
+from wind_turbine_inspection.drones import BodyVelocity, FlyingState, load_adapter
+from wind_turbine_inspection.geometry import Transform
+from wind_turbine_inspection.paths import config_path
+from wind_turbine_inspection.schema import ConfigError, from_mapping, read_yaml_mapping
+from wind_turbine_inspection.sim.quadrotor import Quadrotor
+from wind_turbine_inspection.sim.sim_config import AirframeConfig
+
+CONFIG = load_control_config()
+DT = 0.005
+CALM = np.zeros(3)
+
+
+def test_p_saturates():
+    gains = PGains(kp=2.0, limit=0.5)
+    assert p_control(0.1, gains) == pytest.approx(0.2)
+    assert p_control(10.0, gains) == 0.5 and p_control(-10.0, gains) == -0.5
+
+
+def test_pi_integrates_and_its_integral_is_bounded():
+    gains = PIGains(kp=1.0, ki=0.5, limit=1.0, integral_limit=0.2)
+    state = PIState()
+    for _ in range(100):
+        out, state = pi_control(0.1, state, gains, 0.1)
+    assert out == pytest.approx(0.1 + 0.2)  # the integral term stops at its limit
+    assert gains.ki * state.integral == pytest.approx(0.2)
+
+
+def test_pi_does_not_wind_up_while_saturated():
+    gains = PIGains(kp=1.0, ki=1.0, limit=0.5, integral_limit=0.5)
+    state = PIState()
+    for _ in range(50):
+        out, state = pi_control(2.0, state, gains, 0.1)  # saturated all along
+    assert out == 0.5 and state.integral == 0.0
+    out, state = pi_control(-0.1, state, gains, 0.1)  # the error reverses: the output follows at once
+    assert out < 0
+
+
+def test_pi_ignores_non_finite_errors():
+    out, state = pi_control(math.nan, PIState(0.3), PIGains(1.0, 1.0, 1.0, 1.0), 0.1)
+    assert out == 0.0 and state.integral == 0.3
+    out2, state2 = pi_control_2d(np.array([math.inf, 0.0]), VectorPIState(), PIGains(1.0, 1.0, 1.0, 1.0), 0.1)
+    assert np.all(out2 == 0.0)
+
+
+def test_2d_pi_keeps_the_direction_when_saturated():
+    out, _ = pi_control_2d(np.array([3.0, 4.0]), VectorPIState(), PIGains(1.0, 0.0, 0.5, 0.0), 0.1)
+    assert np.linalg.norm(out) == pytest.approx(0.5) and out[0] / out[1] == pytest.approx(0.75)
+
+
+@pytest.mark.parametrize("edit, path", [
+    (lambda d: d["altitude"].update(kp=-1.0), "altitude.kp"),
+    (lambda d: d["yaw"].pop("ki"), "yaw.ki"),
+    (lambda d: d["horizontal"].update(ki=-0.1), "horizontal.ki"),
+    (lambda d: d["horizontal"].update(integral_limit=5.0), "horizontal.integral_limit"),
+    (lambda d: d.update(rate_hz=5.0), "rate_hz"),
+    (lambda d: d["thresholds"].update(yaw_deg=0.0), "thresholds.yaw_deg"),
+    (lambda d: d.update(gain=1.0), "gain"),
+])
+def test_bad_gains_are_rejected_naming_them(edit, path):
+    data = read_yaml_mapping(config_path("control.yaml"))
+    edit(data)
+    with pytest.raises(ConfigError) as err:
+        from_mapping(ControlConfig, data)
+    assert err.value.path == path
+
+
+def hovering(name="bebop2", yaw=0.0):
+    quad = Quadrotor(load_adapter(name), AirframeConfig(), Transform.from_xyz_yaw([0.0, 0.0, 0.0], yaw))
+    quad.takeoff(0.0)
+    t = 0.0
+    while quad.state.flying_state is not FlyingState.HOVERING:
+        t += DT
+        quad.step(DT, t, np.zeros(3))
+    return quad, t
+
+
+def fly_to(quad, t, target, seconds, period=1.0 / CONFIG.rate_hz, wind=CALM):
+    """Closed loop at the control rate; returns the time it settled, the trace of positions and yaws."""
+    controller = WaypointController(CONFIG)
+    adapter = quad.adapter
+    trace, phases, settled = [], [], None
+    next_control = t
+    end = t + seconds
+    while t < end:
+        if t >= next_control - 1e-9:
+            s = quad.state
+            pose = PoseEstimate(tuple(s.position), s.yaw, t)
+            command, phase, errors = controller.step(pose, target, t, period)
+            body = s.level_pose().rotation.inv().apply(s.velocity)
+            quad.receive(adapter.command(command, BodyVelocity(vx=body[0], vy=body[1])), t)
+            phases.append(phase)
+            if phase is Phase.SETTLED and settled is None:
+                settled = t
+            next_control += period
+        t += DT
+        quad.step(DT, t, wind)
+        trace.append((t, *quad.state.position, quad.state.yaw))
+    return settled, np.array(trace), phases
+
+
+@pytest.mark.parametrize("name", ["bebop2", "ardrone2", "tum_sim"])
+def test_a_2_m_step_settles_within_20_s_with_little_overshoot(name):
+    quad, t = hovering(name)
+    start = quad.state.position.copy()
+    target = Target((start[0] + 2.0, start[1], start[2]), 0.0)
+    settled, trace, phases = fly_to(quad, t, target, 30.0)
+    assert settled is not None and settled - t < 20.0, f"{name}: not settled in 20 s"
+    overshoot = trace[:, 1].max() - target.position[0]
+    assert overshoot < 0.3, f"{name}: overshoot {overshoot:.2f} m"
+    assert abs(trace[-1, 1] - target.position[0]) < CONFIG.thresholds.horizontal
+
+
+def test_phases_come_in_the_papers_order():
+    quad, t = hovering()
+    start = quad.state.position.copy()
+    target = Target((start[0] + 1.0, start[1] - 1.0, start[2] + 1.0), math.radians(45.0))
+    settled, trace, phases = fly_to(quad, t, target, 40.0)
+    assert settled is not None
+    firsts = [phases.index(p) for p in (Phase.ALTITUDE, Phase.ROTATION, Phase.TRANSLATION, Phase.SETTLED)]
+    assert firsts == sorted(firsts)
+    # altitude reached before the drone moves sideways much
+    at_rotation = firsts[1]
+    assert abs(trace[at_rotation * 10, 3] - target.position[2]) < 0.15
+    assert abs(trace[-1, 4] - target.yaw) < math.radians(CONFIG.thresholds.yaw_deg)
+
+
+def test_yaw_step_converges_with_bounded_overshoot():
+    quad, t = hovering()
+    p = quad.state.position.copy()
+    target = Target(tuple(p), math.radians(90.0))
+    settled, trace, _ = fly_to(quad, t, target, 20.0)
+    assert settled is not None and settled - t < 10.0
+    assert np.degrees(trace[:, 4].max()) < 90.0 + 5.0
+
+
+def test_wind_is_rejected_by_the_integrator():
+    quad, t = hovering()
+    p = quad.state.position.copy()
+    target = Target(tuple(p), 0.0)
+    wind = np.array([0.0, 1.5, 0.0])
+    settled, trace, _ = fly_to(quad, t, target, 40.0, wind=wind)
+    assert abs(trace[-1, 2] - p[1]) < CONFIG.thresholds.horizontal  # held its place against 1.5 m/s

@@ -1,0 +1,213 @@
+"""The mission executive's state machine with a fake clock: every transition, every timeout, HOLD on
+lost tracking and back, and the safe outcomes (land, emergency)."""
+
+import dataclasses
+import math
+
+import pytest
+
+from wind_turbine_inspection.control.executive import Action, DetectionResult, Executive, Inputs, MissionWaypoint, State
+from wind_turbine_inspection.control.gains import load_control_config
+from wind_turbine_inspection.control.mission_config import MissionConfig, load_mission_config
+from wind_turbine_inspection.control.waypoint_controller import PoseEstimate
+from wind_turbine_inspection.drones import FlyingState
+from wind_turbine_inspection.schema import ConfigError, from_mapping
+
+DT = 0.05
+GROUND = (0.0, 0.0, 0.0)
+DETECTED = DetectionResult(True, (428.0, 240.0), (1.57, 3.66, 5.76))
+PLAN = (MissionWaypoint((7.0, 0.0, 6.0), math.pi, "HUB", -1, True),
+        MissionWaypoint((7.0, 0.0, 7.75), math.pi, "BLADE_MID", 0, True),
+        MissionWaypoint((7.0, 0.0, 9.5), math.pi, "BLADE_TIP", 0, True),
+        MissionWaypoint((7.0, 0.0, 6.0), math.pi, "HUB", 0, False),
+        MissionWaypoint((0.0, 0.0, 6.0), 0.0, "HOME", -1, False))
+
+
+class World:
+    """What the node would feed the executive: a drone that goes exactly where it is sent."""
+
+    def __init__(self, executive):
+        self.ex = executive
+        self.now = 0.0
+        self.flying = FlyingState.LANDED
+        self.position, self.yaw = GROUND, 0.0
+        self.localisation_ok = True
+        self.state_silent = False
+        self.battery = 100.0
+        self.outputs = []
+        self.actions = []
+
+    def tick(self, **extra):
+        self.now = round(self.now + DT, 6)
+        pose = PoseEstimate(self.position, self.yaw, self.now)
+        inputs = Inputs(now=self.now, flying_state=self.flying, state_age=10.0 if self.state_silent else 0.05,
+                        pose=pose, localisation_ok=self.localisation_ok, battery_percent=self.battery, **extra)
+        out = self.ex.step(inputs)
+        self.outputs.append(out)
+        self.actions += [a for a, _ in out.actions]
+        # the drone follows: takeoff/land confirmed a moment later, the target reached at once
+        if Action.TAKEOFF in [a for a, _ in out.actions]:
+            self.flying = FlyingState.HOVERING
+        if Action.LAND in [a for a, _ in out.actions]:
+            self.flying = FlyingState.LANDED
+        if self.ex.target is not None and out.state in (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN,
+                                                         State.INSPECT, State.RETURN_HOME):
+            self.position, self.yaw = self.ex.target.position, self.ex.target.yaw
+        return out
+
+    def run_until(self, state, seconds=60.0, **extra):
+        end = self.now + seconds
+        while self.now < end:
+            out = self.tick(**extra)
+            if out.state is state:
+                return out
+        raise AssertionError(f"never reached {state.value}; now {self.outputs[-1].state.value}: "
+                             f"{self.outputs[-1].message}")
+
+
+def executive(**mission):
+    return Executive(dataclasses.replace(load_mission_config(), **mission), load_control_config())
+
+
+def fly_to_detect(world):
+    world.tick(start=True)
+    world.run_until(State.CLIMB)
+    return world.run_until(State.DETECT)
+
+
+def test_the_whole_mission_in_order():
+    world = World(executive())
+    assert world.tick().state is State.IDLE  # nothing happens without a start
+    fly_to_detect(world)
+    assert world.position[2] == pytest.approx(6.0)  # the detection altitude above the ground
+    out = world.tick()
+    assert Action.REQUEST_DETECTION in world.actions
+    for _ in range(3):
+        out = world.tick(detection=DETECTED)
+    assert out.state is State.PLAN and Action.REQUEST_PLAN in [a for a, _ in out.actions]
+    out = world.tick(plan=PLAN)
+    assert out.state is State.INSPECT and out.waypoint_count == 5
+    world.run_until(State.RETURN_HOME)
+    captures = [payload for o in world.outputs for a, payload in o.actions if a is Action.CAPTURE]
+    assert captures == [0, 1, 2]  # every capture waypoint once, in order; not the way back
+    world.run_until(State.DONE)
+    transitions = " | ".join(o.transition for o in world.outputs if o.transition)
+    order = ["IDLE -> TAKEOFF", "TAKEOFF -> CLIMB", "CLIMB -> DETECT", "DETECT -> PLAN", "PLAN -> INSPECT",
+             "INSPECT -> RETURN_HOME", "RETURN_HOME -> LAND", "LAND -> DONE"]
+    positions = [transitions.index(t) for t in order]
+    assert positions == sorted(positions), transitions
+    assert world.ex.abort_reason is None
+
+
+def test_takeoff_is_confirmed_not_assumed_and_resent():
+    world = World(executive())
+    world.tick(start=True)
+    world.flying = FlyingState.LANDED  # the drone did not hear it
+    for _ in range(int(3.2 / DT)):
+        out = world.tick()
+        world.flying = FlyingState.LANDED
+    assert out.state is State.TAKEOFF
+    assert world.actions.count(Action.TAKEOFF) == 2
+
+
+def test_takeoff_timeout_lands():
+    world = World(executive(timeouts={"TAKEOFF": 2.0}))
+    world.tick(start=True)
+    world.flying = FlyingState.TAKING_OFF  # stuck taking off
+    world.run_until(State.LAND, 5.0)
+    assert "TAKEOFF timed out after 2 s" in world.ex.abort_reason
+    assert Action.LAND in world.actions
+
+
+def test_inconsistent_detections_do_not_plan():
+    world = World(executive())
+    fly_to_detect(world)
+    for k in range(6):
+        hub = (428.0 + (40.0 if k % 2 else 0.0), 240.0)
+        out = world.tick(detection=DetectionResult(True, hub, DETECTED.blade_angles))
+    assert out.state is State.DETECT
+
+
+def test_a_turbine_not_in_view_is_searched_for_then_the_mission_lands():
+    world = World(executive())
+    fly_to_detect(world)
+    searches = 0
+    for _ in range(400):
+        out = world.tick(detection=DetectionResult(False, message="nothing"))
+        searches += out.transition is not None and "-> SEARCH" in out.transition
+        if out.state in (State.LAND, State.DONE):
+            break
+    assert out.state in (State.LAND, State.DONE)
+    assert searches >= 4  # left, right, higher, lower ...
+    assert "not found" in world.ex.abort_reason
+
+
+def test_a_failed_plan_aborts_and_lands():
+    world = World(executive())
+    fly_to_detect(world)
+    for _ in range(3):
+        world.tick(detection=DETECTED)
+    out = world.tick(plan_error="no plan: waypoint 5: 0.43 m from the blade1")
+    assert out.state is State.LAND and "waypoint 5" in world.ex.abort_reason
+
+
+@pytest.mark.parametrize("cause", ["localisation", "state", "pose"])
+def test_hold_while_lost_and_back(cause):
+    world = World(executive())
+    fly_to_detect(world)
+    if cause == "localisation":
+        world.localisation_ok = False
+    elif cause == "state":
+        world.state_silent = True
+    out = None
+    for _ in range(20):
+        if cause == "pose":
+            world.position = (math.nan, 0.0, 6.0)
+        out = world.tick()
+    assert out.state is State.HOLD and out.command is None  # hover: zero command
+    world.localisation_ok, world.state_silent = True, False
+    world.position = (0.0, 0.0, 6.0)
+    out = world.run_until(State.DETECT, 5.0)
+    assert "resuming DETECT" in out.transition
+
+
+def test_hold_too_long_aborts():
+    world = World(executive(timeouts={"HOLD": 3.0}))
+    fly_to_detect(world)
+    world.localisation_ok = False
+    world.run_until(State.LAND, 10.0)
+    assert "held 3 s" in world.ex.abort_reason
+
+
+def test_emergency_and_operator_abort():
+    world = World(executive())
+    fly_to_detect(world)
+    out = world.tick(abort=True)
+    assert out.state is State.LAND and world.ex.abort_reason == "aborted by the operator"
+    world2 = World(executive())
+    fly_to_detect(world2)
+    out = world2.tick(emergency=True)
+    assert out.state is State.EMERGENCY and (Action.EMERGENCY, None) in out.actions
+    assert world2.tick(start=True).state is State.EMERGENCY  # final
+
+
+def test_low_battery_returns_home():
+    world = World(executive())
+    fly_to_detect(world)
+    world.battery = 10.0
+    out = world.tick()
+    assert out.state is State.RETURN_HOME and "low battery" in world.ex.abort_reason
+
+
+def test_the_drone_landing_by_itself_ends_the_mission():
+    world = World(executive())
+    fly_to_detect(world)
+    world.flying = FlyingState.LANDED
+    assert world.tick().state is State.DONE
+
+
+def test_mission_config_rejects_unknown_states_and_bad_values():
+    with pytest.raises(ConfigError, match="timeouts.FLY"):
+        from_mapping(MissionConfig, {"timeouts": {"FLY": 3.0}})
+    with pytest.raises(ConfigError, match="detections_needed"):
+        from_mapping(MissionConfig, {"detections_needed": 0})
