@@ -6,21 +6,22 @@ import math
 
 import pytest
 
-from wind_turbine_inspection.control.executive import Action, DetectionResult, Executive, Inputs, MissionWaypoint, State
+from wind_turbine_inspection.control.executive import Action, DetectionResult, Executive, Inputs, State
 from wind_turbine_inspection.control.gains import load_control_config
 from wind_turbine_inspection.control.mission_config import MissionConfig, load_mission_config
 from wind_turbine_inspection.control.waypoint_controller import PoseEstimate
 from wind_turbine_inspection.drones import FlyingState
+from wind_turbine_inspection.planning.plan import PlannedWaypoint, WaypointKind
 from wind_turbine_inspection.schema import ConfigError, from_mapping
 
 DT = 0.05
 GROUND = (0.0, 0.0, 0.0)
 DETECTED = DetectionResult(True, (428.0, 240.0), (1.57, 3.66, 5.76))
-PLAN = (MissionWaypoint((7.0, 0.0, 6.0), math.pi, "HUB", -1, True),
-        MissionWaypoint((7.0, 0.0, 7.75), math.pi, "BLADE_MID", 0, True),
-        MissionWaypoint((7.0, 0.0, 9.5), math.pi, "BLADE_TIP", 0, True),
-        MissionWaypoint((7.0, 0.0, 6.0), math.pi, "HUB", 0, False),
-        MissionWaypoint((0.0, 0.0, 6.0), 0.0, "HOME", -1, False))
+PLAN = (PlannedWaypoint((7.0, 0.0, 6.0), math.pi, WaypointKind.HUB, -1, True),
+        PlannedWaypoint((7.0, 0.0, 7.75), math.pi, WaypointKind.BLADE_MID, 0, True),
+        PlannedWaypoint((7.0, 0.0, 9.5), math.pi, WaypointKind.BLADE_TIP, 0, True),
+        PlannedWaypoint((7.0, 0.0, 6.0), math.pi, WaypointKind.HUB, 0, False),
+        PlannedWaypoint((0.0, 0.0, 6.0), 0.0, WaypointKind.HOME, -1, False))
 
 
 class World:
@@ -211,3 +212,12 @@ def test_mission_config_rejects_unknown_states_and_bad_values():
         from_mapping(MissionConfig, {"timeouts": {"FLY": 3.0}})
     with pytest.raises(ConfigError, match="detections_needed"):
         from_mapping(MissionConfig, {"detections_needed": 0})
+
+
+def test_a_given_plan_skips_detection():
+    ex = Executive(load_mission_config(), load_control_config(), plan_given=True)
+    world = World(ex)
+    world.tick(start=True)
+    world.run_until(State.CLIMB)
+    out = world.run_until(State.PLAN)
+    assert (Action.REQUEST_PLAN, None) in out.actions and Action.REQUEST_DETECTION not in world.actions

@@ -27,6 +27,7 @@ from wind_turbine_inspection.control.mission_config import MissionConfig
 from wind_turbine_inspection.control.waypoint_controller import Errors, Phase, PoseEstimate, Target, WaypointController
 from wind_turbine_inspection.drones.commands import BodyVelocity
 from wind_turbine_inspection.drones.flying_state import FlyingState
+from wind_turbine_inspection.planning.plan import PlannedWaypoint, WaypointKind
 
 
 class State(enum.Enum):
@@ -67,15 +68,6 @@ class DetectionResult:
 
 
 @dataclasses.dataclass(frozen=True)
-class MissionWaypoint:
-    position: Tuple[float, float, float]
-    yaw: float
-    kind: str  # HUB, BLADE_MID, BLADE_TIP, TRANSIT, HOME
-    blade: int = -1
-    capture: bool = False
-
-
-@dataclasses.dataclass(frozen=True)
 class Inputs:
     now: float
     flying_state: FlyingState
@@ -83,7 +75,7 @@ class Inputs:
     pose: Optional[PoseEstimate]  # base_link in map, None when there is none
     localisation_ok: bool = True
     detection: Optional[DetectionResult] = None  # the answer to a REQUEST_DETECTION, when it came this tick
-    plan: Optional[Sequence[MissionWaypoint]] = None  # the answer to a REQUEST_PLAN
+    plan: Optional[Sequence[PlannedWaypoint]] = None  # the answer to a REQUEST_PLAN
     plan_error: Optional[str] = None
     start: bool = False
     abort: bool = False
@@ -105,10 +97,13 @@ class Outputs:
 
 
 class Executive:
-    def __init__(self, mission: MissionConfig, control: ControlConfig, auto_start: bool = False):
+    def __init__(self, mission: MissionConfig, control: ControlConfig, auto_start: bool = False,
+                 plan_given: bool = False):
+        """plan_given: the plan comes from a file, so CLIMB goes straight to PLAN (no detection)."""
         self.mission = mission
         self.control = control
         self.auto_start = auto_start
+        self.plan_given = plan_given
         self.controller = WaypointController(control)
         self.state = State.IDLE
         self.entered: Optional[float] = None
@@ -121,7 +116,7 @@ class Executive:
         self.detections: List[DetectionResult] = []
         self.failed_detections = 0
         self.detection_pending = False
-        self.plan: Tuple[MissionWaypoint, ...] = ()
+        self.plan: Tuple[PlannedWaypoint, ...] = ()
         self.index = 0
         self.captured = set()
         self.abort_reason: Optional[str] = None
@@ -265,7 +260,7 @@ class Executive:
         if state is State.INSPECT:
             self.target = Target(self.plan[self.index].position, self.plan[self.index].yaw)
         elif state is State.RETURN_HOME:
-            homes = [w for w in self.plan if w.kind == "HOME"]
+            homes = [w for w in self.plan if w.kind is WaypointKind.HOME]
             self.target = Target(homes[-1].position, homes[-1].yaw) if homes else self.home
         if self.target is None:
             self.target = self.home
@@ -273,7 +268,10 @@ class Executive:
         settled = phase is Phase.SETTLED
 
         if state is State.CLIMB and settled:
-            go(State.DETECT, "at the detection altitude")
+            if self.plan_given:
+                go(State.PLAN, "at the detection altitude, with a given plan")
+            else:
+                go(State.DETECT, "at the detection altitude")
         elif state is State.DETECT:
             self._detect(i, go, actions)
         elif state is State.SEARCH and settled:
@@ -297,10 +295,10 @@ class Executive:
             if self.index >= len(self.plan):
                 go(State.LAND, "inspection complete")
                 self.index = len(self.plan) - 1
-            elif self.plan[self.index].kind == "HOME":
+            elif self.plan[self.index].kind is WaypointKind.HOME:
                 go(State.RETURN_HOME, "inspection complete, returning home")
             else:
-                self.message = f"waypoint {self.index} of {len(self.plan)} ({self.plan[self.index].kind})"
+                self.message = f"waypoint {self.index} of {len(self.plan)} ({self.plan[self.index].kind.name})"
         elif state is State.RETURN_HOME and settled:
             go(State.LAND, "home")
         return command, errors, phase.value

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-from typing import Optional, Sequence
+from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
 from wind_turbine_inspection.geometry import Transform
 from wind_turbine_inspection.planning.estimate import Observation, ObservationError
-from wind_turbine_inspection.planning.plan import Plan
+from wind_turbine_inspection.planning.plan import Plan, PlannedWaypoint, WaypointKind
 from wind_turbine_inspection.schema import ConfigError
 
 
@@ -74,3 +74,20 @@ def validate_observation_values(observation: Observation, n_blades: int = 3,
             raise ObservationError(f"the hub pixel ({u:.1f}, {v:.1f}) lies outside the {width}x{height} image")
     if observation.blade_lengths_px and np.any(np.asarray(observation.blade_lengths_px) < 0):
         raise ObservationError("negative blade lengths")
+
+
+def waypoints_from_dict(data: dict, source: str = "plan") -> Tuple[PlannedWaypoint, ...]:
+    """The waypoints of a plan file written by plan_inspection (plan_as_dict)."""
+    try:
+        waypoints = tuple(PlannedWaypoint(position=tuple(float(v) for v in w["position"]),
+                                          yaw=math.radians(float(w["yaw_deg"])), kind=WaypointKind[w["kind"]],
+                                          blade=int(w.get("blade", -1)), capture=bool(w.get("capture", False)))
+                          for w in data["waypoints"])
+    except KeyError as err:
+        raise ConfigError(source, f"missing or unknown {err.args[0]!r}") from None
+    except (TypeError, ValueError) as err:
+        raise ConfigError(source, f"not a plan: {err}") from None
+    if not waypoints or any(len(w.position) != 3 or not all(math.isfinite(v) for v in (*w.position, w.yaw))
+                            for w in waypoints):
+        raise ConfigError(source, "a plan needs waypoints with three finite coordinates and a finite yaw")
+    return waypoints

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import datetime
 import json
+import math
 import os
 from pathlib import Path
 from typing import Any, Optional
@@ -51,6 +52,19 @@ def write_bytes_atomic(path: os.PathLike, data: bytes) -> None:
         os.fsync(fd)
     finally:
         os.close(fd)
+
+
+def json_safe(value: Any) -> Any:
+    """The same data with NaN and infinity as None (JSON has no such numbers) and numpy scalars as Python's."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    if hasattr(value, "item") and hasattr(value, "dtype"):  # numpy scalar
+        return json_safe(value.item())
+    return value
 
 
 def write_json_atomic(path: os.PathLike, data: Any) -> None:

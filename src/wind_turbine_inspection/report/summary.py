@@ -4,12 +4,11 @@
 from __future__ import annotations
 
 import json
-import math
 import os
 from pathlib import Path
 from typing import Any, Dict, Optional
 
-from wind_turbine_inspection.report.run_folder import write_json_atomic
+from wind_turbine_inspection.report.run_folder import json_safe, write_json_atomic
 
 SUMMARY_KEYS = (
     "success",  # bool: the mission did what it was for
@@ -40,21 +39,10 @@ def write_summary(folder: os.PathLike, summary: Dict[str, Any]) -> Path:
     missing = [key for key in SUMMARY_KEYS if key not in summary]
     if missing:
         raise ValueError(f"summary lacks contract keys: {', '.join(missing)}")
-    clean = {key: _json_safe(value) for key, value in summary.items()}
+    clean = {key: json_safe(value) for key, value in summary.items()}
     path = Path(folder) / "summary.json"
     write_json_atomic(path, clean)
     return path
-
-
-def _json_safe(value: Any) -> Any:
-    """NaN and infinity are not JSON: a figure that is not a number is reported as null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
-    return value
 
 
 def read_summary(folder: os.PathLike) -> Optional[Dict[str, Any]]:

@@ -76,8 +76,9 @@ class DroneLink:
 
     # --- out --------------------------------------------------------------------------------------
 
-    def send(self, cmd: BodyVelocity) -> None:
-        self._cmd_vel.publish(twist_to_msg(self.adapter.command(cmd)))
+    def send(self, cmd: BodyVelocity, measured: Optional[BodyVelocity] = None) -> None:
+        """`measured`: the body velocity now, for the tilt drivers' inner velocity loop."""
+        self._cmd_vel.publish(twist_to_msg(self.adapter.command(cmd, measured)))
 
     def hover(self) -> None:
         self._cmd_vel.publish(twist_to_msg(self.adapter.hover()))

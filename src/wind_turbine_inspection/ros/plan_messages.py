@@ -3,6 +3,8 @@ numbered waypoint arrows, the standoff surface, the clearance envelope)."""
 
 from __future__ import annotations
 
+from typing import Tuple
+
 import numpy as np
 from geometry_msgs.msg import Point, PoseStamped, Quaternion, Vector3
 from nav_msgs.msg import Path
@@ -11,7 +13,7 @@ from std_msgs.msg import ColorRGBA, Header
 from visualization_msgs.msg import Marker, MarkerArray
 
 from wind_turbine_inspection.msg import InspectionPlan, Waypoint
-from wind_turbine_inspection.planning.plan import Plan, WaypointKind
+from wind_turbine_inspection.planning.plan import Plan, PlannedWaypoint, WaypointKind
 
 _COLOURS = {WaypointKind.HUB: (1.0, 0.8, 0.1), WaypointKind.BLADE_MID: (0.2, 0.9, 0.3),
             WaypointKind.BLADE_TIP: (0.1, 0.6, 1.0), WaypointKind.TRANSIT: (0.7, 0.7, 0.7),
@@ -42,6 +44,17 @@ def plan_msg(plan: Plan, stamp, frame_id: str = "map") -> InspectionPlan:
         waypoint.pose.orientation = _quaternion(w.yaw)
         msg.waypoints.append(waypoint)
     return msg
+
+
+def waypoints_from_msg(msg: InspectionPlan) -> Tuple[PlannedWaypoint, ...]:
+    """The waypoints of an InspectionPlan message."""
+    out = []
+    for w in msg.waypoints:
+        q = w.pose.orientation
+        yaw = float(Rotation.from_quat([q.x, q.y, q.z, q.w]).as_euler("xyz")[2])
+        p = w.pose.position
+        out.append(PlannedWaypoint((p.x, p.y, p.z), yaw, WaypointKind(w.kind), int(w.blade), bool(w.capture)))
+    return tuple(out)
 
 
 def path_msg(plan: Plan, stamp, frame_id: str = "map") -> Path:
