@@ -21,6 +21,10 @@
   <arg name="localisation" default="$(eval 'truth' if drone == 'sim' else 'none')"
        doc="truth (simulator only: ground truth stands in for SLAM) or none (until the SLAM node lands)"/>
   <arg name="distance_to_hub" default="10.0" doc="D, the takeoff-to-hub distance estimate (m)"/>
+  <arg name="auto_start" default="false" doc="start the mission at once (else: rosservice call /inspection/start)"/>
+  <arg name="mission_config" default="" doc="the mission executive's YAML (default config/mission.yaml)"/>
+  <arg name="sync_topics" default="[]"
+       doc="drone:=sim only: stamped topics the simulator waits for after each camera frame (lockstep)"/>
   <arg name="detection_config" default="$(eval 'sim' if drone in ('sim', 'tum_sim') else 'outdoor')"
        doc="config/detection/NAME.yaml or a path"/>
 
@@ -36,6 +40,7 @@
   <include if="$(eval drone == 'sim')" file="$(dirname)/include/simulator.launch.xml">
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="speed" value="$(arg speed)"/>
+    <arg name="sync_topics" value="$(arg sync_topics)"/>
   </include>
 
   <!-- Perception: hub and blades from the camera (HSV + Hough on simulator images, Lab + LSD outdoors). -->
@@ -46,6 +51,13 @@
   <!-- Planning: back-projection at D, the paper's pattern, safety checks; latched plan. -->
   <node pkg="wind_turbine_inspection" type="planner_node" name="planner" output="log">
     <param name="distance_to_hub" value="$(arg distance_to_hub)"/>
+  </node>
+
+  <!-- The mission: the executive flying the plan through the drone adapter; photos into output_dir. -->
+  <node pkg="wind_turbine_inspection" type="mission_node" name="mission" output="log">
+    <param name="auto_start" value="$(arg auto_start)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="mission_config" value="$(arg mission_config)"/>
   </node>
 
   <!-- Localisation. SLAM (issue 5) is not a node yet; in the simulator its ground truth can stand in. -->

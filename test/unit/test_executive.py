@@ -92,6 +92,7 @@ def test_the_whole_mission_in_order():
     captures = [payload for o in world.outputs for a, payload in o.actions if a is Action.CAPTURE]
     assert captures == [0, 1, 2]  # every capture waypoint once, in order; not the way back
     world.run_until(State.DONE)
+    assert [o.reached for o in world.outputs if o.reached is not None] == [0, 1, 2, 3, 4]
     transitions = " | ".join(o.transition for o in world.outputs if o.transition)
     order = ["IDLE -> TAKEOFF", "TAKEOFF -> CLIMB", "CLIMB -> DETECT", "DETECT -> PLAN", "PLAN -> INSPECT",
              "INSPECT -> RETURN_HOME", "RETURN_HOME -> LAND", "LAND -> DONE"]

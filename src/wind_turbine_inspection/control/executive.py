@@ -94,6 +94,7 @@ class Outputs:
     errors: Optional[Errors]
     message: str
     transition: Optional[str] = None  # "A -> B: why", when the state changed this tick
+    reached: Optional[int] = None  # the plan waypoint settled at this tick
 
 
 class Executive:
@@ -123,6 +124,7 @@ class Executive:
         self.last_land_sent = -math.inf
         self.last_takeoff_sent = -math.inf
         self.last_time: Optional[float] = None
+        self.reached: Optional[int] = None
         self.message = "waiting for the start"
 
     # --- the tick -------------------------------------------------------------------------------
@@ -166,6 +168,7 @@ class Executive:
         command: Optional[BodyVelocity] = None
         errors: Optional[Errors] = None
         substate = ""
+        self.reached = None
         state = self.state
         timeout = self.mission.timeouts.get(state.value)
         timed_out = timeout is not None and i.now - self.entered > timeout
@@ -197,7 +200,7 @@ class Executive:
                     self.message = f"landing not confirmed after {timeout:g} s: still sending land"
         return Outputs(state=self.state, substate=substate, command=command, actions=tuple(actions),
                        waypoint_index=self.index, waypoint_count=len(self.plan), errors=errors,
-                       message=self.message, transition="; ".join(transitions) or None)
+                       message=self.message, transition="; ".join(transitions) or None, reached=self.reached)
 
     # --- supervision --------------------------------------------------------------------------------
 
@@ -286,6 +289,7 @@ class Executive:
             elif i.plan_error is not None:
                 self._abort(go, i.plan_error)
         elif state is State.INSPECT and settled:
+            self.reached = self.index
             waypoint = self.plan[self.index]
             if waypoint.capture and self.index not in self.captured:
                 actions.append((Action.CAPTURE, self.index))
@@ -300,6 +304,8 @@ class Executive:
             else:
                 self.message = f"waypoint {self.index} of {len(self.plan)} ({self.plan[self.index].kind.name})"
         elif state is State.RETURN_HOME and settled:
+            homes = [k for k, w in enumerate(self.plan) if w.kind is WaypointKind.HOME]
+            self.reached = homes[-1] if homes else None
             go(State.LAND, "home")
         return command, errors, phase.value
 
