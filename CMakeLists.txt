@@ -8,12 +8,15 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
+  cv_bridge
   geometry_msgs
   message_generation
   nav_msgs
+  rosbag
   sensor_msgs
   std_msgs
   std_srvs
+  tf2_msgs
   visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
@@ -70,15 +73,22 @@ add_library(${PROJECT_NAME}_slam
 target_link_libraries(${PROJECT_NAME}_slam ${OpenCV_LIBS} Ceres::ceres Threads::Threads)
 target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 
+# the offline runner: bags through the core (rosbag, cv_bridge; not part of the core)
+add_executable(slam_offline src/slam_offline.cpp)
+target_link_libraries(slam_offline ${PROJECT_NAME}_slam ${catkin_LIBRARIES} ${OpenCV_LIBS})
+target_compile_options(slam_offline PRIVATE -Wall -Wextra)
+
 # --- Python nodes and tools (relays with the configured interpreter in devel and install) -----------
 catkin_install_python(PROGRAMS
   nodes/detect_images
   nodes/detector_node
+  nodes/mission_node
   nodes/mission_recorder
   nodes/plan_inspection
   nodes/planner_node
   nodes/record_dataset
   nodes/run_demo
+  nodes/run_mission
   nodes/sim_node
   nodes/truth_localiser
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -88,6 +98,9 @@ install(TARGETS ${PROJECT_NAME}_slam
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS slam_offline
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
@@ -101,11 +114,18 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_pinhole_camera test/gtest/test_pinhole_camera.cpp)
   target_link_libraries(test_pinhole_camera ${PROJECT_NAME}_slam)
   target_compile_options(test_pinhole_camera PRIVATE -Wall -Wextra)
+  foreach(slam_test test_slam_features test_slam_mapping test_slam_optimization test_slam_tracking)
+    catkin_add_gtest(${slam_test} test/gtest/${slam_test}.cpp)
+    target_link_libraries(${slam_test} ${PROJECT_NAME}_slam)
+    target_compile_options(${slam_test} PRIVATE -Wall -Wextra)
+    target_compile_definitions(${slam_test} PRIVATE WTI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
 
   find_package(rostest REQUIRED)
   catkin_install_python(PROGRAMS
     test/rostest/test_drone_link.py
     test/rostest/test_inspection_launch.py
+    test/rostest/test_mission_flight.py
     test/rostest/test_rviz_display.py
     test/rostest/test_bag_replay.py
     test/rostest/test_detector_bad_input.py
@@ -117,6 +137,8 @@ if(CATKIN_ENABLE_TESTING)
   )
   add_rostest(test/rostest/drone_link.test)
   add_rostest(test/rostest/inspection_launch.test)
+  add_rostest(test/rostest/mission_flight.test ARGS interface:=bebop2)
+  add_rostest(test/rostest/mission_flight.test ARGS interface:=tum_sim lose_tracking:=true)
   add_rostest(test/rostest/rviz_display.test)
   add_rostest(test/rostest/bag_replay.test)
   add_rostest(test/rostest/detector_bad_input.test)

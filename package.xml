@@ -18,6 +18,7 @@
   <build_depend>message_generation</build_depend>
   <build_depend>eigen</build_depend>
   <build_depend>libopencv-dev</build_depend>
+  <build_depend>libceres-dev</build_depend>
 
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
@@ -25,14 +26,17 @@
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>rosbag</depend>
+  <depend>cv_bridge</depend>
+  <depend>tf2_msgs</depend>
 
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>genpy</exec_depend>
-  <exec_depend>rosbag</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>libopencv-dev</exec_depend>
+  <exec_depend>libceres-dev</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

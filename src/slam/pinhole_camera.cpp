@@ -28,7 +28,9 @@ PinholeCamera::PinholeCamera(int width, int height, double fx, double fy, double
     throw std::invalid_argument("camera distortion coefficients must be finite");
   }
   K_ = (cv::Mat_<double>(3, 3) << fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0);
-  D_ = cv::Mat(distortion, true).reshape(1, 1);
+  if (!distortion.empty()) {  // cv::Mat::reshape refuses an empty matrix
+    D_ = cv::Mat(distortion, true).reshape(1, 1);
+  }
 }
 
 bool PinholeCamera::isDistorted() const {

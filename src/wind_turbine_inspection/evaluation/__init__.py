@@ -1,0 +1,1 @@
+"""Scoring against ground truth: detections, SLAM trajectories, whole missions."""
