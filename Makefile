@@ -19,13 +19,14 @@ export WTI_WS := $(WS)
 export WTI_TEST_ARTIFACTS := $(BUILD)/test-artifacts
 export WTI_FIXTURES := $(BUILD)/fixtures
 
-.PHONY: help setup apt venv build test demo lint bench clean distclean
+.PHONY: help setup apt venv build test demo lint bench bench-mission clean distclean
 
 help:
 	@echo "make demo    set up, build, run the simulated inspection, write output/latest/"
 	@echo "make test    set up, build, run all tests and print one summary line"
 	@echo "make lint    catkin_lint, ruff, and a -Wall -Wextra -Werror C++ build"
 	@echo "make bench   run the benchmarks, JSON into .build/bench/, summary for docs/benchmarks.md"
+	@echo "make bench-mission  whole missions on random scenarios (RUNS=20), success rate and figures"
 	@echo "make setup   only install the Debian packages and the Python venv"
 	@echo "make build   only build the catkin workspace in .build/ws"
 	@echo "make clean   remove the workspace build (keeps the venv); distclean removes all of .build"
@@ -57,6 +58,10 @@ lint: build
 
 bench: build
 	@$(ENV) $(PY) tools/run-benchmarks --out $(BUILD)/bench
+
+RUNS ?= 20
+bench-mission: build
+	@$(ENV) $(PY) bench/missions.py --out $(BUILD)/bench --runs $(RUNS)
 
 clean:
 	rm -rf $(WS) $(BUILD)/lint-ws $(BUILD)/test-artifacts

@@ -33,9 +33,9 @@ def test_a_good_detection_gives_a_plan(tmp_path):
     assert data["hub"][0] == pytest_approx(10.0, 0.05) and abs(data["hub"][1]) < 0.05
     assert [w["kind"] for w in data["waypoints"]] == ["HUB"] + ["BLADE_MID", "BLADE_TIP", "HUB"] * 3 + ["HOME"]
     hub, normal = data["hub"], data["rotor_normal"]
-    for w in data["waypoints"][:-1]:  # every waypoint but HOME 3 m in front of the rotor plane
+    for w in data["waypoints"][:-1]:  # every waypoint but HOME 3 m in front of the surface, so 3-3.6 m of the plane
         offset = sum((p - h) * n for p, h, n in zip(w["position"], hub, normal))
-        assert math.isclose(offset, 3.0, abs_tol=1e-3)
+        assert 3.0 < offset < 3.6
 
 
 def pytest_approx(value, tolerance):

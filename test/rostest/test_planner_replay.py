@@ -48,9 +48,9 @@ class TestPlannerReplay(unittest.TestCase):
         self.assertGreater(len(markers.markers), len(plan.waypoints))
         self.assertAlmostEqual(plan.standoff, 3.0)
         normal = np.array([plan.rotor_normal.x, plan.rotor_normal.y, plan.rotor_normal.z])
-        for w in plan.waypoints[:-1]:
+        for w in plan.waypoints[:-1]:  # 3 m in front of the surfaces: 3-3.6 m in front of the rotor plane
             p = np.array([w.pose.position.x, w.pose.position.y, w.pose.position.z])
-            self.assertAlmostEqual(float((p - hub) @ normal), 3.0, places=3)
+            self.assertTrue(3.0 < float((p - hub) @ normal) < 3.6)
 
 
 if __name__ == "__main__":

@@ -73,12 +73,12 @@ def test_waypoint_pattern_for_phases_all_round(phase_deg):
     assert [w.capture for w in plan.waypoints] == [True] + [True, True, False] * 3 + [False]
     for w in plan.waypoints[:-1]:
         p = np.asarray(w.position)
-        assert (p - turbine.hub) @ turbine.normal == pytest.approx(3.0)  # standoff in front of the rotor
+        assert turbine.distance(p[None, :])[0] == pytest.approx(3.0, abs=1e-6)  # the standoff from the surface
         assert abs(math.cos(w.yaw) + 1.0) < 1e-9  # facing the rotor (it faces +x)
     tip = np.asarray(plan.waypoints[2].position)
-    assert tip == pytest.approx(turbine.blade_tip(0) + turbine.normal * 3.0)
+    assert tip == pytest.approx(turbine.blade_tip(0) + turbine.normal * (3.0 + turbine.blade_tip_chord / 2))
     mid = np.asarray(plan.waypoints[1].position)
-    assert mid == pytest.approx(turbine.blade_point(0, 0.5) + turbine.normal * 3.0)
+    assert mid == pytest.approx(turbine.blade_point(0, 0.5) + turbine.normal * (3.0 + turbine.blade_chord(0.5) / 2))
     check_plan(plan, PlanningConfig(), home=(11.0, 0.0, 6.0), start=(11.0, 0.0, 6.0))
 
 
@@ -154,9 +154,5 @@ def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
     truth = world.turbine
     for w in plan.waypoints:
         if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP):
-            start = truth.hub + truth.blade_direction(w.blade) * truth.hub_radius
-            axis = truth.blade_tip(w.blade) - start
-            p = np.asarray(w.position)
-            t = np.clip((p - start) @ axis / (axis @ axis), 0.0, 1.0)
-            to_axis = float(np.linalg.norm(p - (start + t * axis)))
-            assert abs(to_axis - config.standoff) < 0.2, (w, to_axis)
+            clearance = float(truth.distances(np.asarray(w.position)[None, :])[f"blade{w.blade}"][0])
+            assert abs(clearance - config.standoff) < 0.2, (w, clearance)

@@ -1,6 +1,8 @@
 """The paper's inspection pattern on an (estimated) turbine: the hub, then for each blade the points
-along it out to the tip and back to the hub, each `standoff` in front of the rotor plane, facing it
-so the camera looks perpendicular to the blade surface; a HOME point at the end."""
+along it out to the tip and back to the hub, facing the rotor so the camera looks perpendicular to
+the blade surface; a HOME point at the end. Each point is `standoff` in front of the surface it
+inspects (the modelled hub sphere, or the blade as a rod as thick as its chord): the standoff is
+the clearance kept, not a distance from the blade's axis."""
 
 from __future__ import annotations
 
@@ -56,16 +58,17 @@ def plan_inspection(turbine: TurbineModel, config: PlanningConfig,
     normal = turbine.normal
     facing = math.atan2(-normal[1], -normal[0])
 
-    def front(point) -> Tuple[float, float, float]:
-        p = np.asarray(point, dtype=float) + normal * config.standoff
+    def front(point, surface: float) -> Tuple[float, float, float]:
+        p = np.asarray(point, dtype=float) + normal * (config.standoff + surface)
         return (float(p[0]), float(p[1]), float(p[2]))
 
-    hub = front(turbine.hub)
+    hub = front(turbine.hub, turbine.hub_radius)
     waypoints = [PlannedWaypoint(hub, facing, WaypointKind.HUB, -1, True)]
     for i in range(turbine.n_blades):
         for fraction in blade_fractions(config.points_per_blade):
             kind = WaypointKind.BLADE_TIP if fraction >= 1.0 else WaypointKind.BLADE_MID
-            waypoints.append(PlannedWaypoint(front(turbine.blade_point(i, fraction)), facing, kind, i, True))
+            surface = float(turbine.blade_chord(fraction)) / 2.0
+            waypoints.append(PlannedWaypoint(front(turbine.blade_point(i, fraction), surface), facing, kind, i, True))
         waypoints.append(PlannedWaypoint(hub, facing, WaypointKind.HUB, i, False))  # back to the hub
     if config.include_home and home is not None:
         waypoints.append(PlannedWaypoint(tuple(float(v) for v in home), facing, WaypointKind.HOME, -1, False))
