@@ -61,26 +61,20 @@ def test_rosrun_finds_the_nodes_through_relays_with_our_interpreter():
         assert first_line == f"#!{sys.executable}", f"{relay} runs {first_line}, not the venv's python"
 
 
-def test_demo_runs_what_exists_and_writes_its_summary(tmp_path):
-    result = run("rosrun", "wind_turbine_inspection", "run_demo", "--out", str(tmp_path), "--hover", "1",
-                 timeout=180)
-    assert result.returncode == 0, result.stdout + result.stderr
+def test_demo_flies_the_paper_sim_inspection_and_writes_its_report(tmp_path):
+    """make demo's command end to end: the closed-loop mission in the simulator (issue 8)."""
+    result = run("rosrun", "wind_turbine_inspection", "run_demo", "--out", str(tmp_path), timeout=900)
     latest = tmp_path / "latest"
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-2000:]
     summary = json.loads((latest / "summary.json").read_text())
-    assert summary["success"] is False  # no mission yet, and it says so
-    assert summary["scenario"] == "paper_sim"
-    components = summary["demo"]["components"]
-    assert components["simulator"]["built"] and not components["run_mission"]["built"]
-    for name, component in components.items():
-        if not component["built"]:
-            assert f"{name} (issue {component['issue']})" in summary["abort_reason"]
-    checks = summary["demo"]["checks"]
-    assert all(check["ok"] for check in checks.values()), checks
-    assert {"launch", "drone_config", "camera", "landed", "takeoff", "landing"} <= set(checks)
-    assert summary["demo"]["figures"]["takeoff_height_m"] > 0.8
-    frame = latest / "first_frame.png"
-    assert frame.is_file() and frame.stat().st_size > 50_000, "the demo's camera frame is missing"
-    assert "not built yet (issue 8)" in result.stdout
+    assert summary["success"] is True and summary["abort_reason"] is None
+    assert summary["waypoints_total"] >= 10 and summary["waypoints_reached"] == summary["waypoints_total"]
+    assert summary["photos"] >= 9
+    assert summary["min_clearance_m"] >= 3.0 - 0.3  # the standoff less 0.3 m
+    assert summary["max_waypoint_error_m"] <= 0.3
+    assert summary["demo"]["components"]["run_mission"]["built"]
+    assert (latest / "report.html").is_file() and (latest / "mission_log.jsonl").is_file()
+    assert len(list((latest / "photos").glob("*.png"))) == summary["photos"]
 
 
 def test_demo_refuses_an_unwritable_output_folder(tmp_path):
