@@ -1,0 +1,90 @@
+"""Limits enforced in the adapter layer, whatever the controller asks (issue 9): maximum speeds and
+yaw rate, an altitude band and a geofence around home. The last check before a command reaches the
+driver, and independent of the mission's own reasoning, so a bug upstream cannot fly the drone out
+of its box.
+
+At the geofence and the altitude limits only the component that would carry the drone further out
+is removed (with a margin where it starts to fade), so the drone can always fly back in.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from typing import Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from wind_turbine_inspection.drones.commands import BodyVelocity
+from wind_turbine_inspection.paths import resolve_config_file
+from wind_turbine_inspection.schema import load_yaml, require
+
+
+@dataclasses.dataclass(frozen=True)
+class SafetyLimits:
+    max_horizontal_speed: float = 1.0  # m/s
+    max_vertical_speed: float = 0.7  # m/s
+    max_yaw_rate_deg: float = 45.0  # deg/s
+    geofence_radius: float = 60.0  # m, horizontal, around home
+    max_altitude: float = 40.0  # m above the ground (the takeoff spot)
+    min_altitude: float = 0.5  # m above the ground while flying (takeoff and landing are the driver's)
+    margin: float = 2.0  # m inside the limits where the outward speed starts to be cut
+
+    def validate(self) -> None:
+        for name in ("max_horizontal_speed", "max_vertical_speed", "max_yaw_rate_deg", "geofence_radius",
+                     "max_altitude", "margin"):
+            require(getattr(self, name) > 0, name, "must be > 0")
+        require(0 <= self.min_altitude < self.max_altitude, "min_altitude", "must be within 0..max_altitude")
+
+
+def load_safety_limits(name_or_path: Optional[Union[str, os.PathLike]] = None) -> SafetyLimits:
+    return load_yaml(SafetyLimits, resolve_config_file(name_or_path or "safety", ""))
+
+
+class SafetyFilter:
+    def __init__(self, limits: SafetyLimits, home_xy: Sequence[float], ground_z: float):
+        self.limits = limits
+        self.home = np.asarray(home_xy, dtype=float)[:2]
+        self.ground_z = float(ground_z)
+
+    def filter(self, cmd: BodyVelocity, position: Optional[Sequence[float]] = None,
+               yaw: Optional[float] = None) -> Tuple[BodyVelocity, Optional[str]]:
+        """The command within the limits, and why it was changed (None when it was not)."""
+        limits, reasons = self.limits, []
+        if not cmd.is_finite():
+            return BodyVelocity(), "non-finite command: hover"
+        v = np.array([cmd.vx, cmd.vy])
+        speed = float(np.linalg.norm(v))
+        if speed > limits.max_horizontal_speed:
+            v *= limits.max_horizontal_speed / speed
+            reasons.append(f"horizontal speed {speed:.2f} m/s capped at {limits.max_horizontal_speed:g}")
+        vz = max(-limits.max_vertical_speed, min(limits.max_vertical_speed, cmd.vz))
+        if vz != cmd.vz:
+            reasons.append(f"vertical speed {cmd.vz:.2f} m/s capped")
+        yaw_limit = math.radians(limits.max_yaw_rate_deg)
+        yaw_rate = max(-yaw_limit, min(yaw_limit, cmd.yaw_rate))
+        if yaw_rate != cmd.yaw_rate:
+            reasons.append("yaw rate capped")
+        if position is not None and yaw is not None and all(math.isfinite(p) for p in (*position, yaw)):
+            c, s = math.cos(yaw), math.sin(yaw)
+            world = np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+            offset = np.asarray(position[:2], dtype=float) - self.home
+            distance = float(np.linalg.norm(offset))
+            if distance > limits.geofence_radius - limits.margin and distance > 1e-6:
+                outward_dir = offset / distance
+                outward = float(world @ outward_dir)
+                if outward > 0:
+                    keep = max(0.0, (limits.geofence_radius - distance) / limits.margin)
+                    world -= outward_dir * outward * (1.0 - keep)
+                    reasons.append(f"{distance:.1f} m from home: outward speed cut at the geofence")
+            v = np.array([c * world[0] + s * world[1], -s * world[0] + c * world[1]])
+            altitude = float(position[2]) - self.ground_z
+            if vz > 0 and altitude > limits.max_altitude - limits.margin:
+                vz *= max(0.0, (limits.max_altitude - altitude) / limits.margin)
+                reasons.append(f"at {altitude:.1f} m: climb cut at the ceiling")
+            if vz < 0 and altitude < limits.min_altitude + limits.margin / 4:
+                vz *= max(0.0, (altitude - limits.min_altitude) / (limits.margin / 4))
+                reasons.append(f"at {altitude:.1f} m: descent cut at the floor")
+        out = BodyVelocity(vx=float(v[0]), vy=float(v[1]), vz=float(vz), yaw_rate=float(yaw_rate))
+        return out, ("; ".join(reasons) or None)
