@@ -82,6 +82,7 @@ target_compile_options(slam_offline PRIVATE -Wall -Wextra)
 catkin_install_python(PROGRAMS
   nodes/detect_images
   nodes/detector_node
+  nodes/evaluate_slam
   nodes/mission_node
   nodes/mission_recorder
   nodes/plan_inspection
