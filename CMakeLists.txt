@@ -13,10 +13,12 @@ find_package(catkin REQUIRED COMPONENTS
   message_generation
   nav_msgs
   rosbag
+  roscpp
   sensor_msgs
   std_msgs
   std_srvs
   tf2_msgs
+  tf2_ros
   visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
@@ -41,7 +43,7 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_slam
-  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs sensor_msgs std_msgs std_srvs visualization_msgs
+  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp sensor_msgs std_msgs std_srvs visualization_msgs
   DEPENDS EIGEN3 OpenCV
 )
 
@@ -78,6 +80,11 @@ add_executable(slam_offline src/slam_offline.cpp)
 target_link_libraries(slam_offline ${PROJECT_NAME}_slam ${catkin_LIBRARIES} ${OpenCV_LIBS})
 target_compile_options(slam_offline PRIVATE -Wall -Wextra)
 
+# the SLAM node: roscpp around the core (image + depth by exact stamp, TF, pose, path, map points)
+add_executable(slam_node src/slam_node.cpp)
+target_link_libraries(slam_node ${PROJECT_NAME}_slam ${catkin_LIBRARIES} ${OpenCV_LIBS})
+target_compile_options(slam_node PRIVATE -Wall -Wextra)
+
 # --- Python nodes and tools (relays with the configured interpreter in devel and install) -----------
 catkin_install_python(PROGRAMS
   nodes/detect_images
@@ -91,6 +98,7 @@ catkin_install_python(PROGRAMS
   nodes/run_demo
   nodes/run_mission
   nodes/sim_node
+  nodes/synthetic_depth_node
   nodes/truth_localiser
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
@@ -100,7 +108,7 @@ install(TARGETS ${PROJECT_NAME}_slam
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS slam_offline
+install(TARGETS slam_node slam_offline
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -134,6 +142,8 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_planner_bad_input.py
     test/rostest/test_planner_replay.py
     test/rostest/test_sim_teleop.py
+    test/rostest/test_slam_bad_input.py
+    test/rostest/test_slam_replay.py
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   )
   add_rostest(test/rostest/drone_link.test)
@@ -149,4 +159,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=bebop2)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=ardrone2)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=tum_sim)
+  add_rostest(test/rostest/slam_bad_input.test)
+  add_rostest(test/rostest/slam_replay.test)
 endif()

@@ -29,11 +29,12 @@
   <depend>rosbag</depend>
   <depend>cv_bridge</depend>
   <depend>tf2_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>tf2_ros</depend>
 
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>genpy</exec_depend>
-  <exec_depend>tf2_ros</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>libopencv-dev</exec_depend>
   <exec_depend>libceres-dev</exec_depend>

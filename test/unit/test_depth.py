@@ -10,6 +10,7 @@ import pytest
 
 from wind_turbine_inspection.depth import (
     MODES,
+    Altimeter,
     ConstantDepth,
     DepthContext,
     GroundPlane,
@@ -296,3 +297,34 @@ def test_the_shipped_file_holds_the_defaults():
     assert set(shipped["synthetic_depth"]) == {f.name for f in dataclasses.fields(SyntheticDepthConfig)}
     assert set(shipped["synthetic_depth"]["turbine"]) == {f.name for f in dataclasses.fields(TurbineMaskConfig)}
     assert load_synthetic_depth_config(distance=12.0).distance == 12.0
+
+
+# --- the altimeter (the synthetic_depth_node's height source) ---------------------------------------
+
+def test_altimeter_height_at_a_stamp_and_settling():
+    altimeter = Altimeter(settle_s=0.5, settle_m=0.05)
+    assert altimeter.at(0.0) == (None, False, None)
+    for i in range(5):  # climbing at 1 m/s, readings at 5 Hz
+        assert altimeter.add(0.2 * i, 0.5 + 0.2 * i, vz=1.0, roll_pitch=(0.01, -0.02))
+    height, settled, roll_pitch = altimeter.at(0.9)
+    assert height == pytest.approx(1.3 + 0.1) and not settled and roll_pitch == (0.01, -0.02)
+    assert altimeter.at(2.5)[0] is None  # the newest reading is more than 1 s old
+    for i in range(5, 10):  # hovering at 1.4 m
+        altimeter.add(0.2 * i, 1.4 + 0.01 * (i % 2))
+    height, settled, _ = altimeter.at(1.8)
+    assert height == pytest.approx(1.41) and settled
+
+
+def test_altimeter_ignores_non_finite_readings_and_restarts_when_time_goes_back():
+    altimeter = Altimeter()
+    assert not altimeter.add(math.nan, 1.0)
+    assert not altimeter.add(1.0, math.inf)
+    assert not altimeter.add(1.0, 1.0, vz=math.nan)
+    assert altimeter.at(1.0)[0] is None
+    altimeter.add(10.0, 2.0)
+    altimeter.add(1.0, 1.0)  # a bag played again from the start
+    assert altimeter.readings == [(1.0, 1.0, 0.0)]
+    with pytest.raises(ValueError):
+        Altimeter(settle_s=0.0)
+    with pytest.raises(ValueError):
+        Altimeter(settle_m=-1.0)

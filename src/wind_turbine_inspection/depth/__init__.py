@@ -12,11 +12,13 @@ Modes (`MODES`): `constant` (every pixel D on every frame: the paper's reading),
 the SLAM has a map, then no depth), `scene` (ours: until the SLAM has a map, D on the turbine and
 the ground plane from the camera's height and attitude below the horizon, nothing for the sky and
 far scenery; after it, no depth, or the ground plane alone where a live altitude is known). Modules:
-`config` (the `synthetic_depth` section of config/slam_node.yaml), `context` (what a strategy may
-know besides the image), `ground` (the ground plane's depth per pixel), `turbine_mask` (white
-structure standing on the ground), `strategies`.
+`altimeter` (the drone's height at an image's stamp, and whether it has settled), `config` (the
+`synthetic_depth` section of config/slam_node.yaml), `context` (what a strategy may know besides the
+image), `ground` (the ground plane's depth per pixel), `turbine_mask` (white structure standing on
+the ground), `strategies`.
 """
 
+from wind_turbine_inspection.depth.altimeter import Altimeter
 from wind_turbine_inspection.depth.config import (
     SyntheticDepthConfig,
     TurbineMaskConfig,
@@ -35,6 +37,6 @@ from wind_turbine_inspection.depth.strategies import (
 )
 from wind_turbine_inspection.depth.turbine_mask import turbine_mask
 
-__all__ = ["MODES", "ConstantDepth", "DepthContext", "DepthStrategy", "GroundPlane", "InitOnlyDepth", "SceneDepth",
-           "SyntheticDepthConfig", "TurbineMaskConfig", "level_from_camera", "load_synthetic_depth_config",
-           "make_strategy", "synthetic_depth_config_from_mapping", "turbine_mask"]
+__all__ = ["MODES", "Altimeter", "ConstantDepth", "DepthContext", "DepthStrategy", "GroundPlane", "InitOnlyDepth",
+           "SceneDepth", "SyntheticDepthConfig", "TurbineMaskConfig", "level_from_camera",
+           "load_synthetic_depth_config", "make_strategy", "synthetic_depth_config_from_mapping", "turbine_mask"]

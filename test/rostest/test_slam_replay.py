@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""synthetic_depth_node + slam_node on a replayed simulator dataset: the SLAM initialises, stays OK,
+publishes TF map -> odom (the Bebop's driver publishes odom -> base_link), the pose, the path and the
+map points, its pose is within a bound of the bag's ground truth, and the services answer."""
+
+import os
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+import tf2_ros
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry, Path
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from wind_turbine_inspection.evaluation.slam_scoring import Poses, score_trajectory
+
+ATE_BOUND_M = 0.10  # evaluate_slam on this bag: 0.019 m (offline, every frame); live frames may be dropped
+
+
+class TestSlamReplay(unittest.TestCase):
+    def test_tf_pose_and_accuracy(self):
+        bag = rospy.get_param("~bag")
+        self.assertTrue(os.path.isfile(bag), f"fixture bag {bag} is missing (tools/make-fixtures renders it)")
+        lock = threading.Lock()
+        poses, truth, states, paths, clouds = [], [], [], [], []
+
+        def on_pose(msg):
+            with lock:
+                poses.append(msg)
+
+        def on_truth(msg):
+            with lock:
+                truth.append(msg)
+
+        def on_state(msg):
+            with lock:
+                if not states or states[-1] != msg.data:
+                    states.append(msg.data)
+
+        buffer = tf2_ros.Buffer(rospy.Duration(60.0))
+        tf2_ros.TransformListener(buffer)
+        rospy.Subscriber("/slam/pose", PoseStamped, on_pose, queue_size=200)
+        rospy.Subscriber("/sim/ground_truth", Odometry, on_truth, queue_size=2000)
+        rospy.Subscriber("/slam/state", String, on_state, queue_size=50)
+        rospy.Subscriber("/slam/path", Path, lambda m: paths.append(len(m.poses)), queue_size=5)
+        rospy.Subscriber("/slam/map_points", PointCloud2, lambda m: clouds.append(m.width * m.height), queue_size=5)
+
+        # the bag plays 12 s at half speed after 4 s; wait until the ground truth stops
+        deadline = time.monotonic() + 75.0
+        last_count, quiet_since = -1, time.monotonic()
+        while time.monotonic() < deadline:
+            time.sleep(0.5)
+            with lock:
+                count = len(truth)
+            if count != last_count:
+                last_count, quiet_since = count, time.monotonic()
+            elif count > 100 and time.monotonic() - quiet_since > 3.0:
+                break
+        with lock:
+            poses_copy, truth_copy, states_copy = list(poses), list(truth), list(states)
+        self.assertGreater(len(truth_copy), 1000, "the bag did not play")
+        self.assertIn("OK", states_copy, f"the SLAM never tracked: states {states_copy}")
+        self.assertNotIn("LOST", states_copy, f"states {states_copy}")
+        self.assertEqual(states_copy[0], "NOT_INITIALISED")
+        self.assertGreater(len(poses_copy), 60, f"only {len(poses_copy)} poses of about 110 frames")
+
+        # TF: map -> odom (slam_node) -> base_link (the driver's odometry in the bag) at a pose's stamp
+        stamp = poses_copy[len(poses_copy) // 2].header.stamp
+        self.assertTrue(buffer.can_transform("map", "odom", rospy.Time(0)), "no TF map -> odom")
+        t = buffer.lookup_transform("map", "base_link", rospy.Time(0))
+        self.assertEqual(t.header.frame_id, "map")
+        mid = buffer.lookup_transform("map", "base_link", stamp, rospy.Duration(1.0))
+        p = poses_copy[len(poses_copy) // 2].pose.position
+        gap = np.linalg.norm([mid.transform.translation.x - p.x, mid.transform.translation.y - p.y,
+                              mid.transform.translation.z - p.z])
+        self.assertLess(gap, 0.05, "TF map -> base_link disagrees with /slam/pose")
+
+        # accuracy against the ground truth (SE(3)-aligned; a climb is a line: aligned at the first pose)
+        estimate = Poses.from_unsorted([m.header.stamp.to_sec() for m in poses_copy],
+                                       [(m.pose.position.x, m.pose.position.y, m.pose.position.z) for m in poses_copy],
+                                       [(m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z,
+                                         m.pose.orientation.w) for m in poses_copy])
+        reference = Poses.from_unsorted([m.header.stamp.to_sec() for m in truth_copy],
+                                        [(m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z)
+                                         for m in truth_copy],
+                                        [(m.pose.pose.orientation.x, m.pose.pose.orientation.y,
+                                          m.pose.pose.orientation.z, m.pose.pose.orientation.w) for m in truth_copy])
+        figures = score_trajectory(estimate, reference).figures
+        rospy.loginfo(f"test_slam_replay: {len(poses_copy)} poses, ATE {figures['ate_se3_m']['rmse']:.4f} m, "
+                      f"scale {figures['scale']:.4f} ({figures['alignment']})")
+        self.assertLess(figures["ate_se3_m"]["rmse"], ATE_BOUND_M, figures)
+        self.assertLess(figures["scale_error"], 0.05, figures)
+        climbed = reference.xyz[:, 2].max() - reference.xyz[:, 2].min()
+        self.assertGreater(climbed, 3.0)  # the bag is the climb from 1 m to the hub's height
+
+        # the path and the map points (1 Hz)
+        time.sleep(1.5)
+        self.assertTrue(paths and paths[-1] > 50, f"path lengths {paths[-3:]}")
+        self.assertTrue(clouds and clouds[-1] > 200, f"map point counts {clouds[-3:]}")
+
+        # services: save the trajectory, then reset
+        rospy.wait_for_service("/slam/save_trajectory", timeout=5.0)
+        saved = rospy.ServiceProxy("/slam/save_trajectory", Trigger)()
+        self.assertTrue(saved.success, saved.message)
+        try:
+            with open(saved.message, encoding="utf-8") as stream:
+                lines = [line.split() for line in stream if line.strip()]
+            self.assertGreater(len(lines), 60)
+            self.assertTrue(all(len(line) == 8 for line in lines))
+        finally:
+            os.remove(saved.message)
+        reset = rospy.ServiceProxy("/slam/reset", Trigger)()
+        self.assertTrue(reset.success, reset.message)
+        state = rospy.wait_for_message("/slam/state", String, timeout=5.0)
+        self.assertEqual(state.data, "NOT_INITIALISED")
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_slam_replay")
+    rostest.rosrun("wind_turbine_inspection", "slam_replay", TestSlamReplay)
