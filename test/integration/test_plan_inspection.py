@@ -1,7 +1,6 @@
 """plan_inspection from the command line: a plan for a good detection, exit 1 for an unsafe one,
 exit 2 with one line for bad input."""
 
-import math
 import subprocess
 
 import yaml

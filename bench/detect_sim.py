@@ -1,0 +1,122 @@
+"""Benchmark of the simulation detector against the simulator's ground truth: random scenarios
+(`random_scenario(seed)`: any blade phase, rotor yaw, lighting, noise) seen from around the detection
+pose, for the tum_sim (640x360) and Bebop 2 (856x480) cameras; negatives look away from the turbine.
+
+Targets (issue 4): detection >= 99 % of views with the whole rotor in view, hub median <= 2 px and
+p95 <= 5 px, blade angle median <= 0.5 deg, false detections <= 1 %, <= 5 ms per frame (median, one
+core). The exit status is 1 if a target is missed.
+
+    .build/ws/devel/env.sh .build/venv/bin/python bench/detect_sim.py --scenarios 40 --out .build/bench
+"""
+
+import os
+
+for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
+
+import argparse  # noqa: E402
+import datetime  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+
+from wind_turbine_inspection.detection import TurbineDetector, load_detector_config  # noqa: E402
+from wind_turbine_inspection.drones import load_adapter  # noqa: E402
+from wind_turbine_inspection.evaluation.detection_scoring import Label, score_detection, summarise  # noqa: E402
+from wind_turbine_inspection.geometry import Transform  # noqa: E402
+from wind_turbine_inspection.sim.detection_truth import detection_truth  # noqa: E402
+from wind_turbine_inspection.sim.render import SceneRenderer  # noqa: E402
+from wind_turbine_inspection.sim.scenario import load_scenario, random_scenario  # noqa: E402
+from wind_turbine_inspection.sim.simulator import scenario_camera  # noqa: E402
+from wind_turbine_inspection.sim.trajectories import detection_pose  # noqa: E402
+from wind_turbine_inspection.sim.world import build_world  # noqa: E402
+
+cv2.setNumThreads(1)
+TARGETS = {"detection_rate": (">=", 0.99), "hub_median_px": ("<=", 2.0), "hub_p95_px": ("<=", 5.0),
+           "angle_median_deg": ("<=", 0.5), "false_positive_rate": ("<=", 0.01), "ms_median": ("<=", 5.0)}
+PROGRESS_EVERY_S = 3.0
+
+
+def views(world, mount: Transform, rng: np.random.Generator, count: int):
+    """Camera poses near the detection pose (the drone at the detection altitude, facing the hub,
+    with lateral, vertical and heading errors), and one looking away (a negative)."""
+    position, yaw = detection_pose(world)
+    poses = []
+    for _ in range(count):
+        offset = np.array([rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-0.6, 0.6)])
+        body = Transform.from_xyz_rpy(position + offset, [rng.normal(0, 0.03), rng.normal(0, 0.03),
+                                                          yaw + math.radians(rng.uniform(-8.0, 8.0))])
+        poses.append((body @ mount, True))
+    away = Transform.from_xyz_rpy(position, [0.0, 0.0, yaw + math.pi + rng.uniform(-0.5, 0.5)])
+    poses.append((away @ mount, False))
+    return poses
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--config", default="sim")
+    parser.add_argument("--scenarios", type=int, default=40, help="random scenarios per camera (plus paper_sim)")
+    parser.add_argument("--views", type=int, default=3, help="views per scenario")
+    parser.add_argument("--drones", default="tum_sim,bebop2")
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args(argv)
+    if args.scenarios < 0 or args.views < 1:
+        print("detect_sim: --scenarios must be >= 0 and --views >= 1", file=sys.stderr)
+        return 2
+    detector = TurbineDetector(load_detector_config(args.config))
+    rng = np.random.default_rng(4)
+    results, failures = {}, []
+    for drone in args.drones.split(","):
+        adapter = load_adapter(drone)
+        scores, skipped = [], 0
+        last_report = time.monotonic()
+        names = ["paper_sim"] + [f"random:{seed}" for seed in range(args.scenarios)]
+        for n, name in enumerate(names):
+            scenario = load_scenario(name) if name == "paper_sim" else random_scenario(int(name.split(":")[1]))
+            world = build_world(scenario)
+            camera = scenario_camera(adapter.default_camera(), scenario.camera)
+            renderer = SceneRenderer(scenario, camera, world)
+            for k, (pose, positive) in enumerate(views(world, adapter.camera_mount(), rng, args.views)):
+                truth = detection_truth(world.turbine, camera, pose)
+                if positive and not truth.rotor_in_view:
+                    skipped += 1  # a partial view is not a miss of the whole-rotor target
+                    continue
+                if not positive and truth.hub_in_view:
+                    continue
+                image = renderer.render(pose, time_s=0.1 * k, frame_index=k)
+                detection = detector.detect(image)
+                label = Label(f"{name}#{k}", tuple(truth.hub_uv) if positive else None,
+                              tuple(math.degrees(a) for a in truth.blade_angles) if positive else ())
+                scores.append(score_detection(label, detection.found, detection.hub_uv,
+                                              detection.blade_angles_deg, detection.elapsed_ms))
+            if time.monotonic() - last_report >= PROGRESS_EVERY_S:
+                print(f"  {drone}: {n + 1}/{len(names)} scenarios", flush=True)
+                last_report = time.monotonic()
+        summary = summarise(scores)
+        summary["partial_views_skipped"] = skipped
+        results[drone] = summary
+        print(f"detect_sim {drone}: {summary['positives']} views, {summary['negatives']} negatives: detected "
+              f"{100 * summary['detection_rate']:.1f} %, hub median {summary['hub_median_px']:.2f} px, p95 "
+              f"{summary['hub_p95_px']:.2f} px, angle median {summary['angle_median_deg']:.2f} deg, false "
+              f"{100 * summary['false_positive_rate']:.1f} %, {summary['ms_median']:.2f} ms median", flush=True)
+        for key, (sense, bound) in TARGETS.items():
+            value = summary[key]
+            if not (math.isfinite(value) and (value >= bound if sense == ">=" else value <= bound)):
+                failures.append(f"{drone}: {key} {value:.3f} (target {sense} {bound})")
+    if args.out:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "detect_sim.json").write_text(json.dumps(
+            {"date": datetime.date.today().isoformat(), "config": args.config, "results": results,
+             "failures": failures}, indent=2))
+    for failure in failures:
+        print(f"detect_sim: MISSED {failure}")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

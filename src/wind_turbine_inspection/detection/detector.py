@@ -1,0 +1,262 @@
+"""TurbineDetector: hub pixel and blade angles of a wind turbine in one RGB image.
+
+The pipeline (each stage chosen and tuned in config/detection/*.yaml):
+
+1. colour segmentation (`segmentation.py`: HSV or CIE L*a*b*, fixed or Otsu thresholds, morphology);
+2. Gaussian blur, Canny, and line segments by standard Hough, probabilistic Hough or LSD (`lines.py`);
+3. a first hub guess, the robust centroid of the segments' pairwise intersections (`hub.py`);
+4. the segments pointing at that guess, grouped by direction into arms, each measured on the mask;
+   the tower and clutter rejected, the blades kept (`grouping.py`);
+5. the hub re-estimated from the blade axes, and 4-5 repeated from it (`hub.iterations`), so a poor
+   first guess (the tower's edges pull it towards the nacelle) does not decide the result;
+6. each blade's angle (axis or hub-to-tip) and visible length; a blade hidden by the tower inferred
+   along the tower's axis; a confidence.
+
+`detect` never raises on image content (an image without a turbine gives found=False) and raises
+ValueError only for what is not an image. Large images may be shrunk first (`work_width`); every
+result is in the input's pixels.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import List, Optional, Tuple
+
+import cv2
+import numpy as np
+
+from wind_turbine_inspection.detection import grouping, lines, segmentation
+from wind_turbine_inspection.detection import hub as hub_geometry
+from wind_turbine_inspection.detection.config import DetectorConfig, load_detector_config
+from wind_turbine_inspection.detection.detection import Detection, Segment, make_detection
+from wind_turbine_inspection.detection.grouping import Arm
+
+_CONVERGED_PX = 0.2
+_RESIDUAL_SCALE_PX = 4.0  # confidence falls off with the blade axes' distance from the hub
+
+
+def check_image(rgb) -> np.ndarray:
+    """The image as a C-contiguous H x W x 3 uint8 array; ValueError (saying why) if it is not one."""
+    if not isinstance(rgb, np.ndarray):
+        raise ValueError(f"expected an H x W x 3 uint8 numpy array, got {type(rgb).__name__}")
+    if rgb.dtype != np.uint8:
+        raise ValueError(f"expected a uint8 image, got dtype {rgb.dtype}")
+    if rgb.ndim != 3 or rgb.shape[2] != 3:
+        raise ValueError(f"expected an H x W x 3 (RGB) image, got shape {tuple(rgb.shape)}")
+    if rgb.shape[0] == 0 or rgb.shape[1] == 0:
+        raise ValueError(f"empty image: shape {tuple(rgb.shape)}")
+    return np.ascontiguousarray(rgb)
+
+
+class TurbineDetector:
+    """Detects the hub and blades; one instance per configuration (it keeps no per-image state)."""
+
+    def __init__(self, config: Optional[DetectorConfig] = None):
+        self.config = config if config is not None else load_detector_config("sim")
+        self.method = self.config.method_label
+        self.trace: Optional[list] = None  # set to a list to collect each pass's arms (development aid)
+
+    def detect(self, rgb: np.ndarray) -> Detection:
+        started = time.perf_counter()
+        image = check_image(rgb)
+        scale = 1.0
+        work_width = self.config.work_width
+        if work_width and image.shape[1] > work_width:
+            scale = work_width / image.shape[1]
+            size = (work_width, max(1, int(round(image.shape[0] * scale))))
+            image = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
+        detection = self._detect(image)
+        if scale != 1.0:
+            detection = _rescaled(detection, 1.0 / scale, rgb.shape[:2])
+        return detection.with_elapsed(1000.0 * (time.perf_counter() - started))
+
+    def debug_image(self, rgb: np.ndarray, detection: Detection) -> np.ndarray:
+        from wind_turbine_inspection.detection.overlay import draw_detection
+
+        return draw_detection(check_image(rgb), detection)
+
+    # --- the pipeline ----------------------------------------------------------------------------
+
+    def _detect(self, image: np.ndarray) -> Detection:
+        config = self.config
+        if min(image.shape[:2]) < 8:
+            return Detection.not_found(self.method)
+        mask = segmentation.segment(image, config.segmentation)
+        if not mask.any():
+            return Detection.not_found(self.method, mask=mask)
+        gray = cv2.cvtColor(image, cv2.COLOR_RGB2GRAY) if config.edges.source == "gray" else None
+        segments = lines.detect_segments(gray, mask, config.edges, config.lines)
+        grouping_config = config.grouping
+        guesses = hub_geometry.vote_hubs(segments, mask, grouping_config.min_cross_deg, grouping_config.vote_cell_px,
+                                         grouping_config.hypotheses, separation_px=grouping_config.first_disk_px)
+        if not guesses:
+            return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+        # Each guess is looked at once, on the mask shrunk by `coarse_scale`, with the disk and the
+        # radial test as wide as its uncertainty, and the hub re-estimated from the blades it shows;
+        # the guess whose blades agree best on a hub wins. Blade axes come from the arms' own centre
+        # lines, which hardly depend on the guess, so a pass or two at full resolution from that hub
+        # finish the job.
+        coarse = grouping_config.coarse_scale
+        small = mask if coarse >= 1.0 else cv2.resize(
+            mask, (max(8, int(round(mask.shape[1] * coarse))), max(8, int(round(mask.shape[0] * coarse)))),
+            interpolation=cv2.INTER_AREA)
+        slack = grouping_config.first_disk_px * coarse
+        candidates = []
+        for guess in guesses:
+            hub_small = (np.asarray(guess, np.float64) + 0.5) * coarse - 0.5
+            radius = max(slack, self.config.hub.hub_blob_factor * grouping.hub_blob_radius(small, hub_small) + coarse)
+            view = grouping.polar_view(small, hub_small, radius, grouping_config, scale=coarse)
+            arms = grouping.measure_arms(view, grouping_config, config.hub, config.angles, scale=coarse)
+            grouping.classify_arms(arms, grouping_config, config.tower, slack, scale=coarse)
+            blades = grouping.select_blades(arms, hub_small, grouping_config)
+            if self.trace is not None:
+                self.trace.append(("coarse", np.asarray(guess), [a.scaled(1.0 / coarse) for a in arms]))
+            if len(blades) < 2:
+                continue
+            blades = [b.scaled(1.0 / coarse) for b in blades]
+            refined, residuals = self._hub_from(blades, segments)
+            if refined is None or not mask_near(mask, refined, 6):
+                continue
+            reach = max(b.reach for b in blades)
+            candidates.append((self._support(blades, residuals), refined, reach))
+        if not candidates:
+            return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+        _, hub, reach = max(candidates, key=lambda c: c[0])
+        max_radius = 1.3 * reach + 20.0
+        support, arms, blades, residuals = -1.0, [], [], np.zeros(0)
+        for _ in range(max(1, config.hub.iterations)):
+            new_arms, new_blades = self._blades_around(hub, self._disk_radius(mask, hub), segments, mask, max_radius)
+            if len(new_blades) < 2:
+                break
+            new_hub, new_residuals = self._hub_from(new_blades, segments, new_arms)
+            if new_hub is None or not mask_near(mask, new_hub, 6):
+                break
+            new_support = self._support(new_blades, new_residuals)
+            if new_support < support:
+                break
+            moved = float(np.hypot(*(new_hub - hub)))
+            support, hub, arms, blades, residuals = new_support, new_hub, new_arms, new_blades, new_residuals
+            if moved < _CONVERGED_PX:
+                break
+        if len(blades) < grouping_config.min_blades_seen:
+            return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+        if config.angles.trace_tip:
+            for blade in blades:
+                grouping.trace_tip(mask, blade, hub)
+        hidden = grouping.hidden_blade(blades, arms, hub, config.grouping, config.tower)
+        all_blades = blades + ([hidden] if hidden is not None else [])
+        angles = [grouping.blade_angle(b, config.angles.source, hub) for b in all_blades]
+        lengths = [float(np.hypot(*(b.tip - hub))) if b.tip is not None else b.length for b in all_blades]
+        confidence = self._confidence(blades, hidden, residuals)
+        order = np.argsort([a % (2 * math.pi) for a in angles])
+        rank = {int(k): i for i, k in enumerate(order)}
+        owner = {}
+        for k, blade in enumerate(all_blades):
+            for s in blade.segment_ids:
+                owner[int(s)] = rank[k]
+        try:
+            return make_detection(hub, angles, lengths, confidence, self.method, _segments(segments, owner), mask,
+                                  inferred=[b.inferred for b in all_blades])
+        except ValueError:
+            return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+
+    def _support(self, blades: List[Arm], residuals: np.ndarray) -> float:
+        """How strongly a set of blades supports its hub: their number first, then their size and
+        how well their axes meet."""
+        if not blades:
+            return 0.0
+        finite = residuals[np.isfinite(residuals)] if len(residuals) else residuals
+        spread = float(np.max(finite)) if len(finite) else 10.0
+        quality = sum(b.score() for b in blades) * math.exp(-spread / _RESIDUAL_SCALE_PX)
+        return len(blades) * 1e6 + quality
+
+    def _disk_radius(self, mask: np.ndarray, hub: np.ndarray) -> float:
+        return self.config.hub.hub_blob_factor * grouping.hub_blob_radius(mask, hub) + 1.0
+
+    def _blades_around(self, hub: np.ndarray, radius: float, segments: np.ndarray, mask: np.ndarray,
+                       max_radius: Optional[float] = None) -> Tuple[List[Arm], List[Arm]]:
+        """One full-resolution pass: the arms around `hub`, classified, and the blades among them."""
+        config = self.config
+        view = grouping.polar_view(mask, hub, radius, config.grouping, max_radius=max_radius)
+        arms = grouping.measure_arms(view, config.grouping, config.hub, config.angles)
+        grouping.assign_segments(arms, segments, hub, config.grouping)
+        grouping.classify_arms(arms, config.grouping, config.tower)
+        if self.trace is not None:
+            self.trace.append(("fine", np.asarray(hub), arms))
+        return arms, grouping.select_blades(arms, hub, config.grouping)
+
+    def _hub_from(self, blades: List[Arm], segments: np.ndarray, arms: Optional[List[Arm]] = None):
+        points, directions, weights = [], [], []
+        for blade in blades:
+            axis = None
+            if self.config.hub.axis_from == "edges":
+                axis = grouping.edge_axis(blade, segments)
+            if axis is None and blade.axis_point is not None:
+                axis = (blade.axis_point, blade.axis_direction)
+            if axis is not None:
+                points.append(axis[0])
+                directions.append(axis[1])
+                weights.append(blade.axis_weight)
+        if len(points) < 2:
+            return None, np.zeros(0)
+        tower_weight = self.config.hub.tower_axis_weight
+        towers = [a for a in arms or () if a.kind == "tower" and a.axis_point is not None]
+        if tower_weight > 0 and towers:
+            # the tower's axis runs up through the nacelle to the hub when the rotor faces the camera
+            # (or the camera looks up from below): one more line, as strong as `tower_weight` blades
+            tower = max(towers, key=lambda a: a.extent)
+            points.append(tower.axis_point)
+            directions.append(tower.axis_direction)
+            weights.append(tower_weight * float(np.mean(weights)))
+            point, residuals = hub_geometry.intersect_lines(points, directions, weights, self.config.hub.method)
+            return point, residuals[:-1] if len(residuals) == len(points) else residuals
+        return hub_geometry.intersect_lines(points, directions, weights, self.config.hub.method)
+
+    def _confidence(self, blades: List[Arm], hidden: Optional[Arm], residuals: np.ndarray) -> float:
+        n = self.config.grouping.n_blades
+        seen = min(len(blades), n) / n
+        fill = float(np.mean([b.fill for b in blades])) if blades else 0.0
+        taper = float(np.mean([min(1.0, max(0.0, -b.taper)) for b in blades])) if blades else 0.0
+        finite = residuals[np.isfinite(residuals)] if len(residuals) else residuals
+        residual = float(np.median(finite)) if len(finite) else _RESIDUAL_SCALE_PX
+        agreement = math.exp(-residual / _RESIDUAL_SCALE_PX)
+        value = seen * (0.4 + 0.2 * fill + 0.2 * taper + 0.2 * agreement)
+        if hidden is not None:
+            value *= 0.85
+        return float(min(1.0, max(0.0, value)))
+
+
+def mask_near(mask: np.ndarray, point: np.ndarray, radius: int) -> bool:
+    """Whether the mask has a pixel within `radius` of `point` (a hub must sit on the turbine)."""
+    height, width = mask.shape[:2]
+    u, v = float(point[0]), float(point[1])
+    if not (math.isfinite(u) and math.isfinite(v)) or not (-radius <= u < width + radius and -radius <= v < height
+                                                             + radius):
+        return False
+    x0, y0 = max(0, int(u) - radius), max(0, int(v) - radius)
+    x1, y1 = min(width, int(u) + radius + 1), min(height, int(v) + radius + 1)
+    return bool(x1 > x0 and y1 > y0 and mask[y0:y1, x0:x1].any())
+
+
+def _segments(segments: np.ndarray, owner: dict) -> Tuple[Segment, ...]:
+    return tuple(Segment(float(s[0]), float(s[1]), float(s[2]), float(s[3]), owner.get(i, -1))
+                 for i, s in enumerate(segments))
+
+
+def _rescaled(detection: Detection, factor: float, shape) -> Detection:
+    """A detection made on a shrunk image, in the input image's pixels."""
+    import dataclasses
+
+    mask = detection.mask
+    if mask is not None:
+        mask = cv2.resize(mask, (shape[1], shape[0]), interpolation=cv2.INTER_NEAREST)
+    segments = tuple(Segment(s.u1 * factor, s.v1 * factor, s.u2 * factor, s.v2 * factor, s.blade)
+                     for s in detection.segments)
+    if not detection.found:
+        return dataclasses.replace(detection, segments=segments, mask=mask)
+    # pixel centres: x_in = (x_work + 0.5) * factor - 0.5
+    hub = ((detection.hub_uv[0] + 0.5) * factor - 0.5, (detection.hub_uv[1] + 0.5) * factor - 0.5)
+    return dataclasses.replace(detection, hub_uv=hub, blade_lengths_px=tuple(x * factor for x in
+                                                                             detection.blade_lengths_px),
+                               segments=segments, mask=mask)

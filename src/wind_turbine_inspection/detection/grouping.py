@@ -1,0 +1,607 @@
+"""Segments -> blades: the arms around a hub guess, measured on the mask; the tower and clutter
+rejected; the blades kept, each with its edge segments.
+
+Why this shape. Seen from the hub, a turbine is a star: arms (the blades, the tower, and whatever
+merely touches them, a cloud or the haze of the horizon) leave a blob (spinner, nacelle). The mask
+is resampled on rays around the hub guess (one `cv2.warpPolar`); the rays that run along the mask
+beyond the blob group into one angular run per arm, and each arm is measured on its region of the
+polar image:
+
+- each circle around the hub cuts the arm once: the coverage-weighted mean angle of that cut, at
+  that radius, is a point of the arm's centre line, and the coverage summed across it is the arm's
+  width there (sub-pixel: the polar image is interpolated from the mask);
+- a blade tapers (widest at its root); the tower widens away from the hub (its edges converge
+  towards the nacelle), seen from the side (slim, near-vertical below the hub: `tower.max_tilt_deg`)
+  or from below (a wide cone); clutter does not point at the hub, is short, blobby, patchy, or does
+  not taper (a straight band through the hub region, like the horizon, is not two blades);
+- where the width bulges above its linear trend something is merged with the arm (the nacelle at
+  the root, a cloud at the tip, the horizon crossing): those centre points are left out, and a jump
+  of the width ends the arm;
+- robust lines through the centre points are the arm's root axis (the hub's evidence) and its full
+  axis (its angle, for straight blades); for a straight blade both pass through the true hub
+  whatever guess they were measured from, which is why the hub converges in a pass or two.
+
+The edge segments lying along a blade are its edge lines (the paper's grouping of segments by angle
+into blades, two per blade); `hub.axis_from: edges` takes the blade axis as their bisector instead.
+
+All pixel parameters are given for the full-resolution image; functions that work on a shrunk mask
+take its `scale` and convert them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import List, Optional, Tuple
+
+import cv2
+import numpy as np
+
+from wind_turbine_inspection.detection.config import AnglesConfig, GroupingConfig, HubConfig, TowerConfig
+
+TWO_PI = 2.0 * math.pi
+DOWN = 1.5 * math.pi  # straight down in the image (v grows)
+_MIN_HUB_DISK_PX = 3.0
+_MIN_WIDTH_PX = 0.3  # a circle cutting less coverage than this has left the arm
+_BULGE_RATIO, _BULGE_PX = 1.25, 1.5  # centre points where the width exceeds trend x ratio + px are not used
+
+
+def wrap_pi(angle):
+    """Angle difference in (-pi, pi]."""
+    return (np.asarray(angle) + math.pi) % TWO_PI - math.pi
+
+
+def image_angle(du, dv):
+    """Our angle of an image vector: CCW from +u with v down, in [0, 2 pi)."""
+    return np.arctan2(-np.asarray(dv, dtype=np.float64), np.asarray(du, dtype=np.float64)) % TWO_PI
+
+
+def direction_vector(angle: float) -> np.ndarray:
+    return np.array([math.cos(angle), -math.sin(angle)])
+
+
+@dataclasses.dataclass
+class Arm:
+    """One arm around the hub: an angular run of rays and its region of the polar image."""
+
+    index: int  # in its view
+    kind: str = "clutter"  # blade, tower or clutter
+    reason: str = ""  # why it is not a blade
+    direction: float = 0.0  # rad, outwards along its root axis
+    length: float = 0.0  # hub to tip, px
+    extent: float = 0.0  # radial extent beyond the hub disk, px
+    reach: float = 0.0  # farthest ray of its run, px from the hub
+    tip: Optional[np.ndarray] = None
+    axis_point: Optional[np.ndarray] = None  # the root axis (the hub's evidence)
+    axis_direction: Optional[np.ndarray] = None  # unit, outwards
+    axis_weight: float = 0.0
+    full_direction: Optional[np.ndarray] = None  # the whole arm's axis, outwards
+    hub_offset: float = 0.0  # distance of the root axis from the hub it was measured from
+    root_width: float = 0.0
+    far_width: float = 0.0
+    taper: float = 0.0  # relative width change from root to tip by its trend (negative: narrows)
+    fill: float = 0.0  # fraction of its radii with mask
+    reaches_border: bool = False
+    centre_line: Optional[np.ndarray] = None  # N x 2 image points (debugging, overlays)
+    segment_ids: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0, int))
+    edge_length: float = 0.0
+    inferred: bool = False
+
+    def score(self) -> float:
+        return self.length * (0.5 + self.fill) + 0.25 * self.edge_length
+
+    def scaled(self, factor: float) -> Arm:
+        """This arm's geometry in an image `factor` times larger (pixel centres kept)."""
+        def point(p):
+            return None if p is None else (p + 0.5) * factor - 0.5
+
+        return dataclasses.replace(
+            self, length=self.length * factor, extent=self.extent * factor, reach=self.reach * factor,
+            tip=point(self.tip), axis_point=point(self.axis_point), hub_offset=self.hub_offset * factor,
+            root_width=self.root_width * factor, far_width=self.far_width * factor,
+            centre_line=point(self.centre_line), edge_length=self.edge_length * factor)
+
+
+@dataclasses.dataclass
+class PolarView:
+    """The mask resampled around one hub guess: rows are our angles (CCW, `step` apart), columns radii.
+
+    `coverage` is the interpolated mask (0..1), so a blade's edge pixels keep their sub-pixel share;
+    `reach` is, per ray, where it leaves the mask for good (gaps up to `ray_gap_px` crossed).
+    """
+
+    hub: np.ndarray
+    disk_radius: float
+    step: float  # rad between rows
+    radius_step: float  # px between columns
+    coverage: np.ndarray  # float32, rays x radii
+    binary: np.ndarray  # uint8, coverage >= 0.5
+    reach: np.ndarray  # px from the hub, per ray
+    image_shape: Tuple[int, int]
+
+    @property
+    def first_column(self) -> int:
+        return min(self.coverage.shape[1] - 1, int(math.ceil(self.disk_radius / self.radius_step)))
+
+
+def hub_blob_radius(mask: np.ndarray, hub: np.ndarray, window: int = 48) -> float:
+    """Radius of the mask's blob at the hub (the spinner, the nacelle): distance to the nearest background."""
+    height, width = mask.shape[:2]
+    u, v = int(round(hub[0])), int(round(hub[1]))
+    if not (0 <= u < width and 0 <= v < height) or mask[v, u] < 128:
+        return 0.0
+    x0, y0 = max(0, u - window), max(0, v - window)
+    x1, y1 = min(width, u + window + 1), min(height, v + window + 1)
+    patch = np.where(mask[y0:y1, x0:x1] >= 128, 255, 0).astype(np.uint8)
+    # the image border counts as background only where the mask does not run into it
+    padded = cv2.copyMakeBorder(patch, 1, 1, 1, 1, cv2.BORDER_REPLICATE)
+    distance = cv2.distanceTransform(padded, cv2.DIST_L2, 5)
+    return float(distance[v - y0 + 1, u - x0 + 1])
+
+
+def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: GroupingConfig, scale: float = 1.0,
+               max_radius: Optional[float] = None) -> PolarView:
+    """Resample the mask around the hub (one cv2.warpPolar) and find each ray's reach.
+
+    `scale` is the mask's size relative to the full image (pixel parameters are converted);
+    `max_radius` limits the rays (default: to the farthest image corner).
+    """
+    height, width = mask.shape[:2]
+    hub = np.asarray(hub, np.float64)
+    corners = np.array([[0, 0], [width - 1, 0], [0, height - 1], [width - 1, height - 1]], np.float64)
+    radius = float(np.hypot(*(corners - hub).T).max()) + 2.0
+    if max_radius is not None:
+        radius = min(radius, max(8.0, float(max_radius)))
+    step_px = max(0.5, config.ray_step_px * scale) if scale < 1.0 else config.ray_step_px
+    columns = max(4, int(math.ceil(radius / step_px)))
+    n = config.rays
+    polar = cv2.warpPolar(mask, (columns, n), (float(hub[0]), float(hub[1])), radius,
+                          cv2.INTER_LINEAR + cv2.WARP_POLAR_LINEAR)
+    # OpenCV's rows turn clockwise on the screen from +u; ours turn counter-clockwise
+    polar = polar[(-np.arange(n)) % n]
+    radius_step = radius / columns
+    disk_radius = max(_MIN_HUB_DISK_PX * scale, float(disk_radius))
+    start = min(columns - 1, int(math.ceil(disk_radius / radius_step)))
+    binary = (polar >= 128).astype(np.uint8)
+    empty = 1 - binary[:, start:]
+    gap = max(1, int(round(config.ray_gap_px * scale / radius_step)))
+    if gap > 1:
+        # a column starts a real gap only if the next `gap` columns are all empty
+        empty = cv2.erode(empty, np.ones((1, gap), np.uint8), anchor=(0, 0), borderType=cv2.BORDER_CONSTANT,
+                          borderValue=1)
+    ends = np.where(empty.any(axis=1), np.argmax(empty, axis=1), empty.shape[1])
+    return PolarView(hub=hub, disk_radius=disk_radius, step=TWO_PI / n, radius_step=radius_step,
+                     coverage=polar.astype(np.float32) * np.float32(1.0 / 255.0), binary=binary,
+                     reach=(start + ends) * radius_step, image_shape=(height, width))
+
+
+def ray_runs(view: PolarView, min_ray: float) -> List[np.ndarray]:
+    """Row indices of each arm: circular runs of rays reaching `min_ray` beyond the disk, split where
+    the reach dips between two arms."""
+    good = view.reach >= view.disk_radius + min_ray
+    n = len(good)
+    if not good.any():
+        return []
+    if good.all():
+        return _split_at_valleys(np.arange(n), view.reach)
+    shift = int(np.argmin(good))  # start the scan at a bad ray
+    order = (np.arange(n) + shift) % n
+    edges = np.diff(np.concatenate([[0], good[order].astype(np.int8), [0]]))
+    starts, stops = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
+    runs = []
+    for a, b in zip(starts, stops):
+        runs.extend(_split_at_valleys(order[a:b], view.reach))
+    return runs
+
+
+def _split_at_valleys(run: np.ndarray, reach: np.ndarray, depth: float = 0.6) -> List[np.ndarray]:
+    """Split a run of rays where their reach dips below `depth` x the lower of the peaks either side
+    (two blades seen through the hub blob, a blade beside the tower)."""
+    if len(run) < 5:
+        return [run]
+    r = reach[run]
+    smooth = np.convolve(np.pad(r, 2, mode="edge"), np.ones(5) / 5.0, mode="valid")
+    interior = np.nonzero((smooth[1:-1] <= smooth[:-2]) & (smooth[1:-1] < smooth[2:]))[0] + 1
+    if not len(interior):
+        return [run]
+    left_peak = np.maximum.accumulate(smooth)
+    right_peak = np.maximum.accumulate(smooth[::-1])[::-1]
+    pieces, start = [], 0
+    for k in interior:
+        if smooth[k] < depth * min(left_peak[k], right_peak[k]) and k + 1 > start:
+            pieces.append(run[start:k + 1])
+            start = k + 1
+            left_peak = np.maximum.accumulate(np.concatenate([np.zeros(start), smooth[start:]]))
+    pieces.append(run[start:])
+    return [p for p in pieces if len(p)]
+
+
+def measure_arms(view: PolarView, config: GroupingConfig, hub_config: HubConfig, angles_config: AnglesConfig,
+                 scale: float = 1.0) -> List[Arm]:
+    """The arms around the hub, each measured on its region of the polar image."""
+    min_length = config.min_blade_length_px * scale
+    runs = [run for run in ray_runs(view, config.min_ray_px * scale)
+            if view.reach[run].max() >= min(min_length, view.disk_radius + 3.0 * scale)]
+    n = len(view.reach)
+    margin = int(math.ceil(math.radians(config.arm_margin_deg) / view.step))
+    first = view.first_column
+    claimed = np.full(n, -1)
+    for k, run in enumerate(runs):
+        claimed[run] = k
+    arms = []
+    for k, run in enumerate(runs):
+        before, after = np.arange(run[0] - margin, run[0]), np.arange(run[-1] + 1, run[-1] + 1 + margin)
+        rows = np.concatenate([before, run, after]) % n
+        rows = rows[(claimed[rows] == k) | (claimed[rows] == -1)]  # not into a neighbour's rays
+        last = min(view.binary.shape[1], int(math.ceil(view.reach[run].max() / view.radius_step)) + 2)
+        if last <= first + 2:
+            continue
+        window = view.binary[rows, first:last]
+        count, labels = cv2.connectedComponents(window, connectivity=8)
+        if count > 2:
+            # keep only what is connected to the disk through this run's own rays
+            own = claimed[rows] == k
+            seeds = np.unique(labels[own, :2])
+            seeds = seeds[seeds > 0]
+            if not len(seeds):
+                continue
+            keep = np.zeros(count, np.uint8)
+            keep[seeds] = 1
+            region = keep[labels]
+        else:
+            region = window
+        arm = Arm(index=k, reach=float(view.reach[run].max()))
+        _measure(arm, view, rows, first, region, config, hub_config, angles_config, scale)
+        arms.append(arm)
+    return arms
+
+
+def _measure(arm: Arm, view: PolarView, rows: np.ndarray, first: int, region: np.ndarray, config: GroupingConfig,
+             hub_config: HubConfig, angles_config: AnglesConfig, scale: float) -> None:
+    """Width profile, centre line, root axis, full axis and tip of one arm from its polar region."""
+    hub = view.hub
+    # the region grown by one sample keeps the partial coverage of the edges (sub-pixel)
+    grown = cv2.dilate(region, _KERNEL_3x3)
+    cover = view.coverage[rows, first:first + region.shape[1]] * grown
+    rho = (first + np.arange(region.shape[1])) * view.radius_step
+    total = cover.sum(axis=0)
+    widths = total * rho * view.step  # px across, per radius
+    present = np.nonzero(widths > _MIN_WIDTH_PX * scale)[0]
+    if len(present) < 3:
+        arm.reason = "too small"
+        return
+    end = _cut_at_jump(widths[:present[-1] + 1], config.width_jump, 2.0 * scale)
+    widths, cover, rho, total = widths[:end], cover[:, :end], rho[:end], total[:end]
+    extent = float(rho[-1] - view.disk_radius)
+    arm.extent = max(extent, 0.0)
+    on = widths > _MIN_WIDTH_PX * scale
+    arm.fill = float(on.mean())
+    part = max(1, len(widths) // 4)
+    arm.root_width = float(np.mean(widths[:part]))
+    arm.far_width = float(np.mean(widths[-part:]))
+    # the centre line: per radius, the coverage-weighted mean angle
+    middle = float(rows[len(rows) // 2]) * view.step
+    offsets = wrap_pi(rows * view.step - middle)
+    safe = np.where(total > 1e-6, total, 1.0)
+    angles = middle + (offsets @ cover) / safe
+    cx = hub[0] + rho * np.cos(angles)
+    cy = hub[1] - rho * np.sin(angles)
+    ok = on.copy()
+    trend = _width_trend(rho[ok], widths[ok])
+    if trend is not None:
+        expected = trend[0] + trend[1] * rho
+        ok &= widths <= _BULGE_RATIO * np.maximum(expected, 0.0) + _BULGE_PX * scale
+        arm.taper = trend[1] * extent / (float(np.mean(np.abs(expected))) + 1e-6)
+    px, py, pw, pr = cx[ok], cy[ok], widths[ok], rho[ok]
+    if len(px) < 3 or extent < 3.0 * scale:
+        arm.reason = "too short"
+        return
+    height, width = view.image_shape
+    arm.reaches_border = bool(px.min() <= 1 or py.min() <= 1 or px.max() >= width - 2 or py.max() >= height - 2)
+    arm.centre_line = np.column_stack([px, py])
+    tail = pr >= pr[-1] - max(1.5 * scale, angles_config.tip_fraction * extent)
+    arm.tip = np.array([np.average(px[tail], weights=pw[tail]), np.average(py[tail], weights=pw[tail])])
+    arm.length = float(math.hypot(arm.tip[0] - hub[0], arm.tip[1] - hub[1]))
+    weights = np.sqrt(pw)
+    root = pr <= view.disk_radius + hub_config.root_fraction * extent
+    if root.sum() < 3:
+        root = np.ones(len(pr), bool)
+    fitted = _robust_line(px[root], py[root], weights[root])
+    if fitted is None:
+        arm.reason = "no axis"
+        return
+    point, direction, scatter, used = fitted
+    if direction @ (point - hub) < 0:
+        direction = -direction
+    arm.axis_point, arm.axis_direction = point, direction
+    arm.direction = float(image_angle(direction[0], direction[1]))
+    arm.hub_offset = float(abs((hub[0] - point[0]) * direction[1] - (hub[1] - point[1]) * direction[0]))
+    span = float(pr[root].max() - pr[root].min()) + 1.0
+    # a line's weight: how well its direction is known (points, their scatter, the span they cover)
+    arm.axis_weight = float(math.sqrt(used) * span / (scatter + 0.3 * scale))
+    full = fitted if root.all() else _robust_line(px, py, weights)
+    full_direction = direction if full is None else full[1]
+    arm.full_direction = full_direction if full_direction @ direction >= 0 else -full_direction
+
+
+_KERNEL_3x3 = np.ones((3, 3), np.uint8)
+
+
+def _weighted_line_fit(x: np.ndarray, y: np.ndarray) -> Tuple[float, float]:
+    """(intercept, slope) of y against x by least squares."""
+    mx, my = float(x.mean()), float(y.mean())
+    dx = x - mx
+    denominator = float(dx @ dx)
+    slope = float(dx @ (y - my)) / denominator if denominator > 1e-12 else 0.0
+    return my - slope * mx, slope
+
+
+def _width_trend(rho: np.ndarray, widths: np.ndarray, rounds: int = 3) -> Optional[Tuple[float, float]]:
+    """(intercept, slope) of the width along an arm, fitted without the radii where it bulges."""
+    if len(rho) < 3:
+        return None
+    keep = np.ones(len(rho), bool)
+    fit = None
+    for _ in range(rounds):
+        if keep.sum() < 3:
+            break
+        fit = _weighted_line_fit(rho[keep], widths[keep])
+        residual = widths - (fit[0] + fit[1] * rho)
+        spread = 1.4826 * float(np.median(np.abs(residual[keep]))) + 0.3
+        new_keep = residual <= 2.5 * spread
+        if np.array_equal(new_keep, keep):
+            break
+        keep = new_keep
+    return fit
+
+
+def _principal_axis(xs: np.ndarray, ys: np.ndarray, w: np.ndarray):
+    """(centroid, unit major axis, major variance, minor variance) of a weighted point set."""
+    total = float(w.sum())
+    mx, my = float(xs @ w) / total, float(ys @ w) / total
+    dx, dy = xs - mx, ys - my
+    wdx, wdy = w * dx, w * dy
+    sxx, syy, sxy = float(wdx @ dx) / total, float(wdy @ dy) / total, float(wdx @ dy) / total
+    half_trace, det = 0.5 * (sxx + syy), sxx * syy - sxy * sxy
+    root = math.sqrt(max(half_trace * half_trace - det, 0.0))
+    major, minor = half_trace + root, half_trace - root
+    if abs(sxy) > 1e-12:
+        axis = np.array([major - syy, sxy])
+    else:
+        axis = np.array([1.0, 0.0]) if sxx >= syy else np.array([0.0, 1.0])
+    return np.array([mx, my]), axis / math.hypot(axis[0], axis[1]), major, max(minor, 0.0)
+
+
+def _robust_line(xs: np.ndarray, ys: np.ndarray, w: np.ndarray, rounds: int = 2):
+    """(point, unit direction, rms distance, points used) of a weighted total-least-squares line,
+    re-fitted without the points beyond 3 robust sigmas; None for fewer than 3 points."""
+    keep = np.ones(len(xs), bool)
+    result = None
+    for _ in range(rounds + 1):
+        if keep.sum() < 3:
+            break
+        centre, axis, _, _ = _principal_axis(xs[keep], ys[keep], w[keep])
+        distance = np.abs((xs - centre[0]) * axis[1] - (ys - centre[1]) * axis[0])
+        rms = math.sqrt(float((w[keep] * distance[keep] ** 2).sum() / w[keep].sum()))
+        result = (centre, axis, rms, int(keep.sum()))
+        sigma = 1.4826 * float(np.median(distance[keep])) + 0.2
+        new_keep = distance <= 3.0 * sigma
+        if new_keep.sum() < 3 or np.array_equal(new_keep, keep):
+            break
+        keep = new_keep
+    return result
+
+
+def _cut_at_jump(widths: np.ndarray, jump: float, jump_px: float) -> int:
+    """Where an arm's width suddenly grows beyond `jump` x its narrowest so far (a cloud merged with a
+    blade's tip), the arm ends: the number of radii kept."""
+    n = len(widths)
+    if n < 8 or jump <= 0:
+        return n
+    running = np.minimum.accumulate(np.maximum(widths, _MIN_WIDTH_PX))
+    start = max(4, n // 4)
+    limit = jump * running[start - 1:n - 1] + jump_px
+    above = (widths[start:] > limit) & (np.append(widths[start + 1:], widths[-1]) > limit)
+    hits = np.nonzero(above)[0]
+    return int(start + hits[0]) if len(hits) else n
+
+
+def classify_arms(arms: List[Arm], config: GroupingConfig, tower_config: TowerConfig, slack_px: float = 0.0,
+                  scale: float = 1.0) -> None:
+    """Blade, tower or clutter. `slack_px` (in the view's pixels) widens the "points at the hub" test
+    by the uncertainty of the hub guess."""
+    for arm in arms:
+        if arm.reason:
+            arm.kind = "clutter"
+            continue
+        near_end = max(0.0, arm.length - arm.extent)
+        radial_limit = slack_px + config.radial_tolerance_px * scale + config.radial_tolerance * (
+            near_end + 0.5 * arm.extent)
+        if tower_config.reject and arm.taper >= tower_config.min_widening and _tower_direction(arm, tower_config):
+            arm.kind, arm.reason = "tower", "widens away from the hub"
+        elif arm.hub_offset > radial_limit:
+            arm.reason = f"does not point at the hub ({arm.hub_offset:.0f} px off)"
+        elif arm.length < config.min_blade_length_px * scale:
+            arm.reason = "too short"
+        elif arm.taper > -config.min_taper:
+            arm.reason = "does not taper"
+        elif arm.fill < config.min_mask_fill:
+            arm.reason = "patchy along its axis"
+        elif arm.root_width > config.max_width_ratio * arm.extent:
+            arm.reason = "too wide for its length"
+        else:
+            arm.kind = "blade"
+    longest = max((a.length for a in arms if a.kind == "blade"), default=0.0)
+    for arm in arms:
+        if arm.kind == "blade" and arm.length < config.min_relative_length * longest:
+            arm.kind, arm.reason = "clutter", "much shorter than the longest blade"
+
+
+def _tower_direction(arm: Arm, tower_config: TowerConfig) -> bool:
+    return abs(float(wrap_pi(arm.direction - DOWN))) <= math.radians(tower_config.max_tilt_deg)
+
+
+def select_blades(arms: List[Arm], hub: np.ndarray, config: GroupingConfig) -> List[Arm]:
+    """The best-scoring blade arms, at most n_blades, at least min_blade_separation_deg apart."""
+    chosen: List[Arm] = []
+    for arm in sorted((a for a in arms if a.kind == "blade"), key=lambda a: -a.score()):
+        if len(chosen) >= config.n_blades:
+            break
+        angle = tip_angle(arm, hub)
+        if all(abs(float(wrap_pi(angle - tip_angle(c, hub)))) >= math.radians(config.min_blade_separation_deg)
+               for c in chosen):
+            chosen.append(arm)
+    return chosen
+
+
+def tip_angle(arm: Arm, hub: np.ndarray) -> float:
+    if arm.tip is not None:
+        d = arm.tip - hub
+        if math.hypot(d[0], d[1]) > 1e-6:
+            return float(image_angle(d[0], d[1]))
+    return arm.direction
+
+
+def blade_angle(arm: Arm, source: str, hub: np.ndarray) -> float:
+    """The blade's angle: its fitted axis direction (`axis`), or the hub-to-tip direction (`tip`)."""
+    if arm.inferred:
+        return arm.direction
+    if source == "axis" and arm.full_direction is not None:
+        return float(image_angle(arm.full_direction[0], arm.full_direction[1]))
+    return tip_angle(arm, hub)
+
+
+def assign_segments(arms: List[Arm], segments: np.ndarray, hub: np.ndarray, config: GroupingConfig) -> None:
+    """Give each arm the edge segments lying along it: within its angular extent seen from the hub and
+    pointing (roughly) at the hub, as a blade's edges do."""
+    if not len(segments) or not arms:
+        return
+    s = segments.astype(np.float64)
+    a, b = s[:, 0:2] - hub, s[:, 2:4] - hub
+    middle = 0.5 * (a + b)
+    d = b - a
+    lengths = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-9)
+    r_mid = np.hypot(middle[:, 0], middle[:, 1])
+    offset = np.abs(a[:, 0] * d[:, 1] - a[:, 1] * d[:, 0]) / lengths  # the segment line's distance from the hub
+    theta = image_angle(middle[:, 0], middle[:, 1])
+    taken = np.zeros(len(s), bool)
+    for arm in sorted(arms, key=lambda x: -x.extent):
+        if arm.axis_direction is None:
+            continue
+        direction = float(image_angle(arm.axis_direction[0], arm.axis_direction[1]))
+        half_width = 0.5 * max(arm.root_width, 2.0) + 3.0
+        cone = np.arctan2(half_width, np.maximum(r_mid, 1.0)) + math.radians(config.arm_margin_deg)
+        along = (np.abs(wrap_pi(theta - direction)) <= cone) & (r_mid <= arm.length + 5.0)
+        radial = offset <= half_width + config.radial_tolerance * r_mid + 3.0
+        mine = along & radial & ~taken
+        taken |= mine
+        arm.segment_ids = np.nonzero(mine)[0]
+        arm.edge_length = float(lengths[mine].sum())
+
+
+def edge_axis(arm: Arm, segments: np.ndarray) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+    """(point, unit direction) of the bisector of the arm's two edge lines, or None without both edges."""
+    if arm.axis_point is None or len(arm.segment_ids) < 2:
+        return None
+    s = segments[arm.segment_ids].astype(np.float64)
+    middle = 0.5 * (s[:, 0:2] + s[:, 2:4])
+    across = np.array([-arm.axis_direction[1], arm.axis_direction[0]])
+    side = (middle - arm.axis_point) @ across
+    lines = []
+    for chosen in (side > 0, side < 0):
+        if not chosen.any():
+            return None
+        points = np.vstack([s[chosen, 0:2], s[chosen, 2:4]])
+        w = np.tile(np.hypot(s[chosen, 2] - s[chosen, 0], s[chosen, 3] - s[chosen, 1]), 2)
+        centre, direction, _, _ = _principal_axis(points[:, 0], points[:, 1], w)
+        if direction @ arm.axis_direction < 0:
+            direction = -direction
+        lines.append((centre, direction))
+    (p1, d1), (p2, d2) = lines
+    direction = d1 + d2
+    return 0.5 * (p1 + p2), direction / np.linalg.norm(direction)
+
+
+def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: GroupingConfig,
+                 tower_config: TowerConfig) -> Optional[Arm]:
+    """A blade hidden by the tower: one blade missing, the tower in the widest gap the others leave.
+
+    It is reported along the tower's axis as seen from the hub (behind the tower from below, or in
+    front of it from the side, it points where the tower does), as long as the others.
+    """
+    if not tower_config.infer_hidden_blade or len(blades) != config.n_blades - 1 or len(blades) < 2:
+        return None
+    towers = [a for a in arms if a.kind == "tower" and a.centre_line is not None]
+    if not towers:
+        return None
+    tower = max(towers, key=lambda a: a.extent)
+    angles = sorted(tip_angle(b, hub) for b in blades)
+    gaps = [((angles[(i + 1) % len(angles)] - angles[i]) % TWO_PI, i) for i in range(len(angles))]
+    widest, start = max(gaps)
+    far = tower.centre_line[-1]
+    tower_angle = float(image_angle(far[0] - hub[0], far[1] - hub[1]))
+    inside = (tower_angle - angles[start]) % TWO_PI
+    if widest < math.radians(100.0) or not (0.0 < inside < widest):
+        return None
+    length = min(float(np.median([b.length for b in blades])), tower.length)
+    return Arm(index=-1, kind="blade", reason="inferred behind the tower", direction=tower_angle, length=length,
+               tip=hub + direction_vector(tower_angle) * length, inferred=True)
+
+
+def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0, max_steps: int = 2000) -> None:
+    """Follow a curved blade from its measured tip to where the mask really ends.
+
+    The arm's rays stop where a curved blade bends away from them, short of the real tip; the label
+    convention (and the planner) want the hub-to-tip line. From the measured tip the blade is walked
+    in steps of `step_px`: each step looks across the current direction (as wide as the blade there
+    plus a margin) for mask pixels, re-centres on them, and turns with them; it ends where the slice
+    is empty. No library offers this ridge walk on a binary mask, hence the few lines here.
+    """
+    if arm.tip is None or arm.inferred:
+        return
+    height, width = mask.shape[:2]
+    point = np.asarray(arm.tip, np.float64)
+    direction = point - hub
+    norm = math.hypot(direction[0], direction[1])
+    if norm < 1e-6:
+        return
+    direction = direction / norm
+    if arm.full_direction is not None and arm.full_direction @ direction > 0.5:
+        # the outer part of the centre line points the way the blade goes on
+        line = arm.centre_line
+        if line is not None and len(line) >= 6:
+            tail = line[-max(3, len(line) // 5):]
+            d = tail[-1] - tail[0]
+            if math.hypot(d[0], d[1]) > 1.0:
+                direction = d / math.hypot(d[0], d[1])
+    half = max(3.0, 0.5 * arm.far_width + 2.0)
+    offsets = np.arange(-math.ceil(half), math.ceil(half) + 1, 1.0)
+    for _ in range(max_steps):
+        ahead = point + step_px * direction
+        across = np.array([-direction[1], direction[0]])
+        samples = ahead[None, :] + offsets[:, None] * across[None, :]
+        u = np.round(samples[:, 0]).astype(int)
+        v = np.round(samples[:, 1]).astype(int)
+        inside = (u >= 0) & (u < width) & (v >= 0) & (v < height)
+        if not inside.any():
+            break
+        hit = np.zeros(len(offsets), bool)
+        hit[inside] = mask[v[inside], u[inside]] >= 128
+        if not hit.any():
+            break
+        centre = ahead + float(offsets[hit].mean()) * across
+        turn = centre - point
+        length = math.hypot(turn[0], turn[1])
+        if length < 1e-6:
+            break
+        new_direction = turn / length
+        if new_direction @ direction < 0.8:  # a sharp turn is something else touching the blade
+            break
+        direction = 0.5 * (direction + new_direction)
+        direction /= math.hypot(direction[0], direction[1])
+        point = centre
+        # the slice narrows with the blade, so a neighbour beside the tip is not followed
+        half = max(2.0, min(half, 0.5 * float(hit.sum()) + 2.0))
+        offsets = np.arange(-math.ceil(half), math.ceil(half) + 1, 1.0)
+    arm.tip = point
+    arm.length = float(math.hypot(point[0] - hub[0], point[1] - hub[1]))

@@ -1,0 +1,193 @@
+"""Line segments of the turbine's edges: Gaussian blur, Canny (Sobel gradients), then the standard
+Hough transform, the probabilistic Hough transform, or LSD.
+
+All three return the same thing, an N x 4 float32 array of segments (u1, v1, u2, v2), longest first,
+so the grouping stage does not care which one found them:
+
+- `hough`: cv2.HoughLines votes (rho, theta) lines; an infinite line says nothing about where the
+  edge is, so each of the strongest lines is cut into the runs of edge pixels lying on it (gaps up
+  to `max_gap_px` bridged), and (`refine`) each run is re-fitted to its pixels with cv2.fitLine, so
+  the angle is not quantised to the accumulator's theta step.
+- `hough_p`: cv2.HoughLinesP gives segments directly; they are refined the same way.
+- `lsd`: cv2.createLineSegmentDetector on the blurred source; it has its own gradient and
+  validation (a contrario, no thresholds to tune), and sub-pixel endpoints. It skips Canny.
+
+Work is restricted to the bounding box of the mask (plus a margin): the rest of the image cannot
+hold turbine edges, and this is most of the time saved on a small turbine.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Tuple
+
+import cv2
+import numpy as np
+
+from wind_turbine_inspection.detection.config import EdgesConfig, LinesConfig
+
+_LSD_REFINE = {"none": cv2.LSD_REFINE_NONE, "std": cv2.LSD_REFINE_STD, "adv": cv2.LSD_REFINE_ADV}
+_EMPTY = np.zeros((0, 4), np.float32)
+
+
+def mask_roi(mask: np.ndarray, margin: int) -> Tuple[int, int, int, int]:
+    """(x0, y0, x1, y1) bounding box of the mask's pixels grown by `margin`, clipped; empty if no pixel."""
+    points = cv2.findNonZero(mask)
+    if points is None:
+        return 0, 0, 0, 0
+    x, y, w, h = cv2.boundingRect(points)
+    height, width = mask.shape[:2]
+    return max(0, x - margin), max(0, y - margin), min(width, x + w + margin), min(height, y + h + margin)
+
+
+def edge_source(gray: np.ndarray, mask: np.ndarray, config: EdgesConfig) -> np.ndarray:
+    """The image whose edges are the turbine's: the mask itself, or the grey image."""
+    return mask if config.source == "mask" else gray
+
+
+def blur(image: np.ndarray, config: EdgesConfig) -> np.ndarray:
+    if config.blur_ksize <= 1:
+        return image
+    return cv2.GaussianBlur(image, (config.blur_ksize, config.blur_ksize), config.blur_sigma)
+
+
+def canny(blurred: np.ndarray, mask: np.ndarray, config: EdgesConfig) -> np.ndarray:
+    edges = cv2.Canny(blurred, config.canny_low, config.canny_high, apertureSize=config.sobel_aperture,
+                      L2gradient=config.l2_gradient)
+    if config.source == "gray":
+        near = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * config.mask_margin_px + 1,) * 2))
+        edges = cv2.bitwise_and(edges, near)
+    return edges
+
+
+def detect_segments(gray: np.ndarray, mask: np.ndarray, edges_config: EdgesConfig,
+                    lines_config: LinesConfig) -> np.ndarray:
+    """Segments (N x 4 float32, image pixels) of the turbine's edges, longest first."""
+    margin = max(4, edges_config.blur_ksize + edges_config.mask_margin_px + 2)
+    x0, y0, x1, y1 = mask_roi(mask, margin)
+    if x1 - x0 < 4 or y1 - y0 < 4:
+        return _EMPTY
+    source = edge_source(gray, mask, edges_config)[y0:y1, x0:x1]
+    roi_mask = mask[y0:y1, x0:x1]
+    scale = lines_config.scale
+    if scale < 1.0:
+        size = (max(4, int(round((x1 - x0) * scale))), max(4, int(round((y1 - y0) * scale))))
+        source = cv2.resize(source, size, interpolation=cv2.INTER_AREA)
+        roi_mask = cv2.resize(roi_mask, size, interpolation=cv2.INTER_NEAREST)
+    blurred = blur(source, edges_config)
+    if lines_config.method == "lsd":
+        segments = _lsd(blurred, lines_config)
+    else:
+        edges = canny(blurred, roi_mask, edges_config)
+        if lines_config.method == "hough":
+            segments = _standard_hough(edges, lines_config)
+        else:
+            segments = _probabilistic_hough(edges, lines_config)
+        if lines_config.refine and len(segments):
+            segments = _refine(edges, segments)
+    if not len(segments):
+        return _EMPTY
+    segments = segments.astype(np.float32)
+    if scale < 1.0:
+        # pixel centres: x = (x_small + 0.5) / scale - 0.5
+        segments = (segments + 0.5) / scale - 0.5
+    lengths = np.hypot(segments[:, 2] - segments[:, 0], segments[:, 3] - segments[:, 1])
+    keep = lengths >= lines_config.min_length_px
+    segments, lengths = segments[keep], lengths[keep]
+    order = np.argsort(-lengths)[: lines_config.max_segments]
+    segments = segments[order]
+    segments[:, [0, 2]] += x0
+    segments[:, [1, 3]] += y0
+    return segments
+
+
+def _lsd(image: np.ndarray, config: LinesConfig) -> np.ndarray:
+    detector = cv2.createLineSegmentDetector(_LSD_REFINE[config.lsd_refine], config.lsd_scale, config.lsd_sigma_scale,
+                                             config.lsd_quant, config.lsd_ang_th, config.lsd_log_eps,
+                                             config.lsd_density_th, config.lsd_n_bins)
+    found = detector.detect(image)[0]
+    if found is None:
+        return _EMPTY
+    return found.reshape(-1, 4)
+
+
+def _probabilistic_hough(edges: np.ndarray, config: LinesConfig) -> np.ndarray:
+    found = cv2.HoughLinesP(edges, config.rho_px, math.radians(config.theta_deg), config.threshold,
+                            minLineLength=config.min_length_px, maxLineGap=config.max_gap_px)
+    if found is None:
+        return _EMPTY
+    return found.reshape(-1, 4).astype(np.float32)
+
+
+def _standard_hough(edges: np.ndarray, config: LinesConfig) -> np.ndarray:
+    """The strongest rho-theta lines, each cut into the runs of edge pixels within 1 px of it."""
+    found = cv2.HoughLines(edges, config.rho_px, math.radians(config.theta_deg), config.threshold)
+    if found is None:
+        return _EMPTY
+    lines = found.reshape(-1, 2)[: config.max_lines]
+    ys, xs = np.nonzero(edges)
+    points = np.column_stack([xs, ys]).astype(np.float32)
+    out = []
+    for rho, theta in _distinct_lines(lines, config):
+        c, s = math.cos(theta), math.sin(theta)
+        distance = points[:, 0] * c + points[:, 1] * s - rho
+        on = np.abs(distance) <= 1.0
+        if on.sum() < 2:
+            continue
+        along = points[on, 0] * -s + points[on, 1] * c
+        along.sort()
+        # runs of pixels along the line, split where the gap exceeds max_gap_px
+        breaks = np.nonzero(np.diff(along) > config.max_gap_px + 1.0)[0]
+        starts = np.concatenate([[0], breaks + 1])
+        ends = np.concatenate([breaks, [len(along) - 1]])
+        for a, b in zip(along[starts], along[ends]):
+            if b - a >= config.min_length_px:
+                out.append([rho * c - a * s, rho * s + a * c, rho * c - b * s, rho * s + b * c])
+    return np.asarray(out, np.float32) if out else _EMPTY
+
+
+def _distinct_lines(lines: np.ndarray, config: LinesConfig):
+    """Drop near-duplicates of stronger lines (HoughLines returns a ridge of neighbours per edge)."""
+    kept = []
+    for rho, theta in lines:
+        duplicate = False
+        for r, t in kept:
+            dt = abs(theta - t)
+            if dt < math.radians(2.0) and abs(rho - r) < 2.0:
+                duplicate = True
+                break
+            if abs(dt - math.pi) < math.radians(2.0) and abs(rho + r) < 2.0:
+                duplicate = True
+                break
+        if not duplicate:
+            kept.append((float(rho), float(theta)))
+    return kept
+
+
+def _refine(edges: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Re-fit each segment to the edge pixels within 1.5 px of it (total least squares), keeping its extent."""
+    ys, xs = np.nonzero(edges)
+    if len(xs) < 2:
+        return segments
+    points = np.column_stack([xs, ys]).astype(np.float64)
+    out = segments.astype(np.float64).copy()
+    for i, (u1, v1, u2, v2) in enumerate(segments.astype(np.float64)):
+        d = np.array([u2 - u1, v2 - v1])
+        length = float(np.hypot(*d))
+        if length < 1e-6:
+            continue
+        d /= length
+        rel = points - (u1, v1)
+        along = rel @ d
+        across = rel[:, 0] * -d[1] + rel[:, 1] * d[0]
+        near = (np.abs(across) <= 1.5) & (along >= -1.0) & (along <= length + 1.0)
+        if near.sum() < 4:
+            continue
+        p = points[near]
+        centre = p.mean(axis=0)
+        cov = np.cov((p - centre).T)
+        w, v = np.linalg.eigh(cov)
+        direction = v[:, 1] if v[:, 1] @ d >= 0 else -v[:, 1]
+        t = (p - centre) @ direction
+        out[i] = [*(centre + direction * t.min()), *(centre + direction * t.max())]
+    return out.astype(np.float32)

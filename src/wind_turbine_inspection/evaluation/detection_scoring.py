@@ -1,0 +1,180 @@
+"""Scoring turbine detections against labels: the figures of issue 4 (bench/detect_real.py,
+bench/detect_sim.py) and the transforms that carry a label through a geometric or photometric change.
+
+A label is what `../shared/datasets/real_turbine/labels.csv` holds per image (or what the
+simulator's detection truth gives): the hub pixel, the blade angles in degrees (CCW from +u with v
+down, 90 = up), and which blades are wholly visible. Angles are matched one to one, each labelled
+blade to the nearest unused detected angle, so a missing blade counts as missing, not as the error to
+its neighbour.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+import os
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import cv2
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class Label:
+    image: str  # the file's base name
+    hub_uv: Optional[Tuple[float, float]]  # None: no turbine in the image (a negative)
+    angles_deg: Tuple[float, ...] = ()
+    fully_visible: Tuple[bool, ...] = ()
+
+
+@dataclasses.dataclass(frozen=True)
+class Score:
+    """One image's detection against its label."""
+
+    image: str
+    labelled: bool  # the label shows a turbine
+    detected: bool
+    hub_error_px: float = math.nan
+    angle_errors_deg: Tuple[float, ...] = ()  # per labelled blade that was matched
+    blades_detected: int = 0
+    blades_labelled: int = 0
+    ms: float = math.nan
+
+
+def load_labels(path: os.PathLike) -> List[Label]:
+    """labels.csv: image,hub_u,hub_v,blade_angles_deg,blades_fully_visible[,note]; an empty hub is a negative."""
+    labels = []
+    with open(path, newline="") as stream:
+        for row in csv.DictReader(stream):
+            angles = tuple(float(a) for a in row.get("blade_angles_deg", "").split(";") if a.strip())
+            visible = tuple(v.strip() == "1" for v in row.get("blades_fully_visible", "").split(";") if v.strip())
+            hub = None
+            if row.get("hub_u", "").strip() and row.get("hub_v", "").strip():
+                hub = (float(row["hub_u"]), float(row["hub_v"]))
+            labels.append(Label(row["image"], hub, angles, visible or (True,) * len(angles)))
+    return labels
+
+
+def angle_difference_deg(a: float, b: float) -> float:
+    """|a - b| on the circle, degrees in [0, 180]."""
+    return abs((a - b + 180.0) % 360.0 - 180.0)
+
+
+def match_angles(labelled: Sequence[float], detected: Sequence[float]) -> List[Tuple[int, float]]:
+    """(labelled index, error in degrees) for each labelled blade matched to its own detected blade:
+    the closest pairs first, each angle used once."""
+    pairs = sorted((angle_difference_deg(t, d), i, j) for i, t in enumerate(labelled) for j, d in enumerate(detected))
+    used_t, used_d, matched = set(), set(), []
+    for error, i, j in pairs:
+        if i in used_t or j in used_d:
+            continue
+        used_t.add(i)
+        used_d.add(j)
+        matched.append((i, error))
+    return sorted(matched)
+
+
+def score_detection(label: Label, detected: bool, hub_uv, angles_deg: Sequence[float], ms: float = math.nan,
+                    max_angle_error_deg: float = 20.0) -> Score:
+    """A detected blade counts only when within `max_angle_error_deg` of a labelled one."""
+    if label.hub_uv is None:
+        return Score(label.image, False, bool(detected), ms=ms, blades_detected=len(angles_deg) if detected else 0)
+    if not detected:
+        return Score(label.image, True, False, blades_labelled=len(label.angles_deg), ms=ms)
+    error = math.hypot(hub_uv[0] - label.hub_uv[0], hub_uv[1] - label.hub_uv[1])
+    matched = match_angles(label.angles_deg, angles_deg)
+    errors = tuple(e for _, e in matched)
+    good = sum(1 for e in errors if e <= max_angle_error_deg)
+    return Score(label.image, True, True, error, errors, good, len(label.angles_deg), ms)
+
+
+def summarise(scores: Sequence[Score]) -> Dict[str, float]:
+    """The issue's figures over a set of scored images (NaN where there is nothing to measure)."""
+    positives = [s for s in scores if s.labelled]
+    negatives = [s for s in scores if not s.labelled]
+    found = [s for s in positives if s.detected]
+    hub = np.array([s.hub_error_px for s in found], float)
+    angles = np.array([e for s in found for e in s.angle_errors_deg], float)
+    times = np.array([s.ms for s in scores if math.isfinite(s.ms)], float)
+
+    def stat(values, q):
+        return float(np.percentile(values, q)) if len(values) else math.nan
+
+    return {
+        "images": len(scores),
+        "positives": len(positives),
+        "negatives": len(negatives),
+        "detection_rate": len(found) / len(positives) if positives else math.nan,
+        "false_positive_rate": sum(s.detected for s in negatives) / len(negatives) if negatives else math.nan,
+        "hub_median_px": stat(hub, 50),
+        "hub_p90_px": stat(hub, 90),
+        "hub_p95_px": stat(hub, 95),
+        "angle_median_deg": stat(angles, 50),
+        "angle_p90_deg": stat(angles, 90),
+        "all_blades_rate": (sum(1 for s in positives if s.detected and s.blades_detected >= s.blades_labelled)
+                            / len(positives)) if positives else math.nan,
+        "ms_median": stat(times, 50),
+        "ms_p95": stat(times, 95),
+    }
+
+
+# --- transforms that carry the label along ----------------------------------------------------------
+
+@dataclasses.dataclass(frozen=True)
+class ImageTransform:
+    """A similarity (rotation about the image centre, scale, shift), optional mirror, and an exposure gain.
+
+    The image keeps its size; content moved outside is lost and the uncovered border is filled with
+    the reflected image (a constant border would add straight edges the detector could take for lines).
+    """
+
+    name: str
+    rotation_deg: float = 0.0  # CCW on the screen
+    scale: float = 1.0
+    shift_px: Tuple[float, float] = (0.0, 0.0)
+    mirror: bool = False  # left-right
+    gain: float = 1.0  # exposure: pixel values times this, clipped
+
+    def matrix(self, width: int, height: int) -> np.ndarray:
+        centre = ((width - 1) / 2.0, (height - 1) / 2.0)
+        m = cv2.getRotationMatrix2D(centre, self.rotation_deg, self.scale)
+        m[:, 2] += self.shift_px
+        if self.mirror:
+            flip = np.array([[-1.0, 0.0, width - 1.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+            m = (np.vstack([m, [0.0, 0.0, 1.0]]) @ flip)[:2]
+        return m
+
+    def apply(self, image: np.ndarray, label: Label) -> Tuple[np.ndarray, Label]:
+        height, width = image.shape[:2]
+        m = self.matrix(width, height)
+        out = image
+        if not np.allclose(m, [[1, 0, 0], [0, 1, 0]]):
+            out = cv2.warpAffine(image, m, (width, height), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT_101)
+        if self.gain != 1.0:
+            out = np.clip(out.astype(np.float32) * self.gain, 0, 255).astype(np.uint8)
+        if label.hub_uv is None:
+            return out, label
+        hub = m @ np.array([label.hub_uv[0], label.hub_uv[1], 1.0])
+        angles = []
+        for a in label.angles_deg:
+            if self.mirror:
+                a = 180.0 - a
+            angles.append((a + self.rotation_deg) % 360.0)
+        return out, dataclasses.replace(label, hub_uv=(float(hub[0]), float(hub[1])), angles_deg=tuple(angles))
+
+
+def standard_transforms() -> List[ImageTransform]:
+    """The robustness set of bench/detect_real.py: every image under each of these."""
+    return [
+        ImageTransform("identity"),
+        ImageTransform("rotate+30", rotation_deg=30.0),
+        ImageTransform("rotate-45", rotation_deg=-45.0),
+        ImageTransform("rotate+90", rotation_deg=90.0),
+        ImageTransform("scale0.7", scale=0.7),
+        ImageTransform("scale1.2", scale=1.2, shift_px=(0.0, -60.0)),
+        ImageTransform("shift", shift_px=(-80.0, -120.0)),
+        ImageTransform("mirror", mirror=True),
+        ImageTransform("darker", gain=0.6),
+        ImageTransform("brighter", gain=1.15),
+    ]

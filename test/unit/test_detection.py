@@ -1,0 +1,154 @@
+"""The turbine detector (issue 4): drawn turbines at every blade phase, images without a turbine,
+bad input, the configuration schema, and the simulator's own paper_sim frame."""
+
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from wind_turbine_inspection.detection import TurbineDetector, detector_config_from_mapping, load_detector_config
+from wind_turbine_inspection.evaluation.detection_scoring import angle_difference_deg
+from wind_turbine_inspection.schema import ConfigError
+
+SKY = (70, 120, 200)  # RGB, saturated blue: not turbine for the HSV thresholds
+WHITE = (232, 232, 232)
+
+
+def draw_turbine(phase_deg, hub=(320.0, 170.0), blade_px=130.0, size=(360, 640), tower=True, root_px=14.0):
+    """A light-grey three-bladed turbine on a blue sky: tapered blades, a tower widening downwards."""
+    height, width = size
+    image = np.zeros((height, width, 3), np.uint8)
+    image[:] = SKY
+    hub = np.asarray(hub)
+    scale = 16  # cv2 fixed-point shift 4
+    if tower:
+        tower_poly = np.array([[hub[0] - 5, hub[1]], [hub[0] + 5, hub[1]], [hub[0] + 12, height],
+                               [hub[0] - 12, height]])
+        cv2.fillPoly(image, [np.round(tower_poly * scale).astype(np.int32)], WHITE, cv2.LINE_AA, 4)
+    angles = [math.radians(phase_deg + 120.0 * k) for k in range(3)]
+    for a in angles:
+        direction = np.array([math.cos(a), -math.sin(a)])
+        across = np.array([-direction[1], direction[0]])
+        tip = hub + blade_px * direction
+        half_root = across * root_px / 2
+        poly = np.array([hub + half_root, tip + across * 1.5, tip - across * 1.5, hub - half_root])
+        cv2.fillPoly(image, [np.round(poly * scale).astype(np.int32)], WHITE, cv2.LINE_AA, 4)
+    cv2.circle(image, (int(hub[0] * scale), int(hub[1] * scale)), 10 * scale, WHITE, -1, cv2.LINE_AA, 4)
+    return image, [math.degrees(a) % 360.0 for a in angles]
+
+
+@pytest.fixture(scope="module")
+def detector():
+    return TurbineDetector(load_detector_config("sim"))
+
+
+@pytest.mark.parametrize("phase", [0.0, 17.0, 45.0, 90.0, 100.0, 133.0])
+def test_drawn_turbine_at_any_phase(detector, phase):
+    image, truth = draw_turbine(phase)
+    detection = detector.detect(image)
+    assert detection.found, f"phase {phase}: not found"
+    assert math.hypot(detection.hub_uv[0] - 320.0, detection.hub_uv[1] - 170.0) < 3.0
+    found = detection.blade_angles_deg
+    # a blade within 15 deg of straight down merges with the tower's silhouette and may be missed
+    beside_tower = any(angle_difference_deg(angle, 270.0) < 15.0 for angle in truth)
+    assert len(found) == 3 or (beside_tower and len(found) == 2), (phase, truth, found)
+    for f in found:
+        assert min(angle_difference_deg(angle, f) for angle in truth) < 1.5, (phase, truth, found)
+    assert 0.0 < detection.confidence <= 1.0
+    # the 3-px tips fade into the sky's colour in the last tenth of the blade
+    assert all(95.0 < length < 135.0 for length in detection.blade_lengths_px)
+
+
+def test_a_blade_along_the_tower_is_not_lost(detector):
+    """Phase 30: one blade points straight down, in front of the tower (the inverted Y)."""
+    image, truth = draw_turbine(30.0)
+    detection = detector.detect(image)
+    assert detection.found
+    assert any(angle_difference_deg(270.0, f) < 3.0 for f in detection.blade_angles_deg)
+
+
+@pytest.mark.parametrize("kind", ["sky", "noise", "tiny", "black"])
+def test_no_turbine_no_detection(detector, kind):
+    rng = np.random.default_rng(1)
+    if kind == "sky":
+        image = np.full((360, 640, 3), SKY, np.uint8)
+    elif kind == "noise":
+        image = rng.integers(0, 256, (360, 640, 3), dtype=np.uint8)
+    elif kind == "tiny":
+        image = np.full((4, 4, 3), 230, np.uint8)
+    else:
+        image = np.zeros((200, 300, 3), np.uint8)
+    detection = detector.detect(image)
+    assert not detection.found
+    assert math.isnan(detection.hub_uv[0]) and detection.blade_angles == ()
+
+
+@pytest.mark.parametrize("bad", [np.zeros((10, 10), np.uint8), np.zeros((10, 10, 4), np.uint8),
+                                 np.zeros((10, 10, 3), np.float32), np.zeros((0, 10, 3), np.uint8), "image"])
+def test_what_is_not_an_image_is_refused_with_a_reason(detector, bad):
+    with pytest.raises(ValueError, match="expected|empty"):
+        detector.detect(bad)
+
+
+def test_results_are_in_the_input_pixels_when_work_width_shrinks_the_image():
+    image, _ = draw_turbine(30.0, hub=(640.0, 340.0), blade_px=260.0, size=(720, 1280), root_px=28.0)
+    config = detector_config_from_mapping({"work_width": 640})
+    detection = TurbineDetector(config).detect(image)
+    assert detection.found
+    assert math.hypot(detection.hub_uv[0] - 640.0, detection.hub_uv[1] - 340.0) < 5.0
+    # (the blade in front of the tower runs on along the tower's silhouette: its length is not measured)
+    assert all(200.0 < length < 280.0 for angle, length in zip(detection.blade_angles_deg, detection.blade_lengths_px)
+               if angle_difference_deg(angle, 270.0) > 15.0)
+
+
+def test_the_debug_image_shows_the_detection(detector):
+    image, _ = draw_turbine(20.0)
+    detection = detector.detect(image)
+    overlay = detector.debug_image(image, detection)
+    assert overlay.shape == image.shape and overlay.dtype == np.uint8
+    assert np.count_nonzero(np.any(overlay != image, axis=2)) > 500
+
+
+@pytest.mark.parametrize("mapping, key", [({"lines": {"method": "hogh"}}, "lines.method"),
+                                          ({"segmentation": {"low": [0, 0, 300]}}, "segmentation.low"),
+                                          ({"grouping": {"n_blade": 3}}, "grouping.n_blade"),
+                                          ({"hub": {"iterations": "two"}}, "hub.iterations")])
+def test_bad_configuration_names_the_key(mapping, key):
+    with pytest.raises(ConfigError, match=key.split(".")[-1]):
+        detector_config_from_mapping(mapping)
+
+
+def test_shipped_configurations_load():
+    assert load_detector_config("sim").lines.method == "hough_p"
+    outdoor = load_detector_config("outdoor")
+    assert outdoor.segmentation.colour_space == "lab" and outdoor.lines.method == "lsd"
+    with pytest.raises(ConfigError, match="no configuration"):
+        load_detector_config("no_such_config")
+
+
+def test_paper_sim_frame_from_the_simulator():
+    """The mission's first detection: paper_sim from its detection pose, against the simulator's truth."""
+    from wind_turbine_inspection.drones import load_adapter
+    from wind_turbine_inspection.geometry import Transform
+    from wind_turbine_inspection.sim.detection_truth import detection_truth
+    from wind_turbine_inspection.sim.render import SceneRenderer
+    from wind_turbine_inspection.sim.scenario import load_scenario
+    from wind_turbine_inspection.sim.simulator import scenario_camera
+    from wind_turbine_inspection.sim.trajectories import detection_pose
+    from wind_turbine_inspection.sim.world import build_world
+
+    for drone in ("tum_sim", "bebop2"):
+        adapter = load_adapter(drone)
+        scenario = load_scenario("paper_sim")
+        world = build_world(scenario)
+        camera = scenario_camera(adapter.default_camera(), scenario.camera)
+        position, yaw = detection_pose(world)
+        pose = Transform.from_xyz_rpy(position, [0.0, 0.0, yaw]) @ adapter.camera_mount()
+        image = SceneRenderer(scenario, camera, world).render(pose)
+        truth = detection_truth(world.turbine, camera, pose)
+        detection = TurbineDetector(load_detector_config("sim")).detect(image)
+        assert detection.found, drone
+        assert math.hypot(*(np.asarray(detection.hub_uv) - truth.hub_uv)) < 2.0, drone
+        for angle in truth.blade_angles:
+            assert min(angle_difference_deg(math.degrees(angle), f) for f in detection.blade_angles_deg) < 1.0
