@@ -61,6 +61,7 @@ def test_rosrun_finds_the_nodes_through_relays_with_our_interpreter():
         assert first_line == f"#!{sys.executable}", f"{relay} runs {first_line}, not the venv's python"
 
 
+@pytest.mark.timeout(960)  # the whole mission in simulated time takes a few minutes on two cores
 def test_demo_flies_the_paper_sim_inspection_and_writes_its_report(tmp_path):
     """make demo's command end to end: the closed-loop mission in the simulator (issue 8)."""
     result = run("rosrun", "wind_turbine_inspection", "run_demo", "--out", str(tmp_path), timeout=900)
