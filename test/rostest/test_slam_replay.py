@@ -20,7 +20,7 @@ from std_srvs.srv import Trigger
 
 from wind_turbine_inspection.evaluation.slam_scoring import Poses, score_trajectory
 
-ATE_BOUND_M = 0.10  # evaluate_slam on this bag: 0.019 m (offline, every frame); live frames may be dropped
+ATE_BOUND_M = 0.05  # measured 0.020 m live (evaluate_slam offline: 0.019 m); 2.5x margin for dropped frames
 
 
 class TestSlamReplay(unittest.TestCase):
