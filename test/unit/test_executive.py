@@ -222,3 +222,17 @@ def test_a_given_plan_skips_detection():
     world.run_until(State.CLIMB)
     out = world.run_until(State.PLAN)
     assert (Action.REQUEST_PLAN, None) in out.actions and Action.REQUEST_DETECTION not in world.actions
+
+
+def test_a_mission_restarted_in_flight_never_takes_off_again_and_goes_home_to_land():
+    """The mission node killed and respawned mid-blade: the drone is hovering, the new executive has no plan."""
+    world = World(executive())
+    world.flying = FlyingState.HOVERING
+    world.position, world.yaw = (7.0, 2.0, 8.0), math.pi
+    out = world.tick(start=True)
+    assert out.state is State.RETURN_HOME and "restarted" in world.ex.abort_reason
+    world.tick()
+    assert world.ex.target.position == (0.0, 0.0, 8.0)
+    world.run_until(State.DONE)
+    assert Action.TAKEOFF not in world.actions and Action.LAND in world.actions
+    assert all(o.state not in (State.PLAN, State.INSPECT, State.DETECT) for o in world.outputs)

@@ -177,7 +177,14 @@ class Executive:
             state = self.state
 
         if state is State.IDLE:
-            if (i.start or self.auto_start) and i.flying_state is FlyingState.LANDED:
+            if (i.start or self.auto_start) and i.flying_state.airborne and pose_ok:
+                # Started while the drone flies: this node was restarted mid-mission. It never takes off
+                # again and has no plan it can trust, so it flies home (the map origin is the takeoff
+                # spot) at its present altitude and lands.
+                self.abort_reason = "the mission restarted while the drone was flying"
+                self.home = Target((0.0, 0.0, i.pose.position[2]), i.pose.yaw)
+                go(State.RETURN_HOME, "the drone is already flying (mission restarted): returning home to land")
+            elif (i.start or self.auto_start) and i.flying_state is FlyingState.LANDED:
                 go(State.TAKEOFF, "start")
             elif i.start or self.auto_start:
                 self.message = f"waiting for the drone to report landed (it reports {i.flying_state.value})"
