@@ -203,7 +203,7 @@ def main():
             results["runs"].append({"part": "blackout", **evaluate(bebop, "blackout_scene", detail, work,
                                                                    ["--depth", "scene", "--blackout", "30:1"])})
             save()
-        if not args.keep_bags:
+        if not args.keep_bags and ("bebop" in parts or "blackout" in parts):
             bebop.unlink(missing_ok=True)
         if "random" in parts:
             from wind_turbine_inspection.sim.scenario import random_scenario
