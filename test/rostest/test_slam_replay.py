@@ -14,7 +14,7 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry, Path
-from sensor_msgs.msg import PointCloud2
+from sensor_msgs.msg import Image, PointCloud2
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -29,6 +29,7 @@ class TestSlamReplay(unittest.TestCase):
         self.assertTrue(os.path.isfile(bag), f"fixture bag {bag} is missing (tools/make-fixtures renders it)")
         lock = threading.Lock()
         poses, truth, states, paths, clouds = [], [], [], [], []
+        image_headers, depth_headers, depth_formats = {}, [], set()
 
         def on_pose(msg):
             with lock:
@@ -43,8 +44,19 @@ class TestSlamReplay(unittest.TestCase):
                 if not states or states[-1] != msg.data:
                     states.append(msg.data)
 
+        def on_image(msg):
+            with lock:
+                image_headers[msg.header.stamp.to_nsec()] = msg.header.frame_id
+
+        def on_depth(msg):
+            with lock:
+                depth_headers.append((msg.header.stamp.to_nsec(), msg.header.frame_id))
+                depth_formats.add((msg.encoding, msg.width, msg.height, msg.step, len(msg.data)))
+
         buffer = tf2_ros.Buffer(rospy.Duration(60.0))
         tf2_ros.TransformListener(buffer)
+        rospy.Subscriber("/bebop/image_raw", Image, on_image, queue_size=50, buff_size=2 ** 26)
+        rospy.Subscriber("/depth/image", Image, on_depth, queue_size=50, buff_size=2 ** 26)
         rospy.Subscriber("/slam/pose", PoseStamped, on_pose, queue_size=200)
         rospy.Subscriber("/sim/ground_truth", Odometry, on_truth, queue_size=2000)
         rospy.Subscriber("/slam/state", String, on_state, queue_size=50)
@@ -69,6 +81,15 @@ class TestSlamReplay(unittest.TestCase):
         self.assertNotIn("LOST", states_copy, f"states {states_copy}")
         self.assertEqual(states_copy[0], "NOT_INITIALISED")
         self.assertGreater(len(poses_copy), 60, f"only {len(poses_copy)} poses of about 110 frames")
+
+        # synthetic_depth_node: 32FC1 of the image's size with the image's stamp and frame, for most images
+        with lock:
+            images, depths, formats = dict(image_headers), list(depth_headers), set(depth_formats)
+        self.assertEqual(formats, {("32FC1", 856, 480, 856 * 4, 856 * 480 * 4)})
+        self.assertGreater(len(depths), 0.9 * len(images), f"{len(depths)} depth images for {len(images)} images")
+        for stamp, frame_id in depths:  # (seq is the publisher's own counter in ROS 1)
+            self.assertIn(stamp, images, "a depth image whose stamp is no image's")
+            self.assertEqual(images[stamp], frame_id, "the depth header's frame differs from the image's")
 
         # TF: map -> odom (slam_node) -> base_link (the driver's odometry in the bag) at a pose's stamp
         stamp = poses_copy[len(poses_copy) // 2].header.stamp
