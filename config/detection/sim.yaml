@@ -1,10 +1,18 @@
 # Detector for the simulator's images (and clean, level views of a light-grey turbine):
 # HSV segmentation with fixed thresholds, probabilistic Hough on the mask's edges.
+# Two more tests clean the mask: clouds are bluer than the turbine (max_blue_excess), the grey
+# gravel is textured where the turbine is smooth (max_texture).
 name: sim
 segmentation:
   median_px: 0
   solid_px: 5
-  min_component_px: 0
+  solid_fraction: 0.8
+  min_component_px: 30
+  max_blue_excess: 3
+  max_texture: 5.0
+  texture_px: 5
+  grow_core: true
+  fill_holes_px: 1500
 lines:
   scale: 0.5
   min_length_px: 10
@@ -14,3 +22,5 @@ tower:
   max_tilt_deg: 30
 angles:
   trace_tip: true
+hub:
+  close_factor: 1.0

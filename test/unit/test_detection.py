@@ -1,6 +1,7 @@
 """The turbine detector (issue 4): drawn turbines at every blade phase, images without a turbine,
 bad input, the configuration schema, and the simulator's own paper_sim frame."""
 
+import dataclasses
 import math
 
 import cv2
@@ -152,3 +153,46 @@ def test_paper_sim_frame_from_the_simulator():
         assert math.hypot(*(np.asarray(detection.hub_uv) - truth.hub_uv)) < 2.0, drone
         for angle in truth.blade_angles:
             assert min(angle_difference_deg(math.degrees(angle), f) for f in detection.blade_angles_deg) < 1.0
+
+
+def test_gravel_and_clouds_of_the_turbines_grey_stay_out_of_the_mask(detector):
+    """Grey gravel (textured) under the rotor and a white, slightly blue cloud behind a blade pass the
+    HSV test pixel by pixel; the texture and blueness tests of sim.yaml keep them out of the mask."""
+    rng = np.random.default_rng(3)
+    image, truth = draw_turbine(75.0, hub=(300.0, 150.0))
+    ground = np.zeros(image.shape[:2], bool)
+    ground[230:, :] = True
+    turbine_before = np.all(image == WHITE, axis=2)
+    grey = np.repeat(np.repeat(rng.integers(70, 240, (65, 320)), 2, axis=0), 2, axis=1)[:130]
+    gravel = np.stack([grey, grey, grey + rng.integers(-2, 3, grey.shape)], axis=2).clip(0, 255).astype(np.uint8)
+    image[230:][~turbine_before[230:]] = gravel[~turbine_before[230:]]
+    cloud = np.zeros(image.shape[:2], np.uint8)
+    cv2.ellipse(cloud, (460, 60), (90, 30), 0, 0, 360, 255, -1)
+    cloud_px = (cloud > 0) & ~turbine_before
+    image[cloud_px] = (232, 234, 239)
+    detection = detector.detect(image)
+    mask = detection.mask > 0
+    assert mask[ground & ~turbine_before].mean() < 0.03
+    assert mask[cloud_px].mean() < 0.03
+    assert mask[turbine_before].mean() > 0.9
+    assert detection.found
+    assert math.hypot(detection.hub_uv[0] - 300.0, detection.hub_uv[1] - 150.0) < 3.0
+    for angle in truth:
+        assert min(angle_difference_deg(angle, f) for f in detection.blade_angles_deg) < 1.5
+
+
+def test_without_the_texture_and_blueness_tests_gravel_and_clouds_pass():
+    """The same scene with the two tests off: the mask swallows them (what the tests above guard against)."""
+    from wind_turbine_inspection.detection import segmentation
+
+    rng = np.random.default_rng(3)
+    image, _ = draw_turbine(75.0, hub=(300.0, 150.0))
+    grey = np.repeat(np.repeat(rng.integers(70, 240, (65, 320)), 2, axis=0), 2, axis=1)[:130]
+    image[230:] = np.stack([grey] * 3, axis=2).astype(np.uint8)
+    image[30:90, 380:540] = (232, 234, 239)
+    config = load_detector_config("sim").segmentation
+    plain = dataclasses.replace(config, max_texture=0.0, max_blue_excess=255)
+    assert (segmentation.segment(image, plain)[30:90, 380:540] > 0).mean() > 0.9
+    assert (segmentation.segment(image, plain)[240:, :] > 0).mean() > 0.2
+    assert (segmentation.segment(image, config)[30:90, 380:540] > 0).mean() < 0.03
+    assert (segmentation.segment(image, config)[240:, :] > 0).mean() < 0.03

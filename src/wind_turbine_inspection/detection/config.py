@@ -51,6 +51,11 @@ class SegmentationConfig:
     open_px: int = 0  # morphological opening (speckle removal), elliptical kernel diameter; 0 = off
     close_px: int = 0  # morphological closing (fills thin gaps); 0 = off
     min_component_px: int = 40  # connected components smaller than this are dropped
+    max_blue_excess: int = 255  # blue minus red (8-bit, after presmooth) above this is sky or cloud; 255 = off
+    max_texture: float = 0.0  # grey-level std over texture_px x texture_px above this is texture, not turbine; 0 = off
+    texture_px: int = 3
+    grow_core: bool = False  # with max_texture or max_blue_excess: keep the core connected to solid windows
+    fill_holes_px: int = 0  # holes in the mask up to this area are filled (a shiny spinner, defects); 0 = off
 
     def validate(self) -> None:
         _check_range("low", self.low, self.high)
@@ -62,6 +67,10 @@ class SegmentationConfig:
         require(self.presmooth_px >= 0, "presmooth_px", "must be >= 0")
         require(self.solid_px >= 0, "solid_px", "must be >= 0")
         require(0 < self.solid_fraction <= 1, "solid_fraction", "must be in (0, 1]")
+        require(0 <= self.max_blue_excess <= 255, "max_blue_excess", "must be within 0..255")
+        require(self.max_texture >= 0, "max_texture", "must be >= 0")
+        require(self.fill_holes_px >= 0, "fill_holes_px", "must be >= 0")
+        require(self.texture_px >= 2, "texture_px", "must be >= 2")
         for name in ("median_px", "open_px", "close_px", "min_component_px"):
             require(getattr(self, name) >= 0, name, "must be >= 0")
 
@@ -202,10 +211,12 @@ class HubConfig:
     root_fraction: float = 1.0  # hub: fit each blade axis on this fraction of its length nearest the hub
     tower_axis_weight: float = 0.0  # > 0: the tower's axis joins the blade axes in the hub fit, this many blades strong
     hub_blob_factor: float = 1.4  # mask pixels nearer than this x the hub blob's radius are hub, not blade
+    close_factor: float = 0.0  # > 0: close the mask around the first hub (disk this x the blades' root width)
 
     def validate(self) -> None:
         require(0 <= self.iterations <= 10, "iterations", "must be within 0..10")
         require(0.1 <= self.root_fraction <= 1.0, "root_fraction", "must be within 0.1..1")
+        require(self.close_factor >= 0, "close_factor", "must be >= 0")
         require(self.hub_blob_factor >= 1.0, "hub_blob_factor", "must be >= 1")
 
 

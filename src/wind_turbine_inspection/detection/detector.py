@@ -119,10 +119,13 @@ class TurbineDetector:
             if refined is None or not mask_near(mask, refined, 6):
                 continue
             reach = max(b.reach for b in blades)
-            candidates.append((self._support(blades, residuals), refined, reach))
+            root = float(np.median([b.root_width for b in blades]))
+            candidates.append((self._support(blades, residuals), refined, reach, root))
         if not candidates:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
-        _, hub, reach = max(candidates, key=lambda c: c[0])
+        _, hub, reach, root_width = max(candidates, key=lambda c: c[0])
+        if config.hub.close_factor > 0:
+            mask = close_around(mask, hub, config.hub.close_factor * root_width)
         max_radius = 1.3 * reach + 20.0
         support, arms, blades, residuals = -1.0, [], [], np.zeros(0)
         for _ in range(max(1, config.hub.iterations)):
@@ -225,6 +228,28 @@ class TurbineDetector:
         if hidden is not None:
             value *= 0.85
         return float(min(1.0, max(0.0, value)))
+
+
+def close_around(mask: np.ndarray, point: np.ndarray, size: float) -> np.ndarray:
+    """The mask closed (disk of diameter `size`) in a window around `point`, unchanged elsewhere.
+
+    Where the blade roots meet, the mask has gaps that are no part of the turbine's outline: the
+    faceted spinner fails the texture test, dark seams run between the parts. Closed, the hub is one
+    blob again and the rays from it run along the blades.
+    """
+    k = int(round(size)) | 1
+    if k < 3:
+        return mask
+    height, width = mask.shape[:2]
+    half = 3 * k
+    u, v = int(round(float(point[0]))), int(round(float(point[1])))
+    x0, y0, x1, y1 = max(0, u - half), max(0, v - half), min(width, u + half + 1), min(height, v + half + 1)
+    if x1 - x0 < k or y1 - y0 < k:
+        return mask
+    out = mask.copy()
+    out[y0:y1, x0:x1] = cv2.morphologyEx(mask[y0:y1, x0:x1], cv2.MORPH_CLOSE,
+                                         cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
+    return out
 
 
 def mask_near(mask: np.ndarray, point: np.ndarray, radius: int) -> bool:

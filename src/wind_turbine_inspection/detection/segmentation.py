@@ -82,6 +82,7 @@ def thresholds_for(converted: np.ndarray, config: SegmentationConfig) -> Optiona
 
 def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     """The turbine mask of an RGB uint8 image: H x W uint8, 255 = turbine-coloured."""
+    original = rgb
     if config.presmooth_px > 1:
         rgb = cv2.blur(rgb, (config.presmooth_px, config.presmooth_px))
     converted = convert(rgb, config.colour_space)
@@ -90,19 +91,64 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
         return np.zeros(rgb.shape[:2], np.uint8)
     low, high = bounds
     mask = cv2.inRange(converted, tuple(int(x) for x in low), tuple(int(x) for x in high))
-    return clean(mask, config)
+    # The two tests below decide which pixels may seed the turbine (the core); the colour mask keeps
+    # the outline, so a blade's edge pixels, mixed with the sky, stay where they touch the core.
+    core = None
+    if config.max_blue_excess < 255:
+        # clouds and haze are white lit by the blue sky: grey in saturation, but bluer than the turbine
+        neutral = np.where(cv2.subtract(rgb[:, :, 2], rgb[:, :, 0]) > config.max_blue_excess, 0, 255).astype(np.uint8)
+        core = cv2.bitwise_and(mask, neutral)
+    if config.max_texture > 0:
+        smooth = smooth_pixels(original, config.texture_px, config.max_texture)
+        core = cv2.bitwise_and(mask if core is None else core, smooth)
+    return clean(mask, config, core)
 
 
-def clean(mask: np.ndarray, config: SegmentationConfig) -> np.ndarray:
-    """Median filter, speckle removal, morphology and the minimum component size."""
+def smooth_pixels(rgb: np.ndarray, size: int, max_std: float) -> np.ndarray:
+    """255 where the grey level's standard deviation over size x size pixels is at most `max_std`.
+
+    The turbine's painted surfaces are smooth; gravel, grass and foliage of the same grey are not.
+    The variance is taken along rows, columns and both diagonals and the smallest counts: a step of
+    shading between two facets of the tower, and a thin blade tip, are smooth along their length;
+    texture is rough every way.
+    A blade's silhouette edge is not smooth either, but it lies next to smooth pixels and comes
+    back when the solid cores are grown (`clean`).
+    """
+    gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY).astype(np.float32)
+    square = gray * gray
+    variance = None
+    for kernel in _line_kernels(size):
+        mean = cv2.filter2D(gray, -1, kernel)
+        v = cv2.filter2D(square, -1, kernel) - mean * mean
+        variance = v if variance is None else np.minimum(variance, v)
+    return np.where(variance <= max_std * max_std, 255, 0).astype(np.uint8)
+
+
+def _line_kernels(size: int):
+    """Averaging kernels along rows, columns and both diagonals."""
+    row = np.full((1, size), 1.0 / size, np.float32)
+    diagonal = np.eye(size, dtype=np.float32) / size
+    return row, row.T, diagonal, diagonal[::-1].copy()
+
+
+def clean(mask: np.ndarray, config: SegmentationConfig, core: Optional[np.ndarray] = None) -> np.ndarray:
+    """Median filter, speckle removal, morphology and the minimum component size.
+
+    `core` (optional): the pixels of the mask that may seed a solid region (the smooth ones); the
+    speckle filter then keeps the mask only near solid windows of the core.
+    """
     if config.median_px > 1:
         mask = cv2.medianBlur(mask, config.median_px)
     if config.solid_px > 1:
-        mask = remove_speckle(mask, config.solid_px, config.solid_fraction)
+        mask = remove_speckle(mask, config.solid_px, config.solid_fraction, core, config.grow_core)
+    elif core is not None:
+        mask = cv2.bitwise_and(mask, cv2.dilate(core, np.ones((3, 3), np.uint8)))
     if config.open_px > 1:
         mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, _disk(config.open_px))
     if config.close_px > 1:
         mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, _disk(config.close_px))
+    if config.fill_holes_px > 0:
+        mask = fill_holes(mask, config.fill_holes_px)
     if config.min_component_px > 1:
         count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
         if count > 1:
@@ -114,16 +160,50 @@ def clean(mask: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     return mask
 
 
-def remove_speckle(mask: np.ndarray, size: int, fraction: float) -> np.ndarray:
+def fill_holes(mask: np.ndarray, max_area: int) -> np.ndarray:
+    """The mask with its holes (background regions not touching the image border) up to `max_area` filled.
+
+    The spinner's shading and the dark marks of defects fail the colour or texture tests, and a hole
+    at the hub would stop the rays that measure the blades.
+    """
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(cv2.bitwise_not(mask), connectivity=4)
+    if count <= 1:
+        return mask
+    x, y = stats[:, cv2.CC_STAT_LEFT], stats[:, cv2.CC_STAT_TOP]
+    w, h = stats[:, cv2.CC_STAT_WIDTH], stats[:, cv2.CC_STAT_HEIGHT]
+    height, width = mask.shape[:2]
+    inner = (x > 0) & (y > 0) & (x + w < width) & (y + h < height) & (stats[:, cv2.CC_STAT_AREA] <= max_area)
+    inner[0] = False  # label 0: the mask's own pixels
+    if not inner[1:].any():
+        return mask
+    fill = np.where(inner, 255, 0).astype(np.uint8)
+    return cv2.bitwise_or(mask, fill[labels])
+
+
+def remove_speckle(mask: np.ndarray, size: int, fraction: float, core: Optional[np.ndarray] = None,
+                   grow: bool = False) -> np.ndarray:
     """Keep the mask only within `size` // 2 of windows (size x size) that are at least `fraction` full.
 
     Grey gravel passes a colour test as often as not, pixel by pixel, but never fills a window; the
     turbine does. Growing the solid cores back by half a window restores the silhouette (and thin
     blade tips next to a solid part) without the speckle around it.
+
+    With a `core` (the mask's smooth, neutral pixels) the windows are counted on the core, and (`grow`)
+    every part of the core connected to a solid window is kept too: a blade tip thinner than a window
+    is smooth along its centre line, which links it to the blade, while gravel's few smooth pixels
+    are isolated.
     """
-    density = cv2.blur(mask, (size, size))
+    density = cv2.blur(mask if core is None else core, (size, size))
     solid = np.where(density >= int(round(255 * fraction)), 255, 0).astype(np.uint8)
-    return cv2.bitwise_and(mask, cv2.dilate(solid, np.ones((size, size), np.uint8)))
+    if core is not None and grow:
+        count, labels = cv2.connectedComponents(core, connectivity=8)
+        if count > 1:
+            seeded = np.zeros(count, np.uint8)
+            seeded[np.unique(labels[(solid > 0) & (core > 0)])] = 255
+            seeded[0] = 0
+            solid = cv2.bitwise_or(solid, seeded[labels])
+    keep = cv2.dilate(solid, np.ones((size, size), np.uint8))
+    return cv2.bitwise_and(mask, keep)
 
 
 def _disk(diameter: int) -> np.ndarray:
