@@ -19,7 +19,7 @@ export WTI_WS := $(WS)
 export WTI_TEST_ARTIFACTS := $(BUILD)/test-artifacts
 export WTI_FIXTURES := $(BUILD)/fixtures
 
-.PHONY: help setup apt venv build test demo lint bench bench-mission clean distclean
+.PHONY: help setup apt venv build test demo lint bench bench-mission bench-faults clean distclean
 
 help:
 	@echo "make demo    set up, build, run the simulated inspection, write output/latest/"
@@ -27,6 +27,7 @@ help:
 	@echo "make lint    catkin_lint, ruff, and a -Wall -Wextra -Werror C++ build"
 	@echo "make bench   run the benchmarks, JSON into .build/bench/, summary for docs/benchmarks.md"
 	@echo "make bench-mission  whole missions on random scenarios (RUNS=20), success rate and figures"
+	@echo "make bench-faults   every fault of docs/reliability.md in a closed-loop mission, table into that file"
 	@echo "make setup   only install the Debian packages and the Python venv"
 	@echo "make build   only build the catkin workspace in .build/ws"
 	@echo "make clean   remove the workspace build (keeps the venv); distclean removes all of .build"
@@ -62,6 +63,10 @@ bench: build
 RUNS ?= 20
 bench-mission: build
 	@$(ENV) $(PY) bench/missions.py --out $(BUILD)/bench --runs $(RUNS)
+
+CASES ?=
+bench-faults: build
+	@$(ENV) $(PY) bench/faults.py --out $(BUILD)/bench --doc docs/reliability.md $(if $(CASES),--cases $(CASES))
 
 clean:
 	rm -rf $(WS) $(BUILD)/lint-ws $(BUILD)/test-artifacts

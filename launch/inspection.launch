@@ -18,15 +18,28 @@
   <arg name="scenario" default="paper_sim" doc="drone:=sim only: config/scenarios/NAME.yaml, a path, or random:SEED"/>
   <arg name="speed" default="1.0" doc="drone:=sim only: simulated seconds per wall second (0 = as fast as possible)"/>
 
-  <arg name="localisation" default="$(eval 'truth' if drone == 'sim' else 'none')"
-       doc="truth (simulator only: ground truth stands in for SLAM) or none (until the SLAM node lands)"/>
+  <arg name="localisation" default="slam"
+       doc="slam (synthetic depth + the RGB-D SLAM node), truth (simulator only: ground truth stands in for
+            SLAM, to test the rest apart from its errors) or none (an external localiser publishes map TF)"/>
+  <arg name="depth_mode" default="scene" doc="localisation:=slam: synthetic depth mode (constant, init_only, scene)"/>
+  <arg name="true_depth" default="false"
+       doc="drone:=sim, localisation:=slam: feed SLAM the simulator's true depth (an ideal RGB-D camera)"/>
+  <arg name="faults" default="" doc="drone:=sim only: YAML of faults the simulator injects (sim/faults.py)"/>
   <arg name="distance_to_hub" default="10.0" doc="D, the takeoff-to-hub distance estimate (m)"/>
   <arg name="auto_start" default="false" doc="start the mission at once (else: rosservice call /inspection/start)"/>
   <arg name="mission_config" default="" doc="the mission executive's YAML (default config/mission.yaml)"/>
   <arg name="sync_topics" default="[]"
        doc="drone:=sim only: stamped topics the simulator waits for after each camera frame (lockstep)"/>
+  <arg name="sync_timeout" default="2.0" doc="drone:=sim only: wall seconds the lockstep waits at most per frame"/>
   <arg name="detection_config" default="$(eval 'sim' if drone in ('sim', 'tum_sim') else 'outdoor')"
        doc="config/detection/NAME.yaml or a path"/>
+
+  <arg name="remote_access" default="false"
+       doc="true: the nodes also listen on the network (an onboard computer with a ground station; docs/reliability.md)"/>
+
+  <!-- Exposure: unless told otherwise every node listens on localhost only (rospy and roscpp bind to
+       ROS_IP when it is a loopback address), so nothing on the network reaches the drone's graph. -->
+  <env unless="$(arg remote_access)" name="ROS_IP" value="127.0.0.1"/>
 
   <!-- The adapter the flight code uses: the real drone's, or the one the simulator impersonates. -->
   <arg name="interface" value="$(eval sim_interface if drone == 'sim' else drone)"/>
@@ -41,6 +54,8 @@
     <arg name="scenario" value="$(arg scenario)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="sync_topics" value="$(arg sync_topics)"/>
+    <arg name="sync_timeout" value="$(arg sync_timeout)"/>
+    <arg name="faults" value="$(arg faults)"/>
   </include>
 
   <!-- Perception: hub and blades from the camera (HSV + Hough on simulator images, Lab + LSD outdoors). -->
@@ -54,13 +69,24 @@
   </node>
 
   <!-- The mission: the executive flying the plan through the drone adapter; photos into output_dir. -->
-  <node pkg="wind_turbine_inspection" type="mission_node" name="mission" output="log">
+  <!-- respawned if it dies: a mission node that starts while the drone flies never takes off again
+       and flies no old plan; it returns home and lands (control/executive.py). -->
+  <node pkg="wind_turbine_inspection" type="mission_node" name="mission" output="log" respawn="true"
+        respawn_delay="1">
     <param name="auto_start" value="$(arg auto_start)"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="mission_config" value="$(arg mission_config)"/>
   </node>
 
-  <!-- Localisation. SLAM (issue 5) is not a node yet; in the simulator its ground truth can stand in. -->
+  <!-- Localisation: synthetic depth + RGB-D SLAM (TF map -> odom or base_link), or in the simulator
+       its ground truth standing in (truth_localiser refuses to run without the simulator). -->
+  <include if="$(eval localisation == 'slam')" file="$(dirname)/slam.launch">
+    <arg name="drone" value="$(arg interface)"/>
+    <arg name="load_drone" value="false"/>
+    <arg name="depth_mode" value="$(arg depth_mode)"/>
+    <arg name="distance" value="$(arg distance_to_hub)"/>
+    <arg name="depth" value="$(arg true_depth)"/>
+  </include>
   <node if="$(eval localisation == 'truth')" pkg="wind_turbine_inspection" type="truth_localiser"
         name="truth_localiser" output="log"/>
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """inspection.launch drone:=bebop2 record:=true config:=override.yaml on a real master: the drone
-parameters load as the Bebop 2 adapter with the override applied, and the recorder writes a bag
-of the mission topics into output_dir."""
+parameters load as the Bebop 2 adapter with the override applied, the whole stack is up with the
+SLAM (never the ground-truth localiser), and the recorder writes a bag of the mission topics into
+output_dir."""
 
 import glob
 import os
@@ -27,6 +28,18 @@ class TestInspectionLaunch(unittest.TestCase):
         self.assertEqual(adapter.config.command.rate_hz, 25.0)  # override.yaml
         self.assertEqual(reference.config.command.rate_hz, 20.0)  # the file's own value
         self.assertEqual(rospy.get_param("/inspection/drone"), "bebop2")
+
+    def test_the_product_stack_is_up_with_slam_for_localisation(self):
+        import rosnode
+
+        wanted = {"/detector", "/planner", "/mission", "/slam", "/synthetic_depth"}
+        deadline = time.monotonic() + 30.0
+        missing = wanted
+        while time.monotonic() < deadline and missing:
+            missing = wanted - set(rosnode.get_node_names())
+            time.sleep(0.5)
+        self.assertFalse(missing, f"inspection.launch did not start {sorted(missing)}")
+        self.assertNotIn("/truth_localiser", rosnode.get_node_names(), "ground truth must never localise a real drone")
 
     def test_recorder_writes_a_bag_of_the_mission_topics(self):
         output_dir = rospy.get_param("~output_dir")

@@ -2,7 +2,8 @@
 photos' sidecars) and the simulator's ground truth (the flown trajectory, the true turbine).
 
 - max_waypoint_error_m: ground truth against the plan at each waypoint the mission reported settled
-  (the plan's targets are in `map`; map = base_link at takeoff in the simulator's `world`).
+  (the plan's targets are in `map`: base_link at takeoff for the truth localiser, base_link when it
+  initialised for the SLAM, found by `map_in_world`).
 - min_clearance_m: the smallest ground-truth distance to the turbine's surfaces over the flight.
 - defects_photographed: a defect counts when at least one photo shows it whole (its extent inside
   the image, `margin_px` from the border), on its visible face, at least `min_defect_px` across.
@@ -63,12 +64,16 @@ def defect_views_in_photo(sidecar: dict, turbine: TurbineModel, camera: PinholeC
 
 def evaluate_mission(folder: os.PathLike, truth: Trajectory, world: dict, camera: PinholeCamera, mount: Transform,
                      stabilised: bool, defects: Sequence[DefectConfig], plan_size: Optional[int],
-                     min_defect_px: float = DEFECT_MIN_PIXELS, margin_px: float = 2.0) -> Dict:
+                     min_defect_px: float = DEFECT_MIN_PIXELS, margin_px: float = 2.0,
+                     world_from_map: Optional[Transform] = None) -> Dict:
+    """`world_from_map`: where the localiser's map lies in the simulator's world; default the takeoff
+    pose (the truth localiser's map). A SLAM map starts where SLAM initialised (see map_in_world)."""
     folder = Path(folder)
     events = read_mission_log(folder)
     starts = [k for k, e in enumerate(events) if e["event"] == "start"]
     events = events[starts[-1]:] if starts else events
-    world_from_map = Transform.from_xyz_yaw(world["takeoff"]["xyz"], world["takeoff"]["yaw"])
+    if world_from_map is None:
+        world_from_map = Transform.from_xyz_yaw(world["takeoff"]["xyz"], world["takeoff"]["yaw"])
     turbine = turbine_from_description(world)
 
     reached = [e for e in events if e["event"] == "waypoint_reached"]
@@ -107,6 +112,23 @@ def evaluate_mission(folder: os.PathLike, truth: Trajectory, world: dict, camera
         "waypoint_errors_m": [round(e, 4) for e in errors],
         "defect_min_pixels": min_defect_px,
     }
+
+
+def map_in_world(truth: Trajectory, estimate_rows: List[Sequence[float]]) -> Optional[Transform]:
+    """world_from_map of a SLAM map: the true body pose at the SLAM's first pose, composed with the
+    inverse of that first estimate, both gravity-aligned (position and yaw), as the map is defined
+    (DESIGN.md: base_link when SLAM initialised). Later SLAM drift then shows in the errors."""
+    if not estimate_rows:
+        return None
+    t0, x, y, z, qx, qy, qz, qw = estimate_rows[0][:8]
+    k = int(np.argmin(np.abs(truth.times - t0)))
+    if abs(truth.times[k] - t0) > 0.1:
+        return None
+    true_yaw = float(Transform.from_xyz_quaternion(truth.positions[k], truth.quaternions[k]).yaw)
+    estimated_yaw = float(Transform.from_xyz_quaternion([x, y, z], [qx, qy, qz, qw]).yaw)
+    world_from_base = Transform.from_xyz_yaw(truth.positions[k], true_yaw)
+    map_from_base = Transform.from_xyz_yaw([x, y, z], estimated_yaw)
+    return world_from_base @ map_from_base.inverse()
 
 
 def trajectory_from_rows(rows: List[Sequence[float]]) -> Trajectory:

@@ -10,6 +10,7 @@ import os
 import signal
 import socket
 import subprocess
+import threading
 import time
 from pathlib import Path
 from typing import Dict, Iterable, Optional
@@ -25,6 +26,12 @@ def free_port() -> int:
 
 class LaunchError(RuntimeError):
     pass
+
+
+def _exit_on_signal(signum, _frame):
+    # SIGTERM / SIGHUP end the run like Ctrl-C: the with-block's exit stops roslaunch and its master,
+    # so a killed run_mission leaves no simulator flying on behind it
+    raise SystemExit(128 + signum)
 
 
 class LaunchSession:
@@ -50,10 +57,18 @@ class LaunchSession:
         # A session of its own, so stopping it reaches every child and nothing is left behind.
         self._process = subprocess.Popen(cmd, env=self.env, stdout=self._log, stderr=subprocess.STDOUT,
                                          start_new_session=True)
+        self._previous_handlers = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGTERM, signal.SIGHUP):
+                self._previous_handlers[sig] = signal.signal(sig, _exit_on_signal)
         return self
 
     def __exit__(self, *exc) -> None:
-        self.stop()
+        try:
+            self.stop()
+        finally:
+            for sig, handler in self._previous_handlers.items():
+                signal.signal(sig, handler)
 
     @property
     def master(self) -> rosgraph.Master:

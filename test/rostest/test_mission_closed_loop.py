@@ -1,0 +1,58 @@
+#!/usr/bin/env python3
+"""The whole inspection closed loop (issue 8): the mission ends DONE without an abort reason, every
+waypoint of the published plan is reached, photos are taken, and the drone never came nearer the
+true turbine than the planner's minimum clearance (ground truth from the simulator)."""
+
+import json
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from nav_msgs.msg import Odometry
+from std_msgs.msg import String
+
+from wind_turbine_inspection.evaluation.mission_evaluation import turbine_from_description
+from wind_turbine_inspection.msg import InspectionPlan, MissionState
+from wind_turbine_inspection.planning.config import load_planning_config
+from wind_turbine_inspection.report.mission_log import read_mission_log
+
+
+class TestMissionClosedLoop(unittest.TestCase):
+    def test_the_whole_mission(self):
+        output_dir = rospy.get_param("~output_dir")
+        world = json.loads(rospy.wait_for_message("/sim/turbine", String, timeout=60).data)
+        turbine = turbine_from_description(world)
+        ground_z = world["takeoff"]["xyz"][2]
+        states, plans, positions = [], [], []
+        rospy.Subscriber("/inspection/state", MissionState, lambda m: states.append(m))
+        rospy.Subscriber("/planner/plan", InspectionPlan, lambda m: plans.append(m))
+
+        def on_truth(msg):
+            p = msg.pose.pose.position
+            if p.z > ground_z + 0.3:
+                positions.append((p.x, p.y, p.z))
+
+        rospy.Subscriber("/sim/ground_truth", Odometry, on_truth, queue_size=100)
+        deadline = time.monotonic() + 380
+        while time.monotonic() < deadline and not (states and states[-1].state in ("DONE", "EMERGENCY")):
+            time.sleep(0.2)
+        self.assertTrue(states, "no mission state was published")
+        final = states[-1]
+        self.assertEqual(final.state, "DONE", f"the mission ended in {final.state}: {final.message}")
+        events = read_mission_log(output_dir)
+        end = [e for e in events if e["event"] == "end"][-1]
+        self.assertIsNone(end.get("abort_reason"), end)
+        self.assertTrue(plans, "no plan was published")
+        reached = [e for e in events if e["event"] == "waypoint_reached"]
+        self.assertEqual(len(reached), len(plans[-1].waypoints), "not every waypoint was reached")
+        self.assertTrue([e for e in events if e["event"] == "photo"], "no photo was taken")
+        clearance = float(np.min(turbine.distance(np.asarray(positions))))
+        limit = load_planning_config().min_clearance
+        self.assertGreaterEqual(clearance, limit, f"came within {clearance:.2f} m of the turbine")
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_mission_closed_loop")
+    rostest.rosrun("wind_turbine_inspection", "mission_closed_loop", TestMissionClosedLoop)
