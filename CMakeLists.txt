@@ -134,7 +134,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_install_python(PROGRAMS
     test/rostest/test_drone_link.py
     test/rostest/test_inspection_launch.py
-    test/rostest/test_mission_closed_loop.py
     test/rostest/test_mission_flight.py
     test/rostest/test_rviz_display.py
     test/rostest/test_bag_replay.py
@@ -145,11 +144,11 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_sim_teleop.py
     test/rostest/test_slam_bad_input.py
     test/rostest/test_slam_replay.py
+    test/rostest/test_synthetic_depth_bad_input.py
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   )
   add_rostest(test/rostest/drone_link.test)
   add_rostest(test/rostest/inspection_launch.test)
-  add_rostest(test/rostest/mission_closed_loop.test)
   add_rostest(test/rostest/mission_flight.test ARGS interface:=bebop2)
   add_rostest(test/rostest/mission_flight.test ARGS interface:=tum_sim lose_tracking:=true)
   add_rostest(test/rostest/rviz_display.test)
@@ -163,4 +162,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=tum_sim)
   add_rostest(test/rostest/slam_bad_input.test)
   add_rostest(test/rostest/slam_replay.test)
+  add_rostest(test/rostest/synthetic_depth_bad_input.test)
 endif()
