@@ -134,6 +134,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_install_python(PROGRAMS
     test/rostest/test_drone_link.py
     test/rostest/test_inspection_launch.py
+    test/rostest/test_mission_closed_loop.py
     test/rostest/test_mission_flight.py
     test/rostest/test_rviz_display.py
     test/rostest/test_bag_replay.py
@@ -149,6 +150,7 @@ if(CATKIN_ENABLE_TESTING)
   )
   add_rostest(test/rostest/drone_link.test)
   add_rostest(test/rostest/inspection_launch.test)
+  add_rostest(test/rostest/mission_closed_loop.test)
   add_rostest(test/rostest/mission_flight.test ARGS interface:=bebop2)
   add_rostest(test/rostest/mission_flight.test ARGS interface:=tum_sim lose_tracking:=true)
   add_rostest(test/rostest/rviz_display.test)
