@@ -236,3 +236,13 @@ def test_a_mission_restarted_in_flight_never_takes_off_again_and_goes_home_to_la
     world.run_until(State.DONE)
     assert Action.TAKEOFF not in world.actions and Action.LAND in world.actions
     assert all(o.state not in (State.PLAN, State.INSPECT, State.DETECT) for o in world.outputs)
+
+
+def test_a_new_slam_map_voids_the_plan_and_lands():
+    """SLAM reset or restarted mid-inspection: the plan's coordinates mean nothing in the new map."""
+    world = World(executive())
+    fly_to_detect(world)
+    out = world.tick(map_epoch=1)
+    assert out.state is State.LAND and "SLAM map" in world.ex.abort_reason
+    world.run_until(State.DONE)
+    assert Action.TAKEOFF in world.actions and world.actions.count(Action.TAKEOFF) == 1

@@ -81,6 +81,7 @@ class Inputs:
     abort: bool = False
     emergency: bool = False
     battery_percent: Optional[float] = None
+    map_epoch: int = 0  # counts the localisation's map restarts; a new map voids every target in the old one
 
 
 @dataclasses.dataclass(frozen=True)
@@ -126,6 +127,7 @@ class Executive:
         self.last_time: Optional[float] = None
         self.reached: Optional[int] = None
         self.message = "waiting for the start"
+        self.map_epoch: Optional[int] = None  # the map the mission's targets are in
 
     # --- the tick -------------------------------------------------------------------------------
 
@@ -217,6 +219,15 @@ class Executive:
         go(State.LAND, f"abort: {reason}")
 
     def _supervise(self, i: Inputs, pose_ok: bool, go) -> None:
+        if self.map_epoch is None:
+            self.map_epoch = i.map_epoch
+        elif i.map_epoch != self.map_epoch:
+            # The SLAM started a new map (reset, or the node restarted): home and the plan were in the
+            # old one, so nothing can be flown to; land where the drone is (it hovers in the
+            # standoff plane, so straight down keeps the clearance).
+            self.map_epoch = i.map_epoch
+            self._abort(go, "the SLAM map started over: the plan's frame is gone")
+            return
         if i.flying_state in (FlyingState.LANDED,) and self.state in FLYING_STATES:
             self.abort_reason = self.abort_reason or "the drone landed by itself"
             go(State.DONE, "the drone reports landed while flying the mission")
