@@ -7,12 +7,12 @@ segmentation:
   median_px: 0
   solid_px: 5
   solid_fraction: 0.8
-  min_component_px: 30
+  min_component_px: 0
   max_blue_excess: 3
-  max_texture: 5.0
+  max_texture: 4.0
   texture_px: 5
   grow_core: true
-  fill_holes_px: 1500
+  fill_holes_px: 0
 lines:
   scale: 0.5
   min_length_px: 10

@@ -52,7 +52,7 @@ class SegmentationConfig:
     close_px: int = 0  # morphological closing (fills thin gaps); 0 = off
     min_component_px: int = 40  # connected components smaller than this are dropped
     max_blue_excess: int = 255  # blue minus red (8-bit, after presmooth) above this is sky or cloud; 255 = off
-    max_texture: float = 0.0  # grey-level std over texture_px x texture_px above this is texture, not turbine; 0 = off
+    max_texture: float = 0.0  # neighbour grey step (mean over texture_px along a line) above this is texture; 0 = off
     texture_px: int = 3
     grow_core: bool = False  # with max_texture or max_blue_excess: keep the core connected to solid windows
     fill_holes_px: int = 0  # holes in the mask up to this area are filled (a shiny spinner, defects); 0 = off

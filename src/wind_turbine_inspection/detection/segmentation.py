@@ -104,31 +104,33 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     return clean(mask, config, core)
 
 
-def smooth_pixels(rgb: np.ndarray, size: int, max_std: float) -> np.ndarray:
-    """255 where the grey level's standard deviation over size x size pixels is at most `max_std`.
+def smooth_pixels(rgb: np.ndarray, size: int, max_step: float) -> np.ndarray:
+    """255 where the grey level changes little between neighbours: the mean absolute difference of
+    adjacent pixels over `size` pixels along a row, a column or a diagonal is at most `max_step` in
+    one of these four directions.
 
     The turbine's painted surfaces are smooth; gravel, grass and foliage of the same grey are not.
-    The variance is taken along rows, columns and both diagonals and the smallest counts: a step of
-    shading between two facets of the tower, and a thin blade tip, are smooth along their length;
-    texture is rough every way.
-    A blade's silhouette edge is not smooth either, but it lies next to smooth pixels and comes
-    back when the solid cores are grown (`clean`).
+    The smallest of the four counts: a step of shading between two facets of the tower, and a thin
+    blade tip, are smooth along their length; texture is rough every way. A blade's silhouette edge
+    is not smooth either, but it lies next to smooth pixels and comes back when the solid cores are
+    grown (`clean`). All in 8 bits (absolute differences and box filters), which keeps it cheap.
     """
-    gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY).astype(np.float32)
-    square = gray * gray
-    variance = None
-    for kernel in _line_kernels(size):
-        mean = cv2.filter2D(gray, -1, kernel)
-        v = cv2.filter2D(square, -1, kernel) - mean * mean
-        variance = v if variance is None else np.minimum(variance, v)
-    return np.where(variance <= max_std * max_std, 255, 0).astype(np.uint8)
-
-
-def _line_kernels(size: int):
-    """Averaging kernels along rows, columns and both diagonals."""
-    row = np.full((1, size), 1.0 / size, np.float32)
+    gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+    height, width = gray.shape
     diagonal = np.eye(size, dtype=np.float32) / size
-    return row, row.T, diagonal, diagonal[::-1].copy()
+    best = None
+    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        step = np.zeros_like(gray)
+        x0, x1 = max(dx, 0), width + min(dx, 0)
+        step[dy:, x0:x1] = cv2.absdiff(gray[dy:, x0:x1], gray[:height - dy, x0 - dx:x1 - dx])
+        if dy == 0:
+            mean = cv2.blur(step, (size, 1))
+        elif dx == 0:
+            mean = cv2.blur(step, (1, size))
+        else:
+            mean = cv2.filter2D(step, -1, diagonal if dx == 1 else np.ascontiguousarray(diagonal[::-1]))
+        best = mean if best is None else cv2.min(best, mean)
+    return np.where(best <= max_step, 255, 0).astype(np.uint8)
 
 
 def clean(mask: np.ndarray, config: SegmentationConfig, core: Optional[np.ndarray] = None) -> np.ndarray:
