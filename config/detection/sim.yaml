@@ -13,6 +13,8 @@ segmentation:
   texture_px: 5
   grow_core: true
   fill_holes_px: 0
+grouping:
+  accept_residual_px: 3.0
 lines:
   scale: 0.5
   min_length_px: 10

@@ -159,6 +159,7 @@ class GroupingConfig:
     ray_gap_px: float = 3.0  # rays from the hub cross mask gaps up to this long
     width_jump: float = 1.8  # an arm ends where its width jumps above this x its narrowest so far (0 = off)
     hypotheses: int = 3  # hub guesses (vote peaks) tried before refining the best
+    accept_residual_px: float = 0.0  # > 0: stop trying guesses once one shows every blade, axes meeting this close
     coarse_scale: float = 0.5  # the guesses are tried on the mask shrunk by this (1 = full resolution)
     min_ray_px: float = 6.0  # an arm's rays reach at least this far beyond the hub disk
     arm_margin_deg: float = 3.0  # an arm's pixels lie within its rays' angles widened by this (curved blades: more)

@@ -121,6 +121,11 @@ class TurbineDetector:
             reach = max(b.reach for b in blades)
             root = float(np.median([b.root_width for b in blades]))
             candidates.append((self._support(blades, residuals), refined, reach, root))
+            finite = residuals[np.isfinite(residuals)]
+            accept = grouping_config.accept_residual_px
+            if accept > 0 and len(blades) >= grouping_config.n_blades and len(finite) >= grouping_config.n_blades \
+                    and float(finite.max()) <= accept:
+                break  # every blade found and their axes meet: the other guesses cannot do better
         if not candidates:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
         _, hub, reach, root_width = max(candidates, key=lambda c: c[0])
