@@ -10,6 +10,7 @@ segmentation:
   otsu_channel: 2
   otsu_side: low
   min_component_px: 40
+  clipped_blue_excess: 20  # over-exposed sky glow (see segmentation.py)
 lines:
   method: hough
 angles:

@@ -196,3 +196,28 @@ def test_without_the_texture_and_blueness_tests_gravel_and_clouds_pass():
     assert (segmentation.segment(image, plain)[240:, :] > 0).mean() > 0.2
     assert (segmentation.segment(image, config)[30:90, 380:540] > 0).mean() < 0.03
     assert (segmentation.segment(image, config)[240:, :] > 0).mean() < 0.03
+
+
+def test_an_overexposed_sky_glow_is_not_turbine_outdoors():
+    """Sun glow clipped to white in blue (over-exposure): b* reads it as grey like the turbine; the
+    outdoor configuration drops such pixels when they take much of the mask, not a turbine clipped white."""
+    from wind_turbine_inspection.detection import segmentation
+
+    image = np.zeros((300, 400, 3), np.uint8)
+    image[:] = (90, 150, 235)  # sky
+    cv2.circle(image, (200, 220), 120, (226, 242, 255), -1)  # the glow, blue clipped
+    image[60:280, 190:210] = (238, 238, 236)  # the tower, white
+    image[60:80, 100:300] = (255, 255, 255)  # a blade clipped white in every channel
+    config = load_detector_config("outdoor").segmentation
+    glow = np.zeros(image.shape[:2], bool)
+    cv2.circle(glow.view(np.uint8), (200, 220), 110, 1, -1)
+    glow[:, 180:220] = False
+    glow[50:90, :] = False
+    turbine = np.zeros_like(glow)
+    turbine[65:275, 194:206] = True
+    turbine[64:76, 110:290] = True
+    with_rule = segmentation.segment(image, config) > 0
+    without = segmentation.segment(image, dataclasses.replace(config, clipped_blue_excess=255)) > 0
+    assert without[glow].mean() > 0.9  # what the rule is for
+    assert with_rule[glow].mean() < 0.05
+    assert with_rule[turbine].mean() > 0.95

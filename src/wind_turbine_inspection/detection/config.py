@@ -51,6 +51,8 @@ class SegmentationConfig:
     open_px: int = 0  # morphological opening (speckle removal), elliptical kernel diameter; 0 = off
     close_px: int = 0  # morphological closing (fills thin gaps); 0 = off
     min_component_px: int = 40  # connected components smaller than this are dropped
+    clipped_blue_excess: int = 255  # where blue is clipped (>= 250), blue minus red above this is sky; 255 = off
+    clipped_min_fraction: float = 0.2  # ... when such pixels are at least this fraction of the mask
     max_blue_excess: int = 255  # blue minus red (8-bit, after presmooth) above this is sky or cloud; 255 = off
     max_texture: float = 0.0  # neighbour grey step (mean over texture_px along a line) above this is texture; 0 = off
     texture_px: int = 3
@@ -67,6 +69,7 @@ class SegmentationConfig:
         require(self.presmooth_px >= 0, "presmooth_px", "must be >= 0")
         require(self.solid_px >= 0, "solid_px", "must be >= 0")
         require(0 < self.solid_fraction <= 1, "solid_fraction", "must be in (0, 1]")
+        require(0 <= self.clipped_blue_excess <= 255, "clipped_blue_excess", "must be within 0..255")
         require(0 <= self.max_blue_excess <= 255, "max_blue_excess", "must be within 0..255")
         require(self.max_texture >= 0, "max_texture", "must be >= 0")
         require(self.fill_holes_px >= 0, "fill_holes_px", "must be >= 0")

@@ -91,6 +91,16 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
         return np.zeros(rgb.shape[:2], np.uint8)
     low, high = bounds
     mask = cv2.inRange(converted, tuple(int(x) for x in low), tuple(int(x) for x in high))
+    if config.clipped_blue_excess < 255:
+        # where the blue channel is clipped its colour is lost: the glow of the sky around the sun,
+        # over-exposed, turns grey in b* though it is bluer than it reads; a clipped white turbine
+        # clips red as much as blue
+        clipped = (original[:, :, 2] >= 250) & (cv2.subtract(original[:, :, 2], original[:, :, 0])
+                                                > config.clipped_blue_excess) & (mask > 0)
+        # only a glow that took much of the mask: a well exposed frame has a few such pixels along the
+        # blades' edges, and they belong there
+        if clipped.sum() > config.clipped_min_fraction * max(1, cv2.countNonZero(mask)):
+            mask[clipped] = 0
     # The two tests below decide which pixels may seed the turbine (the core); the colour mask keeps
     # the outline, so a blade's edge pixels, mixed with the sky, stay where they touch the core.
     core = None
