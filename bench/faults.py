@@ -14,6 +14,7 @@ Run: .build/ws/devel/env.sh .build/venv/bin/python bench/faults.py --out .build/
 import argparse
 import datetime
 import json
+import shutil
 import subprocess
 import sys
 import time
@@ -25,7 +26,8 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 BEGIN, END = "<!-- bench/faults.py: begin -->", "<!-- bench/faults.py: end -->"
 
-# name: (what, faults list, scenario changes, planner changes, run_mission options)
+# name: (what, faults list, scenario changes, planner changes, run_mission options). The SLAM's own
+# faults always fly with the SLAM; the others with --localisation (the SLAM by default).
 CASES = {
     "camera_dropout_1s": ("camera dropout of 1 s mid-blade",
                           [{"kind": "camera_dropout", "start_s": 70, "duration_s": 1}], {}, {}, []),
@@ -34,7 +36,8 @@ CASES = {
     "frame_drop_20": ("20 % of the frames dropped", [{"kind": "frame_drop", "value": 0.2}], {}, {}, []),
     "brightness_step": ("exposure halves at 50 s", [{"kind": "brightness", "start_s": 50, "value": 0.5}], {}, {}, []),
     "image_noise": ("heavy image noise (sigma 20)", [{"kind": "image_noise", "value": 20}], {}, {}, []),
-    "slam_lost": ("SLAM loses its map mid-blade", [{"kind": "slam_lost", "start_s": 80, "duration_s": 3}], {}, {}, []),
+    "slam_lost": ("SLAM loses its map mid-blade", [{"kind": "slam_lost", "start_s": 80, "duration_s": 3}], {}, {},
+                  ["--localisation", "slam"]),
     "turbine_not_visible": ("turbine out of view at takeoff (heading 60 deg off)", [],
                             {"start": {"heading_error_deg": 60.0}}, {}, []),
     "plan_rejected": ("a plan that fails its safety check (ceiling 5 m)", [], {}, {"max_altitude": 5.0}, []),
@@ -43,8 +46,8 @@ CASES = {
     "cmd_delay": ("cmd_vel reaches the drone 0.3 s late", [{"kind": "cmd_delay", "value": 0.3}], {}, {}, []),
     "wind_gusts": ("wind 3 m/s with 1.5 m/s gusts", [], {"wind": {"speed": 3.0, "gust_std": 1.5}}, {}, []),
     "low_battery": ("battery reads 12 % at 80 s", [{"kind": "battery", "start_s": 80, "value": 12}], {}, {}, []),
-    "slam_killed": ("the SLAM node killed (respawned)", [{"kind": "kill_node", "node": "/slam", "start_s": 80}],
-                    {}, {}, []),
+    "slam_killed": ("the SLAM node killed", [{"kind": "kill_node", "node": "/slam", "start_s": 80}],
+                    {}, {}, ["--localisation", "slam"]),
     "mission_killed": ("the mission node killed (respawned)", [{"kind": "kill_node", "node": "/mission",
                                                                "start_s": 80}], {}, {}, []),
 }
@@ -75,13 +78,16 @@ def photos_intact(folder: Path):
 def run_case(name: str, out_root: Path, localisation: str) -> dict:
     what, faults, scenario_changes, planner_changes, options = CASES[name]
     folder = out_root / name
+    shutil.rmtree(folder, ignore_errors=True)  # a run's folder holds that run only
     setup = out_root / f"{name}.setup"
     setup.mkdir(parents=True, exist_ok=True)
     base = yaml.safe_load((ROOT / "config" / "scenarios" / "paper_sim.yaml").read_text())
     scenario = setup / "scenario.yaml"
     scenario.write_text(yaml.safe_dump(merge(base, scenario_changes), sort_keys=False))
+    if "--localisation" not in options:
+        options = ["--localisation", localisation, *options]
     command = ["rosrun", "wind_turbine_inspection", "run_mission", "--scenario", str(scenario), "--out", str(folder),
-               "--localisation", localisation, *options]
+               *options]
     if faults:
         fault_file = setup / "faults.yaml"
         fault_file.write_text(yaml.safe_dump({"faults": faults}))
@@ -103,7 +109,9 @@ def run_case(name: str, out_root: Path, localisation: str) -> dict:
     landed = summary.get("final_state") == "DONE"
     safe = bool(landed and min_clearance is not None and min_clearance >= limit and photos == intact
                 and (folder / "report.html").is_file())
-    return {"case": name, "what": what, "exit": result.returncode, "success": bool(summary.get("success")),
+    used = options[options.index("--localisation") + 1]
+    return {"case": name, "what": what, "exit": result.returncode, "localisation": used,
+            "success": bool(summary.get("success")),
             "final_state": summary.get("final_state"), "abort_reason": summary.get("abort_reason"),
             "min_clearance_m": min_clearance, "clearance_limit_m": limit, "photos": photos, "photos_intact": intact,
             "waypoints": f"{summary.get('waypoints_reached')}/{summary.get('waypoints_total')}",
@@ -112,14 +120,14 @@ def run_case(name: str, out_root: Path, localisation: str) -> dict:
 
 
 def table(rows, localisation: str) -> str:
-    lines = [f"Run {datetime.date.today().isoformat()}, `bench/faults.py` (localisation: {localisation}), one run per "
+    lines = [f"Run {datetime.date.today().isoformat()}, `bench/faults.py --localisation {localisation}`, one run per "
              "case on paper_sim (Bebop 2 interface); clearance limit = the planner's min_clearance.", "",
-             "| fault | runs | outcome | waypoints | min clearance | photos kept | safe |",
-             "|---|---|---|---|---|---|---|"]
+             "| fault | localisation | runs | outcome | waypoints | min clearance | photos kept | safe |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         outcome = "mission completed" if r["success"] else f"{r['final_state']}: {r['abort_reason'] or r['stderr']}"
         clearance = "-" if r["min_clearance_m"] is None else f"{r['min_clearance_m']:.2f} m"
-        lines.append(f"| {r['what']} | 1 | {outcome} | {r['waypoints']} | {clearance} | "
+        lines.append(f"| {r['what']} | {r['localisation']} | 1 | {outcome} | {r['waypoints']} | {clearance} | "
                      f"{r['photos_intact']}/{r['photos']} | {'yes' if r['safe'] else '**no**'} |")
     return "\n".join(lines)
 
