@@ -7,6 +7,7 @@ p95 <= 5 px, blade angle median <= 0.5 deg, false detections <= 1 %, <= 5 ms per
 core). The exit status is 1 if a target is missed.
 
     .build/ws/devel/env.sh .build/venv/bin/python bench/detect_sim.py --scenarios 40 --out .build/bench
+    ... bench/detect_sim.py --scenarios 10 --overlays .build/bench/sim   (overlays of the misses)
 """
 
 import os
@@ -57,6 +58,15 @@ def views(world, mount: Transform, rng: np.random.Generator, count: int):
     return poses
 
 
+def write_overlay(path: Path, detector, image, detection, hub_uv) -> None:
+    """The detector's debug image with the true hub ringed in magenta (misses are what to look at)."""
+    overlay = detector.debug_image(image, detection)
+    if hub_uv is not None:
+        cv2.circle(overlay, (int(round(hub_uv[0])), int(round(hub_uv[1]))), 6, (255, 0, 255), 1, cv2.LINE_AA)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    cv2.imwrite(str(path), cv2.cvtColor(overlay, cv2.COLOR_RGB2BGR))
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default="sim")
@@ -64,6 +74,7 @@ def main(argv=None) -> int:
     parser.add_argument("--views", type=int, default=3, help="views per scenario")
     parser.add_argument("--drones", default="tum_sim,bebop2")
     parser.add_argument("--out", type=Path)
+    parser.add_argument("--overlays", type=Path, help="write the debug overlay of each miss and false detection here")
     args = parser.parse_args(argv)
     if args.scenarios < 0 or args.views < 1:
         print("detect_sim: --scenarios must be >= 0 and --views >= 1", file=sys.stderr)
@@ -92,8 +103,12 @@ def main(argv=None) -> int:
                 detection = detector.detect(image)
                 label = Label(f"{name}#{k}", tuple(truth.hub_uv) if positive else None,
                               tuple(math.degrees(a) for a in truth.blade_angles) if positive else ())
-                scores.append(score_detection(label, detection.found, detection.hub_uv,
-                                              detection.blade_angles_deg, detection.elapsed_ms))
+                score = score_detection(label, detection.found, detection.hub_uv, detection.blade_angles_deg,
+                                        detection.elapsed_ms)
+                scores.append(score)
+                if args.overlays and (detection.found != positive or (positive and score.hub_error_px > 5.0)):
+                    write_overlay(args.overlays / f"{drone}_{name.replace(':', '')}_{k}.png", detector, image,
+                                  detection, truth.hub_uv if positive else None)
             if time.monotonic() - last_report >= PROGRESS_EVERY_S:
                 print(f"  {drone}: {n + 1}/{len(names)} scenarios", flush=True)
                 last_report = time.monotonic()
