@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 MESSAGES = {
@@ -70,7 +71,8 @@ def test_demo_flies_the_paper_sim_inspection_and_writes_its_report(tmp_path):
     summary = json.loads((latest / "summary.json").read_text())
     assert summary["success"] is True and summary["abort_reason"] is None
     assert summary["waypoints_total"] >= 10 and summary["waypoints_reached"] == summary["waypoints_total"]
-    assert summary["photos"] >= 9
+    plan = yaml.safe_load((latest / "plan.yaml").read_text())
+    assert summary["photos"] == sum(1 for w in plan["waypoints"] if w["capture"]) == 7  # hub, mid and tip x 3
     assert summary["min_clearance_m"] >= 3.0 - 0.3  # the standoff less 0.3 m
     assert summary["max_waypoint_error_m"] <= 0.3
     assert summary["demo"]["components"]["run_mission"]["built"]

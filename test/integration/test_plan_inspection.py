@@ -30,7 +30,9 @@ def test_a_good_detection_gives_a_plan(tmp_path):
     assert result.returncode == 0, result.stderr
     data = yaml.safe_load(out.read_text())
     assert data["hub"][0] == pytest_approx(10.0, 0.05) and abs(data["hub"][1]) < 0.05
-    assert [w["kind"] for w in data["waypoints"]] == ["HUB"] + ["BLADE_MID", "BLADE_TIP", "HUB"] * 3 + ["HOME"]
+    kinds = [w["kind"] for w in data["waypoints"]]
+    assert [k for k in kinds if k != "TRANSIT"] == ["HUB"] + ["BLADE_MID", "BLADE_TIP", "HUB"] * 3 + ["HOME"]
+    assert kinds.count("TRANSIT") == 3  # backing off after each tip (planning/plan.py)
     hub, normal = data["hub"], data["rotor_normal"]
     for w in data["waypoints"][:-1]:  # every waypoint but HOME 3 m in front of the surface, so 3-3.6 m of the plane
         offset = sum((p - h) * n for p, h, n in zip(w["position"], hub, normal))

@@ -41,9 +41,10 @@ class TestPlannerReplay(unittest.TestCase):
         true_hub = map_from_world.apply(world["hub"])
         hub = np.array([plan.hub.x, plan.hub.y, plan.hub.z])
         self.assertLess(np.linalg.norm(hub - true_hub), 0.02 * 10.0, f"planned hub {hub}, true {true_hub}")
-        kinds = [w.kind for w in plan.waypoints]
+        kinds = [w.kind for w in plan.waypoints if w.kind != Waypoint.TRANSIT]  # transits: backing off after tips
         self.assertEqual(kinds, [Waypoint.HUB] + [Waypoint.BLADE_MID, Waypoint.BLADE_TIP, Waypoint.HUB] * 3
                          + [Waypoint.HOME])
+        self.assertEqual([w.kind for w in plan.waypoints].count(Waypoint.TRANSIT), 3)
         self.assertEqual(len(path.poses), len(plan.waypoints))
         self.assertGreater(len(markers.markers), len(plan.waypoints))
         self.assertAlmostEqual(plan.standoff, 3.0)

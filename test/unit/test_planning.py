@@ -62,9 +62,39 @@ def test_back_projection_undistorts_the_hub_pixel():
 
 
 @pytest.mark.parametrize("phase_deg", [0, 25, 60, 90, 133, 200, 281, 359])
+def test_the_paper_s_altitude_first_legs_keep_the_standoff_with_back_off_transits(phase_deg):
+    """The waypoint machine flies each leg vertically first, then horizontally: that L, not the
+    straight line, must keep the standoff from every surface (the spinner stands out of the thin tips)."""
+    turbine = TurbineModel(hub_height=6.0, blade_length=3.5, facing_yaw=0.0, phase=math.radians(phase_deg))
+    plan = plan_inspection(turbine, PlanningConfig(standoff=3.0, points_per_blade=2), home=(11.0, 0.0, 6.0))
+    transits = [w for w in plan.waypoints if w.kind is WaypointKind.TRANSIT]
+    assert len(transits) == 3 and not any(w.capture for w in transits)  # after each tip, out to the hub's depth
+    blade_pattern = [WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP, WaypointKind.HUB]
+    assert [w.kind for w in plan.waypoints if w.kind is not WaypointKind.TRANSIT] == (
+        [WaypointKind.HUB] + blade_pattern * 3 + [WaypointKind.HOME])
+    def closest_on_the_legs(waypoints):
+        closest = math.inf
+        for a, b in zip(waypoints, waypoints[1:]):
+            a, b = np.asarray(a.position), np.asarray(b.position)
+            corner = np.array([a[0], a[1], b[2]])
+            path = np.vstack([a + (corner - a) * s for s in np.linspace(0, 1, 60)]
+                             + [corner + (b - corner) * s for s in np.linspace(0, 1, 60)])
+            closest = min(closest, float(turbine.distance(path).min()))
+        return closest
+
+    # a sideways leg from the hub in to a mid point may graze the wide blade root by a centimetre or two
+    assert closest_on_the_legs(plan.waypoints) >= 3.0 - 0.05
+    without = plan_inspection(turbine, PlanningConfig(standoff=3.0, points_per_blade=2, back_off_transits=False),
+                              home=(11.0, 0.0, 6.0))
+    assert closest_on_the_legs(without.waypoints) <= closest_on_the_legs(plan.waypoints) + 1e-9
+    if phase_deg == 90:  # a blade straight up: without the transit its tip -> hub leg passes the spinner at 2.72 m
+        assert closest_on_the_legs(without.waypoints) < 3.0 - 0.25
+
+
+@pytest.mark.parametrize("phase_deg", [0, 25, 60, 90, 133, 200, 281, 359])
 def test_waypoint_pattern_for_phases_all_round(phase_deg):
     turbine = TurbineModel(hub_height=6.0, blade_length=3.5, facing_yaw=0.0, phase=math.radians(phase_deg))
-    config = PlanningConfig(standoff=3.0, points_per_blade=2)
+    config = PlanningConfig(standoff=3.0, points_per_blade=2, back_off_transits=False)
     plan = plan_inspection(turbine, config, home=(11.0, 0.0, 6.0))
     kinds = [w.kind for w in plan.waypoints]
     blade_pattern = [WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP, WaypointKind.HUB]

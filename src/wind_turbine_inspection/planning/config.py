@@ -22,6 +22,7 @@ class PlanningConfig:
     max_rotor_yaw_deg: float = 45.0  # the fit searches within +- this
     length_weight: float = 1.0  # weight of the blades' length mismatch against their spacing in the fit
     include_home: bool = True  # end with a HOME point above the takeoff spot
+    back_off_transits: bool = True  # before a leg that ends farther from the rotor, back off first (plan.py)
     ground_z: float = 0.0  # m, the ground's height in the map frame (map = base_link at SLAM start)
     min_altitude: float = 1.0  # m above the ground, for every waypoint and transit
     max_altitude: float = 40.0  # m above the ground

@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 import math
-from typing import Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -53,6 +53,27 @@ def blade_fractions(points_per_blade: int) -> Sequence[float]:
     return [(k + 1) / points_per_blade for k in range(points_per_blade)]
 
 
+def with_back_off_transits(waypoints: List[PlannedWaypoint], normal: np.ndarray,
+                           min_step: float = 0.05) -> List[PlannedWaypoint]:
+    """A TRANSIT point before every leg that ends farther out from the rotor than it starts.
+
+    Each waypoint keeps the standoff from its own surface (a thin tip lets the drone nearer the
+    rotor plane than the spinner does). The paper's waypoint machine flies altitude first, then
+    translation, so the vertical leg from a tip back to the hub would pass the spinner at the tip's
+    depth, a few tenths of a metre inside the standoff. Backing off to the next point's depth
+    first keeps every leg at the larger depth of its two ends.
+    """
+    out = [waypoints[0]] if waypoints else []
+    for previous, target in zip(waypoints, waypoints[1:]):
+        outward = float(np.dot(np.asarray(target.position) - np.asarray(previous.position), normal))
+        if outward > min_step:
+            p = np.asarray(previous.position, dtype=float) + normal * outward
+            out.append(PlannedWaypoint((float(p[0]), float(p[1]), float(p[2])), previous.yaw, WaypointKind.TRANSIT,
+                                       previous.blade, False))
+        out.append(target)
+    return out
+
+
 def plan_inspection(turbine: TurbineModel, config: PlanningConfig,
                     home: Optional[Sequence[float]] = None) -> Plan:
     normal = turbine.normal
@@ -70,6 +91,8 @@ def plan_inspection(turbine: TurbineModel, config: PlanningConfig,
             surface = float(turbine.blade_chord(fraction)) / 2.0
             waypoints.append(PlannedWaypoint(front(turbine.blade_point(i, fraction), surface), facing, kind, i, True))
         waypoints.append(PlannedWaypoint(hub, facing, WaypointKind.HUB, i, False))  # back to the hub
+    if config.back_off_transits:
+        waypoints = with_back_off_transits(waypoints, normal)
     if config.include_home and home is not None:
         waypoints.append(PlannedWaypoint(tuple(float(v) for v in home), facing, WaypointKind.HOME, -1, False))
     return Plan(turbine=turbine, standoff=config.standoff, distance_to_hub=config.distance_to_hub,
