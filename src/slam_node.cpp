@@ -26,6 +26,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/image_encodings.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
+#include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -166,6 +167,8 @@ class SlamNode {
     path_pub_ = nh_.advertise<nav_msgs::Path>("/slam/path", 1, true);
     points_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/slam/map_points", 1, true);
     debug_pub_ = nh_.advertise<sensor_msgs::Image>("/slam/debug_image", 1);
+    // one header per image taken from the queue, tracked or not: the simulator's lockstep waits on it
+    frame_pub_ = nh_.advertise<std_msgs::Header>("/slam/frame", 10);
     reset_srv_ = nh_.advertiseService("/slam/reset", &SlamNode::onReset, this);
     save_srv_ = nh_.advertiseService("/slam/save_trajectory", &SlamNode::onSave, this);
     info_sub_ = nh_.subscribe(camera_info_topic_, 2, &SlamNode::onCameraInfo, this);
@@ -491,6 +494,7 @@ class SlamNode {
       } catch (const std::exception& e) {
         ROS_ERROR_STREAM_THROTTLE(2.0, "slam_node: frame at " << pair.image->header.stamp << " failed: " << e.what());
       }
+      frame_pub_.publish(pair.image->header);
     }
   }
 
@@ -902,7 +906,7 @@ class SlamNode {
   wti::slam::SlamConfig config_;
   WaitForDepth wait_ = WaitForDepth::ALWAYS;
 
-  ros::Publisher state_pub_, pose_pub_, path_pub_, points_pub_, debug_pub_;
+  ros::Publisher state_pub_, pose_pub_, path_pub_, points_pub_, debug_pub_, frame_pub_;
   ros::ServiceServer reset_srv_, save_srv_;
   ros::Subscriber info_sub_, image_sub_, depth_sub_;
   ros::WallTimer state_timer_, slow_timer_;
