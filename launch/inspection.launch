@@ -47,6 +47,9 @@
 
   <param name="/inspection/drone" value="$(arg drone)"/>
   <param name="/inspection/output_dir" value="$(arg output_dir)"/>
+  <!-- the mission sets it when it first leaves IDLE; a respawned mission node reads it and never
+       starts on its own again (roslaunch sets parameters at launch only, not at a respawn) -->
+  <param name="/inspection/mission_started" value="false"/>
   <rosparam command="load" file="$(arg drone_config)" ns="/drone"/>
 
   <!-- drone:=sim: the built-in simulator stands in for the driver. -->

@@ -246,3 +246,22 @@ def test_a_new_slam_map_voids_the_plan_and_lands():
     assert out.state is State.LAND and "SLAM map" in world.ex.abort_reason
     world.run_until(State.DONE)
     assert Action.TAKEOFF in world.actions and world.actions.count(Action.TAKEOFF) == 1
+
+
+def test_a_respawned_mission_on_the_ground_never_starts_on_its_own():
+    """auto_start is for the first start of a launch; after a crash on the ground the drone stays put."""
+    ex = Executive(load_mission_config(), load_control_config(), auto_start=True, restarted=True)
+    world = World(ex)
+    for _ in range(100):
+        assert world.tick().state is State.IDLE
+    assert Action.TAKEOFF not in world.actions
+
+
+def test_a_respawned_mission_in_flight_lands_without_a_start_request():
+    ex = Executive(load_mission_config(), load_control_config(), restarted=True)
+    world = World(ex)
+    world.flying = FlyingState.HOVERING
+    world.position, world.yaw = (7.0, -1.0, 6.0), math.pi
+    assert world.tick().state is State.RETURN_HOME
+    world.run_until(State.DONE)
+    assert Action.TAKEOFF not in world.actions

@@ -100,11 +100,14 @@ class Outputs:
 
 class Executive:
     def __init__(self, mission: MissionConfig, control: ControlConfig, auto_start: bool = False,
-                 plan_given: bool = False):
-        """plan_given: the plan comes from a file, so CLIMB goes straight to PLAN (no detection)."""
+                 plan_given: bool = False, restarted: bool = False):
+        """plan_given: the plan comes from a file, so CLIMB goes straight to PLAN (no detection).
+        restarted: a mission already started in this launch (the node was respawned): never start on
+        its own again; a drone found flying is brought home and landed."""
         self.mission = mission
         self.control = control
-        self.auto_start = auto_start
+        self.auto_start = auto_start and not restarted
+        self.restarted = restarted
         self.plan_given = plan_given
         self.controller = WaypointController(control)
         self.state = State.IDLE
@@ -179,7 +182,7 @@ class Executive:
             state = self.state
 
         if state is State.IDLE:
-            if (i.start or self.auto_start) and i.flying_state.airborne and pose_ok:
+            if (i.start or self.auto_start or self.restarted) and i.flying_state.airborne and pose_ok:
                 # Started while the drone flies: this node was restarted mid-mission. It never takes off
                 # again and has no plan it can trust, so it flies home (the map origin is the takeoff
                 # spot) at its present altitude and lands.
