@@ -70,6 +70,12 @@ class TestMissionFlight(unittest.TestCase):
         error = abs((yaw - target_yaw + math.pi) % (2 * math.pi) - math.pi)
         self.assertLess(math.degrees(error), 3.0)
         self.assertTrue(os.path.isfile(os.path.join(output_dir, "photos", photos[0]["file"])))
+        # the photo camera's extrinsics and its pose in map: the SLAM pose through the mount
+        mount, slam = sidecar["camera_mount"], sidecar["slam_pose"]
+        mount = Transform.from_xyz_quaternion(mount["xyz"], mount["orientation_xyzw"])
+        base = Transform.from_xyz_quaternion(slam["position"], slam["orientation_xyzw"])
+        self.assertLess(float(np.linalg.norm((base @ mount).translation - sidecar["camera_pose"]["position"])), 1e-6)
+        self.assertAlmostEqual(np.linalg.norm(mount.translation), 0.1, delta=0.1)  # on the airframe
         self.assertLess(truth["msg"].pose.pose.position.z, 0.05, "not on the ground at the end")
 
 
