@@ -46,7 +46,7 @@ CASES = {
     "cmd_delay": ("cmd_vel reaches the drone 0.3 s late", [{"kind": "cmd_delay", "value": 0.3}], {}, {}, []),
     "wind_gusts": ("wind 3 m/s with 1.5 m/s gusts", [], {"wind": {"speed": 3.0, "gust_std": 1.5}}, {}, []),
     "low_battery": ("battery reads 12 % at 80 s", [{"kind": "battery", "start_s": 80, "value": 12}], {}, {}, []),
-    "slam_killed": ("the SLAM node killed", [{"kind": "kill_node", "node": "/slam", "start_s": 80}],
+    "slam_killed": ("the SLAM node killed (respawned)", [{"kind": "kill_node", "node": "/slam", "start_s": 80}],
                     {}, {}, ["--localisation", "slam"]),
     "mission_killed": ("the mission node killed (respawned)", [{"kind": "kill_node", "node": "/mission",
                                                                "start_s": 80}], {}, {}, []),

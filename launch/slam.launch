@@ -32,7 +32,9 @@
     <param name="synthetic_depth_node/altitude_source" value="$(arg altitude_source)"/>
   </node>
 
-  <node pkg="wind_turbine_inspection" type="slam_node" name="slam" output="$(arg output)">
+  <!-- respawned if it dies; its new map voids the mission's plan, so the mission lands (docs/reliability.md) -->
+  <node pkg="wind_turbine_inspection" type="slam_node" name="slam" output="$(arg output)" respawn="true"
+        respawn_delay="1">
     <rosparam command="load" file="$(arg node_config)"/>
     <rosparam command="load" file="$(arg core_config)" ns="core"/>
     <param name="synthetic_depth/mode" type="str" value="$(arg depth_mode)"/>
