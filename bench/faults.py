@@ -144,7 +144,7 @@ def main() -> int:
     if unknown:
         print(f"faults: unknown cases {', '.join(unknown)} (known: {', '.join(CASES)})", file=sys.stderr)
         return 2
-    out_root = args.out / "faults"
+    out_root = (args.out / "faults").resolve()  # the nodes run in ~/.ros: every path they get is absolute
     rows, started = [], time.monotonic()
     for k, name in enumerate(names):
         print(f"faults: [{k + 1}/{len(names)}] {name}: {CASES[name][0]} ...", flush=True)
