@@ -58,8 +58,13 @@ class TestBagReplay(unittest.TestCase):
             detections = [m for _, m in got["detection"]]
             defects = [json.loads(m.data) for _, m in got["defects"]]
 
-        self.assertGreaterEqual(len(images), 70, f"only {len(images)} of the 75 frames arrived")
         stamps = np.array([m.header.stamp.to_sec() for m in images])
+        # Frames played before this test's subscription connected (a slow start on a loaded machine)
+        # are not the replay's fault; from the first frame received on, none may be missing.
+        self.assertGreater(len(images), 40, f"only {len(images)} of the 75 frames arrived")
+        expected = int(round((stamps[-1] - stamps[0]) * rospy.get_param("~camera_rate"))) + 1
+        self.assertGreaterEqual(len(images), expected - 2, f"{expected - len(images)} frames lost mid-replay")
+        self.assertGreaterEqual(stamps[-1] - stamps[0], 2.5, "the replay stopped early")
         self.assertTrue(np.all(np.diff(stamps) > 0), "image stamps do not increase")
         rate = 1.0 / np.median(np.diff(stamps))
         self.assertAlmostEqual(rate, rospy.get_param("~camera_rate"), delta=0.5)

@@ -61,7 +61,7 @@ class TestPlannerBadInput(unittest.TestCase):
         while not plans and time.monotonic() < deadline:
             time.sleep(0.05)
         self.assertEqual(len(plans), 1)
-        self.assertEqual(len(plans[0].waypoints), 11)
+        self.assertEqual(len(plans[0].waypoints), 14)  # 11 of the paper's pattern and HOME, 3 back-off transits
 
 
 if __name__ == "__main__":
