@@ -6,6 +6,7 @@ a valid result; never another exception, never a NaN passed on, never a motion c
 The nodes are thin around these functions (ros/images.py, detection, planning, control, schema), so
 this is where their message handling is decided."""
 
+import dataclasses
 import math
 import types
 
@@ -163,3 +164,52 @@ def test_a_transform_with_nan_is_refused_by_the_pose_reader():
         raise AssertionError(f"accepted {bad}")
     assert isinstance(pose_from_dict({"position": [0, 0, 1], "orientation": [0, 0, 0, 1]}), Transform)
     assert Observation((1.0, 2.0), (0.0, 2.0, 4.0)).blade_angles == (0.0, 2.0, 4.0)
+
+
+ANY_FLOAT = st.floats(allow_nan=True, allow_infinity=True)
+
+
+@FAST
+@given(st.tuples(ANY_FLOAT, ANY_FLOAT, ANY_FLOAT, ANY_FLOAT), st.tuples(ANY_FLOAT, ANY_FLOAT, ANY_FLOAT), ANY_FLOAT)
+def test_the_adapter_layer_limits_any_command_whatever_the_controller_asks(velocity, position, yaw):
+    """The safety filter and every drone's command mapping: finite, within the limits, NaN means hover."""
+    from wind_turbine_inspection.drones import BodyVelocity, load_adapter
+    from wind_turbine_inspection.drones.safety_filter import SafetyFilter, load_safety_limits
+
+    limits = load_safety_limits()
+    cmd = BodyVelocity(*velocity)
+    safe, _ = SafetyFilter(limits, (0.0, 0.0), 0.0).filter(cmd, position, yaw)
+    assert safe.is_finite()
+    assert math.hypot(safe.vx, safe.vy) <= limits.max_horizontal_speed + 1e-9
+    assert abs(safe.vz) <= limits.max_vertical_speed + 1e-9
+    assert abs(safe.yaw_rate) <= math.radians(limits.max_yaw_rate_deg) + 1e-9
+    for drone in ("bebop2", "ardrone2", "tum_sim"):
+        adapter = load_adapter(drone)
+        twist = adapter.command(cmd)
+        values = (twist.linear_x, twist.linear_y, twist.linear_z, twist.angular_z)
+        assert all(math.isfinite(v) for v in values)
+        if not cmd.is_finite():
+            assert twist.is_zero(), f"{drone}: a NaN command must hover"
+        setpoint = adapter.interpret(twist)  # what the simulator's airframe makes of it
+        assert all(math.isfinite(v) for v in dataclasses.astuple(setpoint))
+
+
+@FAST
+@given(st.tuples(ANY_FLOAT, ANY_FLOAT, ANY_FLOAT, ANY_FLOAT))
+def test_the_simulated_drone_survives_any_twist(values):
+    """sim_node hands every cmd_vel to the airframe: a malformed one must not put NaN into the flight."""
+    from wind_turbine_inspection.drones import load_adapter
+    from wind_turbine_inspection.drones.commands import TwistCommand
+    from wind_turbine_inspection.sim.scenario import load_scenario
+    from wind_turbine_inspection.sim.sim_config import load_sim_config
+    from wind_turbine_inspection.sim.simulator import Simulator
+
+    adapter = load_adapter("bebop2")
+    sim = Simulator(load_scenario("paper_sim"), adapter, load_sim_config(), interface="bebop2")
+    sim.quadrotor.takeoff(0.0)
+    for _ in range(400):
+        sim.step()
+    sim.quadrotor.receive(TwistCommand(*values), sim.time)
+    for _ in range(200):
+        sim.step()
+    assert np.all(np.isfinite(sim.state.position)) and np.all(np.isfinite(sim.state.velocity))
