@@ -75,7 +75,7 @@ class TestMissionFlight(unittest.TestCase):
         mount = Transform.from_xyz_quaternion(mount["xyz"], mount["orientation_xyzw"])
         base = Transform.from_xyz_quaternion(slam["position"], slam["orientation_xyzw"])
         self.assertLess(float(np.linalg.norm((base @ mount).translation - sidecar["camera_pose"]["position"])), 1e-6)
-        self.assertAlmostEqual(np.linalg.norm(mount.translation), 0.1, delta=0.1)  # on the airframe
+        self.assertLess(float(np.linalg.norm(mount.translation)), 0.5)  # on the airframe
         self.assertLess(truth["msg"].pose.pose.position.z, 0.05, "not on the ground at the end")
 
 

@@ -79,7 +79,9 @@ class TestSlamReplay(unittest.TestCase):
         self.assertGreater(len(truth_copy), 1000, "the bag did not play")
         self.assertIn("OK", states_copy, f"the SLAM never tracked: states {states_copy}")
         self.assertNotIn("LOST", states_copy, f"states {states_copy}")
-        self.assertEqual(states_copy[0], "NOT_INITIALISED")
+        # the state is latched: a test that connects after the SLAM initialised sees OK first (a slow
+        # start on a loaded machine); NOT_INITIALISED before any pose is checked after the reset below
+        self.assertIn(states_copy[0], ("NOT_INITIALISED", "OK"))
         self.assertGreater(len(poses_copy), 60, f"only {len(poses_copy)} poses of about 110 frames")
 
         # synthetic_depth_node: 32FC1 of the image's size with the image's stamp and frame, for most images
