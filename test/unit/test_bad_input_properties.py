@@ -213,3 +213,25 @@ def test_the_simulated_drone_survives_any_twist(values):
     for _ in range(200):
         sim.step()
     assert np.all(np.isfinite(sim.state.position)) and np.all(np.isfinite(sim.state.velocity))
+
+
+@FAST
+@given(st.sampled_from(["constant", "init_only", "scene"]), st.booleans(), st.one_of(st.none(), ANY_FLOAT),
+       st.booleans(), st.integers(8, 40), st.integers(8, 30))
+def test_synthetic_depth_from_any_altitude_and_image(mode, initialised, height, live, width, height_px):
+    """The depth node's core: a NaN, negative or missing altitude and odd image sizes give a clear
+    ValueError or a depth image of the camera's size, never an infinite or negative depth."""
+    from wind_turbine_inspection.depth import DepthContext, load_synthetic_depth_config, make_strategy
+
+    camera = PinholeCamera(fx=30.0, fy=30.0, cx=20.0, cy=15.0, width=40, height=30)
+    rgb = np.full((height_px, width, 3), 200, np.uint8)
+    strategy = make_strategy(mode, load_synthetic_depth_config())
+    try:
+        context = DepthContext(initialised=initialised, camera_height=height, height_is_live=live)
+        depth = strategy.depth_for(rgb, camera, context)
+    except ValueError as err:
+        assert str(err)
+        return
+    assert depth.shape == (30, 40) and depth.dtype == np.float32
+    finite = depth[np.isfinite(depth)]
+    assert not np.isinf(depth).any() and np.all(finite > 0.0)
