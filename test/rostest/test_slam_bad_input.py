@@ -9,12 +9,13 @@ import unittest
 
 import cv2
 import numpy as np
-import rosgraph_msgs.msg
 import rospy
 import rostest
 import tf2_ros
 from sensor_msgs.msg import CameraInfo, Image
 from std_msgs.msg import String
+
+from wind_turbine_inspection.ros.rosout_watch import RosoutWatch
 
 WIDTH, HEIGHT = 640, 360
 
@@ -54,9 +55,9 @@ def camera_info(stamp):
 class TestSlamBadInput(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
-        self.states, self.logs = [], []
+        self.states = []
         rospy.Subscriber("/slam/state", String, self.on_state, queue_size=100)
-        rospy.Subscriber("/rosout", rosgraph_msgs.msg.Log, self.on_log, queue_size=500)
+        self.rosout = RosoutWatch("slam")
         self.images = rospy.Publisher("/test/image_raw", Image, queue_size=10)
         self.depths = rospy.Publisher("/test/depth", Image, queue_size=10)
         self.infos = rospy.Publisher("/test/camera_info", CameraInfo, queue_size=10)
@@ -73,21 +74,6 @@ class TestSlamBadInput(unittest.TestCase):
     def on_state(self, msg):
         with self.lock:
             self.states.append(msg.data)
-
-    def on_log(self, msg):
-        if msg.name.rstrip("/").endswith("slam"):
-            with self.lock:
-                self.logs.append(msg.msg)
-
-    def said(self, text, timeout=8.0):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            with self.lock:
-                if any(text in line for line in self.logs):
-                    return True
-            time.sleep(0.1)
-        with self.lock:
-            return any(text in line for line in self.logs)
 
     def send(self, pixels, depth_values=None, encoding="mono8", depth_encoding="32FC1", stamp=None, info=True):
         stamp = rospy.Time.from_sec(self.t) if stamp is None else stamp
@@ -110,7 +96,7 @@ class TestSlamBadInput(unittest.TestCase):
         # 1. images without camera_info: it waits and says so, and publishes its state
         for _ in range(5):
             self.send(tex, np.full((HEIGHT, WIDTH), 5.0, np.float32), info=False)
-        self.assertTrue(self.said("waiting for camera_info"), self.logs[-5:])
+        self.assertTrue(self.rosout.said("waiting for camera_info"), self.rosout.lines()[-5:])
         deadline = time.monotonic() + 3.0
         while time.monotonic() < deadline and self.state() is None:
             time.sleep(0.1)
@@ -125,10 +111,10 @@ class TestSlamBadInput(unittest.TestCase):
 
         # 3. depth of another size, in another encoding; images of another size and encoding
         self.send(tex, np.full((HEIGHT // 2, WIDTH // 2), 5.0, np.float32))
-        self.assertTrue(self.said("tracked without depth"), self.logs[-5:])
+        self.assertTrue(self.rosout.said("tracked without depth"), self.rosout.lines()[-5:])
         self.send(tex, np.full((HEIGHT, WIDTH, 3), 5, np.uint8), depth_encoding="rgb8")
         self.send(cv2.resize(tex, (WIDTH // 2, HEIGHT // 2)), np.full((HEIGHT // 2, WIDTH // 2), 5.0, np.float32))
-        self.assertTrue(self.said("dropped"), self.logs[-5:])
+        self.assertTrue(self.rosout.said("dropped"), self.rosout.lines()[-5:])
         self.send(np.zeros((HEIGHT, WIDTH), np.float32), np.full((HEIGHT, WIDTH), 5.0, np.float32), encoding="32FC1")
         stamp = rospy.Time.from_sec(self.t)  # a depth message whose data is shorter than its header says
         broken = depth(stamp, np.full((HEIGHT, WIDTH), 5.0, np.float32))
@@ -148,14 +134,14 @@ class TestSlamBadInput(unittest.TestCase):
         deadline = time.monotonic() + 5.0
         while time.monotonic() < deadline and self.state() != "OK":
             time.sleep(0.1)
-        self.assertEqual(self.state(), "OK", self.logs[-10:])
+        self.assertEqual(self.state(), "OK", self.rosout.lines()[-10:])
         t = self.buffer.lookup_transform("map", "base_link", last, rospy.Duration(3.0))
         self.assertLess(abs(t.transform.translation.x) + abs(t.transform.translation.y), 0.05)
 
         # 5. stamps going back a little: dropped with a warning, tracking goes on
         for back in (0.5, 0.3):
             self.send(tex, good, stamp=rospy.Time.from_sec(last.to_sec() - back))
-        self.assertTrue(self.said("is not after"), self.logs[-5:])
+        self.assertTrue(self.rosout.said("is not after"), self.rosout.lines()[-5:])
         for _ in range(5):
             self.send(tex, good)
         time.sleep(0.5)
@@ -165,7 +151,7 @@ class TestSlamBadInput(unittest.TestCase):
         self.t = 10.0
         for _ in range(8):
             self.send(tex, good)
-        self.assertTrue(self.said("jumped back"), self.logs[-5:])
+        self.assertTrue(self.rosout.said("jumped back"), self.rosout.lines()[-5:])
         deadline = time.monotonic() + 5.0
         while time.monotonic() < deadline and self.state() != "OK":
             time.sleep(0.1)

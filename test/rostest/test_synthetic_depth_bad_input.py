@@ -9,11 +9,12 @@ import time
 import unittest
 
 import numpy as np
-import rosgraph_msgs.msg
 import rospy
 import rostest
 from sensor_msgs.msg import CameraInfo, Image
 from std_msgs.msg import String
+
+from wind_turbine_inspection.ros.rosout_watch import RosoutWatch
 
 WIDTH, HEIGHT, F, CX, CY = 640, 360, 374.67, 320.5, 180.5
 
@@ -43,9 +44,9 @@ def camera_info(stamp, fx=F):
 class TestSyntheticDepthBadInput(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
-        self.depths, self.logs = [], []
+        self.depths = []
         rospy.Subscriber("/test/depth", Image, self.on_depth, queue_size=50, buff_size=2 ** 26)
-        rospy.Subscriber("/rosout", rosgraph_msgs.msg.Log, self.on_log, queue_size=500)
+        self.rosout = RosoutWatch("synthetic_depth")
         self.images = rospy.Publisher("/test/image_raw", Image, queue_size=10)
         self.infos = rospy.Publisher("/test/camera_info", CameraInfo, queue_size=10, latch=True)
         self.state = rospy.Publisher("/slam/state", String, queue_size=2, latch=True)
@@ -61,20 +62,6 @@ class TestSyntheticDepthBadInput(unittest.TestCase):
     def on_depth(self, msg):
         with self.lock:
             self.depths.append(msg)
-
-    def on_log(self, msg):
-        if msg.name.rstrip("/").endswith("synthetic_depth"):
-            with self.lock:
-                self.logs.append(msg.msg)
-
-    def said(self, text, timeout=8.0):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            with self.lock:
-                if any(text in line for line in self.logs):
-                    return True
-            time.sleep(0.1)
-        return False
 
     def send(self, msg):
         self.images.publish(msg)
@@ -93,20 +80,20 @@ class TestSyntheticDepthBadInput(unittest.TestCase):
         # 1. images before camera_info: no depth, and it says why
         for _ in range(3):
             self.send(image(self.stamp(), self.rgb))
-        self.assertTrue(self.said("waiting for camera_info"))
+        self.assertTrue(self.rosout.said("waiting for camera_info"))
         self.assertEqual(self.depth_count(), 0)
 
         # 2. camera_info, then images it cannot read or that do not fit the camera: dropped, warned
         self.infos.publish(camera_info(self.stamp()))
         time.sleep(0.5)
         self.send(image(self.stamp(), np.zeros((HEIGHT, WIDTH), np.float32), encoding="32FC1"))
-        self.assertTrue(self.said("unsupported image encoding"))
+        self.assertTrue(self.rosout.said("unsupported image encoding"))
         truncated = image(self.stamp(), self.rgb)
         truncated.data = truncated.data[: len(truncated.data) // 2]
         self.send(truncated)
-        self.assertTrue(self.said("cannot hold"))
+        self.assertTrue(self.rosout.said("cannot hold"))
         self.send(image(self.stamp(), np.zeros((240, 320, 3), np.uint8)))
-        self.assertTrue(self.said("skipped"))
+        self.assertTrue(self.rosout.said("skipped"))
         self.assertEqual(self.depth_count(), 0)
 
         # 3. a good image: the ground plane below the horizon, nothing above, the image's header
@@ -128,14 +115,14 @@ class TestSyntheticDepthBadInput(unittest.TestCase):
 
         # 4. an unusable camera_info (fx 0): warned, the last good camera is kept
         self.infos.publish(camera_info(self.stamp(), fx=0.0))
-        self.assertTrue(self.said("unusable camera_info"))
+        self.assertTrue(self.rosout.said("unusable camera_info"))
         before = self.depth_count()
         self.send(image(self.stamp(), self.rgb))
         self.assertEqual(self.depth_count(), before + 1)
 
         # 5. the SLAM has a map: scene mode without an altimeter gives images without depth
         self.state.publish(String(data="OK"))
-        self.assertTrue(self.said("initialised"))
+        self.assertTrue(self.rosout.said("initialised"))
         last = image(self.stamp(), self.rgb)
         self.send(last)
         deadline = time.monotonic() + 5.0
