@@ -138,10 +138,19 @@ class TestSlamReplay(unittest.TestCase):
             self.assertTrue(all(len(line) == 8 for line in lines))
         finally:
             os.remove(saved.message)
+        # the bag may still be playing: the SLAM re-initialises on the next frame, so watch the
+        # state stream for the reset's NOT_INITIALISED rather than reading the latest (latched) state
+        states_after_reset = []
+        state_sub = rospy.Subscriber("/slam/state", String, lambda m: states_after_reset.append(m.data))
+        time.sleep(0.5)  # the latched state arrives first
+        del states_after_reset[:]
         reset = rospy.ServiceProxy("/slam/reset", Trigger)()
         self.assertTrue(reset.success, reset.message)
-        state = rospy.wait_for_message("/slam/state", String, timeout=5.0)
-        self.assertEqual(state.data, "NOT_INITIALISED")
+        deadline = time.time() + 5.0
+        while "NOT_INITIALISED" not in states_after_reset and time.time() < deadline:
+            time.sleep(0.05)
+        state_sub.unregister()
+        self.assertIn("NOT_INITIALISED", states_after_reset, f"states after the reset: {states_after_reset}")
 
 
 if __name__ == "__main__":
