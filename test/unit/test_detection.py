@@ -8,7 +8,7 @@ import cv2
 import numpy as np
 import pytest
 
-from wind_turbine_inspection.detection import TurbineDetector, detector_config_from_mapping, load_detector_config
+from wind_turbine_inspection.detection import TurbineDetector, detector_config_from_mapping, grouping, load_detector_config
 from wind_turbine_inspection.evaluation.detection_scoring import angle_difference_deg
 from wind_turbine_inspection.schema import ConfigError
 
@@ -221,3 +221,41 @@ def test_an_overexposed_sky_glow_is_not_turbine_outdoors():
     assert without[glow].mean() > 0.9  # what the rule is for
     assert with_rule[glow].mean() < 0.05
     assert with_rule[turbine].mean() > 0.95
+
+
+def _arm(kind, angle_deg, length, hub=np.array([300.0, 200.0])):
+    direction = np.array([math.cos(math.radians(angle_deg)), -math.sin(math.radians(angle_deg))])
+    line = hub + np.outer(np.linspace(10.0, length, 20), direction)
+    return grouping.Arm(index=0, kind=kind, direction=math.radians(angle_deg), length=length, extent=length - 10.0,
+                        tip=line[-1], centre_line=line)
+
+
+@pytest.mark.parametrize("evidence, expected", [("tower", 270.0), ("clutter", 257.0), ("short clutter", None),
+                                                ("clutter far off", None)])
+def test_the_blade_the_tower_hides_or_merges_with(evidence, expected):
+    """Two blades at 17 and 137 deg: the third hides in the gap. Behind the tower it points where the
+    tower does; merged with the tower into clutter it goes where the rotor's symmetry puts it."""
+    hub = np.array([300.0, 200.0])
+    blades = [_arm("blade", 17.0, 150.0), _arm("blade", 137.0, 150.0)]
+    others = {"tower": [_arm("tower", 270.0, 200.0)], "clutter": [_arm("clutter", 268.0, 210.0)],
+              "short clutter": [_arm("clutter", 262.0, 40.0)], "clutter far off": [_arm("clutter", 215.0, 210.0)]}
+    config = load_detector_config("sim")
+    hidden = grouping.hidden_blade(blades, blades + others[evidence], hub, config.grouping, config.tower)
+    if expected is None:
+        assert hidden is None
+    else:
+        assert hidden is not None and hidden.inferred
+        assert angle_difference_deg(math.degrees(hidden.direction), expected) < 0.5
+        assert hidden.length == pytest.approx(150.0)
+
+
+def test_the_same_image_gives_the_same_detection():
+    """cv2.warpPolar leaves the samples beyond the image unset unless told to fill them: results
+    changed from call to call. A hub near the border has many such samples."""
+    detector = TurbineDetector(load_detector_config("sim"))
+    image, _ = draw_turbine(47.0, hub=(60.0, 300.0), blade_px=120.0)
+    first = detector.detect(image)
+    for _ in range(5):
+        again = detector.detect(image.copy())
+        assert again.found == first.found and again.hub_uv == first.hub_uv
+        assert again.blade_angles_deg == first.blade_angles_deg

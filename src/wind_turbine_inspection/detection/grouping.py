@@ -155,8 +155,10 @@ def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: Gr
     step_px = max(0.5, config.ray_step_px * scale) if scale < 1.0 else config.ray_step_px
     columns = max(4, int(math.ceil(radius / step_px)))
     n = config.rays
+    # WARP_FILL_OUTLIERS: without it warpPolar remaps with BORDER_TRANSPARENT and leaves the samples
+    # beyond the image as whatever the new buffer held (results changed from run to run)
     polar = cv2.warpPolar(mask, (columns, n), (float(hub[0]), float(hub[1])), radius,
-                          cv2.INTER_LINEAR + cv2.WARP_POLAR_LINEAR)
+                          cv2.INTER_LINEAR + cv2.WARP_POLAR_LINEAR + cv2.WARP_FILL_OUTLIERS)
     # OpenCV's rows turn clockwise on the screen from +u; ours turn counter-clockwise
     polar = polar[(-np.arange(n)) % n]
     radius_step = radius / columns
@@ -524,28 +526,51 @@ def edge_axis(arm: Arm, segments: np.ndarray) -> Optional[Tuple[np.ndarray, np.n
 
 def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: GroupingConfig,
                  tower_config: TowerConfig) -> Optional[Arm]:
-    """A blade hidden by the tower: one blade missing, the tower in the widest gap the others leave.
+    """A blade hidden by the tower or merged with it: one blade missing, and in the widest gap the
+    others leave, an arm that is no blade.
 
-    It is reported along the tower's axis as seen from the hub (behind the tower from below, or in
-    front of it from the side, it points where the tower does), as long as the others.
+    A tower arm (it widens downwards like a tower: the blade is behind it, or in front of it seen
+    from the side) gives the blade its axis. Clutter there (a blade beside the tower, the two one
+    blob that neither tapers like a blade nor widens like a tower) does not: the blade is put where
+    the rotor's symmetry wants it, halfway round the widest gap. It is as long as the others.
     """
     if not tower_config.infer_hidden_blade or len(blades) != config.n_blades - 1 or len(blades) < 2:
         return None
-    towers = [a for a in arms if a.kind == "tower" and a.centre_line is not None]
-    if not towers:
-        return None
-    tower = max(towers, key=lambda a: a.extent)
     angles = sorted(tip_angle(b, hub) for b in blades)
     gaps = [((angles[(i + 1) % len(angles)] - angles[i]) % TWO_PI, i) for i in range(len(angles))]
     widest, start = max(gaps)
-    far = tower.centre_line[-1]
-    tower_angle = float(image_angle(far[0] - hub[0], far[1] - hub[1]))
-    inside = (tower_angle - angles[start]) % TWO_PI
-    if widest < math.radians(100.0) or not (0.0 < inside < widest):
+    if widest < math.radians(100.0):
         return None
-    length = min(float(np.median([b.length for b in blades])), tower.length)
-    return Arm(index=-1, kind="blade", reason="inferred behind the tower", direction=tower_angle, length=length,
-               tip=hub + direction_vector(tower_angle) * length, inferred=True)
+    symmetric = (angles[start] + 0.5 * widest) % TWO_PI
+    tolerance = math.radians(_HIDDEN_BLADE_TOLERANCE_DEG)
+    shortest = min(b.extent for b in blades)
+    best = None
+    for arm in arms:
+        if arm.kind not in ("tower", "clutter") or arm.centre_line is None:
+            continue
+        if arm.kind == "clutter" and arm.extent < 0.5 * shortest:
+            continue  # a speck at the hub hides no blade
+        far = arm.centre_line[-1]
+        angle = float(image_angle(far[0] - hub[0], far[1] - hub[1]))
+        if not 0.0 < (angle - angles[start]) % TWO_PI < widest:
+            continue
+        off = abs(wrap_pi(angle - symmetric))
+        if arm.kind != "tower" and off > tolerance:
+            continue
+        rank = (arm.kind == "tower", arm.extent)  # a tower first
+        if best is None or rank > best[0]:
+            best = (rank, arm, angle)
+    if best is None:
+        return None
+    _, arm, angle = best
+    direction = angle if arm.kind == "tower" else symmetric
+    length = min(float(np.median([b.length for b in blades])), arm.length)
+    reason = "inferred behind the tower" if arm.kind == "tower" else "inferred beside the tower"
+    return Arm(index=-1, kind="blade", reason=reason, direction=direction, length=length,
+               tip=hub + direction_vector(direction) * length, inferred=True)
+
+
+_HIDDEN_BLADE_TOLERANCE_DEG = 30.0  # clutter this far from the symmetric direction can hide a blade
 
 
 def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0, max_steps: int = 2000) -> None:
