@@ -13,6 +13,7 @@ state_timeout: 2.0                 # s without the drone's flying state while ai
 hold_recover_time: 1.0
 land_resend_period: 3.0
 min_battery_percent: 15.0          # below: return home and land
+max_drift_m: 1.5                   # m off the straight leg being flown (a wind the drone cannot beat): abort, land
 timeouts:                          # s per state; running out aborts (HOLD too)
   TAKEOFF: 20.0
   CLIMB: 60.0

@@ -35,6 +35,7 @@ class World:
         self.localisation_ok = True
         self.state_silent = False
         self.battery = 100.0
+        self.blown = 0.0  # m the wind has pushed the drone along -x (towards the turbine) beyond where it was sent
         self.outputs = []
         self.actions = []
 
@@ -54,6 +55,7 @@ class World:
         if self.ex.target is not None and out.state in (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN,
                                                          State.INSPECT, State.RETURN_HOME):
             self.position, self.yaw = self.ex.target.position, self.ex.target.yaw
+            self.position = (self.position[0] + self.blown, self.position[1], self.position[2])
         return out
 
     def run_until(self, state, seconds=60.0, **extra):
@@ -199,6 +201,44 @@ def test_low_battery_returns_home():
     world.battery = 10.0
     out = world.tick()
     assert out.state is State.RETURN_HOME and "low battery" in world.ex.abort_reason
+
+
+def test_a_drone_blown_off_its_course_aborts_and_lands():
+    world = World(executive())
+    fly_to_detect(world)
+    world.blown = 1.0
+    assert world.tick().state is State.DETECT  # within max_drift_m (1.5 m)
+    world.blown = 2.0
+    assert world.tick().state is State.DETECT  # (the drone moves after the tick)
+    out = world.tick()
+    assert out.state is State.LAND and out.command is None
+    assert "blown 2.0 m off its course" in world.ex.abort_reason
+
+
+def test_the_l_shaped_leg_of_the_waypoint_fsm_is_not_drift():
+    """ALTITUDE first where the drone is, then TRANSLATION across: 3 m up and 3 m across is on course,
+    though 2.1 m from the straight line between the ends."""
+    world = World(executive())
+    fly_to_detect(world)
+    ex = world.ex
+    ex.target = dataclasses.replace(ex.target, position=(3.0, 0.0, 9.0))
+    start = world.position
+    ex._drift(PoseEstimate(start, 0.0, world.now))  # the leg begins
+    for position in [(start[0], start[1], 7.5), (start[0], start[1], 9.0), (1.5, 0.0, 9.0), (3.0, 0.0, 9.0)]:
+        assert ex._drift(PoseEstimate(position, 0.0, world.now)) < 1e-9, position
+    assert ex._drift(PoseEstimate((1.5, 0.0, 7.5), 0.0, world.now)) == pytest.approx(1.5)
+
+
+def test_a_hover_drifting_in_hold_aborts_and_lands():
+    world = World(executive())
+    fly_to_detect(world)
+    world.state_silent = True
+    assert world.tick().state is State.HOLD
+    world.position = (world.position[0] - 1.0, world.position[1], world.position[2])
+    assert world.tick().state is State.HOLD
+    world.position = (world.position[0] - 1.0, world.position[1], world.position[2])
+    out = world.tick()
+    assert out.state is State.LAND and "drifted 2.0 m while holding" in world.ex.abort_reason
 
 
 def test_the_drone_landing_by_itself_ends_the_mission():

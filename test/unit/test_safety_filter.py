@@ -54,3 +54,20 @@ def test_non_finite_requests_hover_and_bad_poses_are_ignored():
 def test_the_shipped_limits_load():
     limits = load_safety_limits()
     assert limits.geofence_radius == 60.0 and limits.max_horizontal_speed == 1.0
+
+
+def test_the_speed_limit_is_on_the_ground_speed_when_it_is_measured():
+    # holding against the wind: the drone stands still, the command (an air speed) may pass 1 m/s
+    hold, why = FILTER.filter(BodyVelocity(vx=-1.8), position=(0.0, 0.0, 5.0), yaw=0.0,
+                              measured=BodyVelocity(vx=0.1))
+    assert hold.vx == pytest.approx(-1.8) and why is None
+    capped, why = FILTER.filter(BodyVelocity(vx=-4.0), measured=BodyVelocity())
+    assert capped.vx == pytest.approx(-FILTER.limits.max_horizontal_command) and "capped" in why
+    # over the ground speed limit: no more push along the motion, the rest passes
+    fast, why = FILTER.filter(BodyVelocity(vx=1.5, vy=0.4), measured=BodyVelocity(vx=1.3))
+    assert fast.vx == pytest.approx(0.0) and fast.vy == pytest.approx(0.4) and "ground speed 1.30" in why
+    braking, _ = FILTER.filter(BodyVelocity(vx=-0.5), measured=BodyVelocity(vx=1.3))
+    assert braking.vx == pytest.approx(-0.5)
+    # an unknown speed: the command itself is capped, as without a measurement
+    blind, _ = FILTER.filter(BodyVelocity(vx=1.8), measured=BodyVelocity(vx=math.nan))
+    assert blind.vx == pytest.approx(FILTER.limits.max_horizontal_speed)

@@ -131,6 +131,7 @@ class Executive:
         self.reached: Optional[int] = None
         self.message = "waiting for the start"
         self.map_epoch: Optional[int] = None  # the map the mission's targets are in
+        self.leg: Optional[Tuple[np.ndarray, np.ndarray]] = None  # (where the drone began, the target)
 
     # --- the tick -------------------------------------------------------------------------------
 
@@ -257,6 +258,9 @@ class Executive:
             else:
                 self.good_since = None
                 self.message = f"holding: {problem}"
+                if pose_ok and self.target is not None and self._drift(i.pose) > self.mission.max_drift_m:
+                    self._abort(go, f"drifted {self._drift(i.pose):.1f} m while holding ({problem})")
+                    return
                 if i.now - self.entered > self.mission.timeout("HOLD"):
                     self._abort(go, f"held {self.mission.timeout('HOLD'):g} s: {problem}")
             return
@@ -288,6 +292,10 @@ class Executive:
             self.target = Target(homes[-1].position, homes[-1].yaw) if homes else self.home
         if self.target is None:
             self.target = self.home
+        drift = self._drift(pose)
+        if drift > self.mission.max_drift_m:
+            self._abort(go, f"blown {drift:.1f} m off its course (more wind than the drone can fly against?)")
+            return None, None, ""
         command, phase, errors = self.controller.step(pose, self.target, i.now, dt)
         settled = phase is Phase.SETTLED
 
@@ -329,6 +337,19 @@ class Executive:
             self.reached = homes[-1] if homes else None
             go(State.LAND, "home")
         return command, errors, phase.value
+
+    def _drift(self, pose: PoseEstimate) -> float:
+        """How far the drone is from the leg it flies (the wind blowing it off, a gust, a hover that
+        drifts in HOLD). The waypoint FSM flies a leg as an L: up or down where the drone was when the
+        target was set (ALTITUDE), then straight across at the target's height (TRANSLATION)."""
+        position = np.asarray(pose.position, dtype=float)
+        end = np.asarray(self.target.position, dtype=float)
+        if self.leg is None or not np.array_equal(self.leg[1], end):
+            self.leg = (position, end)
+            return 0.0
+        start = self.leg[0]
+        corner = np.array([start[0], start[1], end[2]])
+        return min(_distance_to_segment(position, start, corner), _distance_to_segment(position, corner, end))
 
     def _detect(self, i: Inputs, go, actions) -> None:
         if i.detection is not None:
@@ -381,3 +402,10 @@ class Executive:
             if m.search_min_altitude <= z - ground_z <= m.search_max_altitude:
                 targets.append(Target((home.position[0], home.position[1], z), home.yaw))
         self.search_targets = targets
+
+
+def _distance_to_segment(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    span = b - a
+    length2 = float(span @ span)
+    along = 0.0 if length2 < 1e-12 else min(1.0, max(0.0, float((point - a) @ span) / length2))
+    return float(np.linalg.norm(point - (a + along * span)))

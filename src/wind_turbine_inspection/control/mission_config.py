@@ -31,6 +31,7 @@ class MissionConfig:
     hold_recover_time: float = 1.0  # s of good pose before leaving HOLD
     land_resend_period: float = 3.0  # s between land commands until the drone reports landed
     min_battery_percent: float = 15.0  # below: return home and land
+    max_drift_m: float = 1.5  # farther than this off the leg flown (the wind wins): abort and land
     timeouts: Dict[str, float] = dataclasses.field(default_factory=lambda: dict(DEFAULT_TIMEOUTS))
 
     def validate(self) -> None:
@@ -42,6 +43,7 @@ class MissionConfig:
                 "must be above search_min_altitude")
         for name in ("pose_timeout", "state_timeout", "hold_recover_time", "land_resend_period"):
             require(getattr(self, name) > 0, name, "must be > 0")
+        require(self.max_drift_m > 0, "max_drift_m", "must be > 0")
         require(0.0 <= self.min_battery_percent < 100.0, "min_battery_percent", "must be within 0..100")
         for state, seconds in self.timeouts.items():
             require(state in DEFAULT_TIMEOUTS, f"timeouts.{state}",

@@ -5,6 +5,13 @@ of its box.
 
 At the geofence and the altitude limits only the component that would carry the drone further out
 is removed (with a margin where it starts to fade), so the drone can always fly back in.
+
+The speed limit is on the ground speed. In wind a velocity command is partly an air speed (the
+controller's integral holds the drone against the wind), so capping the command at the ground speed
+limit would leave the drone unable to hold its position in a wind above it. With the measured
+velocity at hand the command may reach `max_horizontal_command`, and any push along the motion is
+removed while the drone moves faster than `max_horizontal_speed`; without it, the command itself is
+capped at `max_horizontal_speed`.
 """
 
 from __future__ import annotations
@@ -23,7 +30,8 @@ from wind_turbine_inspection.schema import load_yaml, require
 
 @dataclasses.dataclass(frozen=True)
 class SafetyLimits:
-    max_horizontal_speed: float = 1.0  # m/s
+    max_horizontal_speed: float = 1.0  # m/s over the ground
+    max_horizontal_command: float = 2.5  # m/s, the most a command asks (against the wind) when the speed is measured
     max_vertical_speed: float = 0.7  # m/s
     max_yaw_rate_deg: float = 45.0  # deg/s
     geofence_radius: float = 60.0  # m, horizontal, around home
@@ -36,6 +44,8 @@ class SafetyLimits:
                      "max_altitude", "margin"):
             require(getattr(self, name) > 0, name, "must be > 0")
         require(0 <= self.min_altitude < self.max_altitude, "min_altitude", "must be within 0..max_altitude")
+        require(self.max_horizontal_command >= self.max_horizontal_speed, "max_horizontal_command",
+                "must be >= max_horizontal_speed")
 
 
 def load_safety_limits(name_or_path: Optional[Union[str, os.PathLike]] = None) -> SafetyLimits:
@@ -49,16 +59,29 @@ class SafetyFilter:
         self.ground_z = float(ground_z)
 
     def filter(self, cmd: BodyVelocity, position: Optional[Sequence[float]] = None,
-               yaw: Optional[float] = None) -> Tuple[BodyVelocity, Optional[str]]:
-        """The command within the limits, and why it was changed (None when it was not)."""
+               yaw: Optional[float] = None, measured: Optional[BodyVelocity] = None) -> Tuple[BodyVelocity, Optional[str]]:
+        """The command within the limits, and why it was changed (None when it was not).
+        `measured`: the drone's velocity over the ground now, in the body frame."""
         limits, reasons = self.limits, []
         if not cmd.is_finite():
             return BodyVelocity(), "non-finite command: hover"
         v = np.array([cmd.vx, cmd.vy])
+        cap = limits.max_horizontal_speed
+        if measured is not None and measured.is_finite():
+            cap = limits.max_horizontal_command
+            ground = np.array([measured.vx, measured.vy])
+            ground_speed = float(np.linalg.norm(ground))
+            if ground_speed > limits.max_horizontal_speed:
+                direction = ground / ground_speed
+                along = float(v @ direction)
+                if along > 0:
+                    v -= direction * along
+                    reasons.append(f"ground speed {ground_speed:.2f} m/s over {limits.max_horizontal_speed:g}: "
+                                   "no push along the motion")
         speed = float(np.linalg.norm(v))
-        if speed > limits.max_horizontal_speed:
-            v *= limits.max_horizontal_speed / speed
-            reasons.append(f"horizontal speed {speed:.2f} m/s capped at {limits.max_horizontal_speed:g}")
+        if speed > cap:
+            v *= cap / speed
+            reasons.append(f"horizontal speed {speed:.2f} m/s capped at {cap:g}")
         vz = max(-limits.max_vertical_speed, min(limits.max_vertical_speed, cmd.vz))
         if vz != cmd.vz:
             reasons.append(f"vertical speed {cmd.vz:.2f} m/s capped")
