@@ -19,5 +19,6 @@ thresholds:
   altitude: 0.1               # m
   yaw_deg: 3.0
   horizontal: 0.15            # m
-  settle_time: 1.0            # s, all three inside together
+  settle_time: 1.0            # s, all three inside together (on average over that time)
+  patience: 20.0              # s of TRANSLATION unsettled, then the thresholds widen up to 2x at 40 s (gusts)
 fallback_factor: 3.0          # back to an earlier phase when its error exceeds 3x its threshold

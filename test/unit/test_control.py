@@ -104,7 +104,7 @@ def fly_to(quad, t, target, seconds, period=1.0 / CONFIG.rate_hz, wind=CALM):
                 settled = t
             next_control += period
         t += DT
-        quad.step(DT, t, wind)
+        quad.step(DT, t, wind(t) if callable(wind) else wind)
         trace.append((t, *quad.state.position, quad.state.yaw))
     return settled, np.array(trace), phases
 
@@ -151,3 +151,53 @@ def test_wind_is_rejected_by_the_integrator():
     wind = np.array([0.0, 1.5, 0.0])
     settled, trace, _ = fly_to(quad, t, target, 40.0, wind=wind)
     assert abs(trace[-1, 2] - p[1]) < CONFIG.thresholds.horizontal  # held its place against 1.5 m/s
+
+
+def gusty(mean, std, time_constant=2.0, seed=2):
+    """A wind of `mean` (m/s, world) with first-order gusts of `std` per horizontal axis (as the simulator's)."""
+    rng = np.random.default_rng(seed)
+    state = {"t": 0.0, "gust": np.zeros(3)}
+
+    def wind(t):
+        dt = t - state["t"]
+        if dt > 0:
+            a = math.exp(-dt / time_constant)
+            state["gust"][:2] = a * state["gust"][:2] + std * math.sqrt(1 - a * a) * rng.normal(size=2)
+            state["t"] = t
+        return np.asarray(mean, float) + state["gust"]
+    return wind
+
+
+def test_a_waypoint_settles_in_gusty_wind():
+    """1.5 m/s with gusts of 0.8 m/s: single samples leave the 15 cm threshold now and then; the
+    settle test on the errors' means still ends (one on every sample waited for ever in a bench run)."""
+    quad, t = hovering()
+    start = quad.state.position.copy()
+    target = Target((start[0] + 2.0, start[1], start[2]), 0.0)
+    settled, trace, _ = fly_to(quad, t, target, 60.0, wind=gusty([0.0, 1.5, 0.0], 0.8, seed=2))
+    assert settled is not None and settled - t < 40.0
+    after = trace[trace[:, 0] >= settled]
+    assert np.hypot(after[0, 1] - target.position[0], after[0, 2] - target.position[1]) < 2 * CONFIG.thresholds.horizontal
+
+
+def test_a_leg_into_a_wind_stronger_than_the_cruise_command():
+    """2 m/s against a 5 m leg: the cruise command alone loses (a bench mission drifted away for ever);
+    without headway the integral grows until the drone gets there."""
+    quad, t = hovering()
+    start = quad.state.position.copy()
+    target = Target((start[0] + 5.0, start[1], start[2]), 0.0)
+    settled, trace, _ = fly_to(quad, t, target, 90.0, wind=np.array([-2.0, 0.0, 0.0]))
+    assert settled is not None, f"ended {trace[-1, 1] - target.position[0]:+.2f} m from the target"
+    assert trace[:, 1].min() > start[0] - 1.0  # not blown back far first
+
+
+def test_the_wind_estimate_outlives_the_waypoint():
+    """The integral that holds the drone against the wind is kept when the next waypoint starts."""
+    controller = WaypointController(CONFIG)
+    pose = PoseEstimate((0.0, 0.0, 5.0), 0.0, 0.0)
+    for k in range(200):  # 10 s pushed 0.3 m off its station
+        controller.step(pose, Target((0.3, 0.0, 5.0), 0.0), 0.05 * k, 0.05)
+    learned = controller._xy_state.integral.copy()
+    assert learned[0] > 0.5
+    controller.reset()
+    assert np.allclose(controller._xy_state.integral, learned)

@@ -50,8 +50,12 @@ class VectorPIState:
     integral: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(2))
 
 
-def pi_control_2d(error: np.ndarray, state: VectorPIState, gains: PIGains, dt: float):
-    """The horizontal PI on a 2-vector error: saturates the vector's norm, so the direction is kept."""
+def pi_control_2d(error: np.ndarray, state: VectorPIState, gains: PIGains, dt: float, stalled: bool = False):
+    """The horizontal PI on a 2-vector error: saturates the vector's norm, so the direction is kept.
+
+    While the proportional part cruises (saturated) the integral is frozen, so a long leg does not
+    wind it up, unless `stalled`: the drone makes no headway (a wind stronger than the cruise
+    command), and only the integral can give it more."""
     error = np.asarray(error, dtype=float)
     if not (np.all(np.isfinite(error)) and math.isfinite(dt)) or dt < 0:
         return np.zeros(2), state
@@ -61,7 +65,7 @@ def pi_control_2d(error: np.ndarray, state: VectorPIState, gains: PIGains, dt: f
     if cruising:
         proportional *= gains.p_limit / np.linalg.norm(proportional)
     unsaturated = proportional + gains.ki * integral
-    if not cruising and (np.linalg.norm(unsaturated) < gains.limit or float(unsaturated @ error) < 0):
+    if (stalled or not cruising) and (np.linalg.norm(unsaturated) < gains.limit or float(unsaturated @ error) < 0):
         integral += error * dt
     if gains.ki > 0:
         bound = gains.integral_limit / gains.ki

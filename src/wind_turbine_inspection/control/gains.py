@@ -49,11 +49,15 @@ class Thresholds:
     yaw_deg: float  # deg
     horizontal: float  # m
     settle_time: float  # s all three must hold together before the waypoint counts as reached
+    # s of TRANSLATION without settling after which the thresholds widen, linearly up to twice
+    # themselves after twice this time (gusts the drone cannot hold 15 cm in); 0: never
+    patience: float = 20.0
 
     def validate(self) -> None:
         for name in ("altitude", "yaw_deg", "horizontal"):
             require(getattr(self, name) > 0.0, name, "must be > 0")
         require(self.settle_time >= 0.0, "settle_time", "must be >= 0")
+        require(self.patience >= 0.0, "patience", "must be >= 0")
 
 
 @dataclasses.dataclass(frozen=True)

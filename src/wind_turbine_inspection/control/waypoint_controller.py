@@ -1,6 +1,14 @@
 """The paper's per-waypoint state machine: ALTITUDE (P on z) -> ROTATION (PI on yaw) -> TRANSLATION
 (PI on the horizontal position), iterating until the three errors are inside their thresholds
-together for the settle time (SETTLED).
+together for the settle time (SETTLED). "Inside for the settle time" is judged on the errors'
+means over that time (and the present error within twice the threshold): a gust that lifts a
+single sample past 15 cm does not restart the wait, which in gusty wind never ended. A waypoint
+not settled after `patience` s of TRANSLATION has its thresholds widened, linearly up to twice
+themselves at twice that time (`tolerance`, reported with the errors).
+
+The horizontal integral is the controller's estimate of the wind, so it lives across phases and
+waypoints (it was reset at each, and a drone that began a leg in a wind stronger than its cruise
+command drifted away for ever); it also grows while a cruise makes no headway for `_STALL_S`.
 
 Improvements on the paper, kept small: the altitude P keeps running in the later phases (so a
 rotation or a translation does not drift the height), the yaw PI keeps running during
@@ -12,10 +20,11 @@ the integrators it re-enters.
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import enum
 import math
-from typing import Optional, Tuple
+from typing import Deque, Optional, Tuple
 
 import numpy as np
 
@@ -23,6 +32,10 @@ from wind_turbine_inspection.control.controllers import PIState, VectorPIState, 
 from wind_turbine_inspection.control.gains import ControlConfig
 from wind_turbine_inspection.drones.commands import BodyVelocity
 from wind_turbine_inspection.geometry import wrap_angle
+
+
+_HEADWAY_M = 0.1  # progress below this is none (the pose's noise)
+_STALL_S = 2.0  # s without headway: the integral may grow while cruising
 
 
 class Phase(enum.Enum):
@@ -67,23 +80,55 @@ class WaypointController:
 
     def __init__(self, config: ControlConfig):
         self.config = config
+        self._xy_state = VectorPIState()  # the wind estimate: kept by reset()
         self.reset()
 
     def reset(self) -> None:
         self.phase = Phase.ALTITUDE
         self._yaw_state = PIState()
-        self._xy_state = VectorPIState()
-        self._inside_since: Optional[float] = None
+        self._progress: Optional[Tuple[float, float]] = None  # (the least horizontal error so far, when)
+        self._window: Deque[Tuple[float, float, float, float]] = collections.deque()  # (t, |dz|, |dyaw|, dxy)
+        self._window_start: Optional[float] = None
+        self._translation_since: Optional[float] = None
+        self.tolerance = 1.0  # the thresholds' present widening (1: as configured)
         self._station: Optional[np.ndarray] = None  # where the waypoint began: held until TRANSLATION
 
     def _enter(self, phase: Phase) -> None:
         """Move to an earlier or the next phase; the integrator of the phase entered starts afresh."""
         if phase is Phase.ROTATION:
             self._yaw_state = PIState()
-        if phase is Phase.TRANSLATION:
-            self._xy_state = VectorPIState()
-        self._inside_since = None
+        self._window.clear()
+        self._window_start = None
+        self._translation_since = None
+        self._progress = None  # the error changes meaning (station, then target)
         self.phase = phase
+
+    def _stalled(self, distance: float, now: float) -> bool:
+        """No headway: the horizontal error has not shrunk by `_HEADWAY_M` for `_STALL_S`."""
+        if self._progress is None or distance < self._progress[0] - _HEADWAY_M:
+            self._progress = (distance, now)
+        return now - self._progress[1] > _STALL_S
+
+    def _inside_on_average(self, e: Errors, now: float, yaw_threshold: float) -> bool:
+        """The three errors inside their thresholds on average over the last settle time, the present
+        ones within twice them."""
+        t = self.config.thresholds
+        if self._window_start is None:
+            self._window_start = now
+        if self._translation_since is None:
+            self._translation_since = now
+        waited = now - self._translation_since
+        self.tolerance = 1.0 if t.patience <= 0 else 1.0 + min(1.0, max(0.0, waited / t.patience - 1.0))
+        altitude, yaw, horizontal = (self.tolerance * x for x in (t.altitude, yaw_threshold, t.horizontal))
+        self._window.append((now, abs(e.z), abs(e.yaw), e.horizontal))
+        while now - self._window[0][0] > t.settle_time:
+            self._window.popleft()
+        if abs(e.z) >= 2 * altitude or abs(e.yaw) >= 2 * yaw or e.horizontal >= 2 * horizontal:
+            return False
+        if now - self._window_start < t.settle_time:
+            return False
+        mean = np.mean(np.array(self._window)[:, 1:], axis=0)
+        return bool(mean[0] < altitude and mean[1] < yaw and mean[2] < horizontal)
 
     def step(self, pose: PoseEstimate, target: Target, now: float, dt: float) -> Tuple[BodyVelocity, Phase, Errors]:
         t = self.config.thresholds
@@ -92,7 +137,7 @@ class WaypointController:
             self._station = np.asarray(pose.position[:2], dtype=float)
         yaw_threshold = math.radians(t.yaw_deg)
         fall = self.config.fallback_factor
-        z_ok, yaw_ok, xy_ok = abs(e.z) < t.altitude, abs(e.yaw) < yaw_threshold, e.horizontal < t.horizontal
+        z_ok, yaw_ok = abs(e.z) < t.altitude, abs(e.yaw) < yaw_threshold
 
         # transitions (at most one step back, or forward one phase per tick)
         if self.phase is Phase.ALTITUDE:
@@ -106,15 +151,10 @@ class WaypointController:
         elif abs(e.yaw) > fall * yaw_threshold:
             self._enter(Phase.ROTATION)
         elif self.phase in (Phase.TRANSLATION, Phase.SETTLED):
-            if z_ok and yaw_ok and xy_ok:
-                if self._inside_since is None:
-                    self._inside_since = now
-                if now - self._inside_since >= t.settle_time:
-                    self.phase = Phase.SETTLED
-            else:
-                self._inside_since = None
-                if self.phase is Phase.SETTLED and e.horizontal > fall * t.horizontal:
-                    self.phase = Phase.TRANSLATION
+            if self._inside_on_average(e, now, yaw_threshold):
+                self.phase = Phase.SETTLED
+            elif self.phase is Phase.SETTLED and e.horizontal > fall * t.horizontal:
+                self.phase = Phase.TRANSLATION
 
         # outputs
         vz = p_control(e.z, self.config.altitude)
@@ -125,7 +165,8 @@ class WaypointController:
             horizontal = np.array(e.horizontal_world)
         else:  # station keeping until the translation
             horizontal = self._station - np.asarray(pose.position[:2], dtype=float)
-        world, self._xy_state = pi_control_2d(horizontal, self._xy_state, self.config.horizontal, dt)
+        world, self._xy_state = pi_control_2d(horizontal, self._xy_state, self.config.horizontal, dt,
+                                              stalled=self._stalled(float(np.hypot(*horizontal)), now))
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         vx, vy = c * world[0] + s * world[1], -s * world[0] + c * world[1]  # into the body frame
         return BodyVelocity(vx=float(vx), vy=float(vy), vz=float(vz), yaw_rate=float(yaw_rate)), self.phase, e
