@@ -116,46 +116,41 @@ MappingStats LocalMapper::stats() const {
   return stats_;
 }
 
+std::shared_ptr<KeyFrame> LocalMapper::takeNext(bool wait) {
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  if (wait) {
+    queue_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+    if (stop_) {
+      return nullptr;
+    }
+  }
+  if (queue_.empty()) {
+    return nullptr;
+  }
+  std::shared_ptr<KeyFrame> kf = queue_.front();
+  queue_.pop_front();
+  busy_ = true;
+  return kf;
+}
+
+void LocalMapper::processTaken(const std::shared_ptr<KeyFrame>& kf) {
+  process(kf);
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    busy_ = false;
+  }
+  queue_cv_.notify_all();
+}
+
 void LocalMapper::processAll() {
-  for (;;) {
-    std::shared_ptr<KeyFrame> kf;
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      if (queue_.empty()) {
-        return;
-      }
-      kf = queue_.front();
-      queue_.pop_front();
-      busy_ = true;
-    }
-    process(kf);
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      busy_ = false;
-    }
-    queue_cv_.notify_all();
+  while (const auto kf = takeNext(false)) {
+    processTaken(kf);
   }
 }
 
 void LocalMapper::run() {
-  for (;;) {
-    std::shared_ptr<KeyFrame> kf;
-    {
-      std::unique_lock<std::mutex> lock(queue_mutex_);
-      queue_cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-      if (stop_) {
-        return;
-      }
-      kf = queue_.front();
-      queue_.pop_front();
-      busy_ = true;
-    }
-    process(kf);
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      busy_ = false;
-    }
-    queue_cv_.notify_all();
+  while (const auto kf = takeNext(true)) {
+    processTaken(kf);
   }
 }
 

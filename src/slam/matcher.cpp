@@ -63,6 +63,36 @@ float radiusByViewingCos(float view_cos) { return view_cos > 0.998f ? 2.5f : 4.0
 
 const uint8_t* descriptorOf(const Features& f, size_t i) { return f.descriptors.ptr<uint8_t>(static_cast<int>(i)); }
 
+struct BestMatch {
+  int distance = 256;
+  size_t index = 0;
+};
+
+// The candidate whose descriptor is nearest to `d`, among those `skip` does not exclude.
+template <typename Skip>
+BestMatch nearestCandidate(const uint8_t* d, const Features& f, const std::vector<size_t>& candidates, Skip skip) {
+  BestMatch best;
+  for (const size_t idx : candidates) {
+    if (skip(idx)) {
+      continue;
+    }
+    const int dist = hammingDistance(d, descriptorOf(f, idx));
+    if (dist < best.distance) {
+      best.distance = dist;
+      best.index = idx;
+    }
+  }
+  return best;
+}
+
+// Undoes the matches whose rotation the histogram rejects.
+void undoRotationOutliers(const RotationHistogram& histogram, Frame& frame, int& matches) {
+  for (const size_t idx : histogram.rejected()) {
+    frame.map_points[idx] = nullptr;
+    --matches;
+  }
+}
+
 }  // namespace
 
 int Matcher::searchByProjection(Frame& frame, const std::vector<std::shared_ptr<MapPoint>>& points, float th) const {
@@ -154,37 +184,22 @@ int Matcher::searchByProjection(Frame& current, const Frame& last, float th, boo
     if (candidates.empty()) {
       continue;
     }
-    const uint8_t* d = mp->descriptor.ptr<uint8_t>();
     const float ur = static_cast<float>(u - rig.bf * inv_z);
-    int best = 256;
-    size_t best_idx = 0;
-    for (const size_t idx : candidates) {
-      if (current.map_points[idx] && current.map_points[idx]->n_obs > 0) {
-        continue;
-      }
-      if (fc.hasDepth(idx) && std::fabs(ur - fc.u_right[idx]) > radius) {
-        continue;
-      }
-      const int dist = hammingDistance(d, descriptorOf(fc, idx));
-      if (dist < best) {
-        best = dist;
-        best_idx = idx;
-      }
-    }
-    if (best <= kThHigh) {
-      current.map_points[best_idx] = mp;
-      current.outliers[best_idx] = false;
+    const BestMatch best = nearestCandidate(mp->descriptor.ptr<uint8_t>(), fc, candidates, [&](size_t idx) {
+      return (current.map_points[idx] && current.map_points[idx]->n_obs > 0) ||
+             (fc.hasDepth(idx) && std::fabs(ur - fc.u_right[idx]) > radius);
+    });
+    if (best.distance <= kThHigh) {
+      current.map_points[best.index] = mp;
+      current.outliers[best.index] = false;
       ++matches;
       if (check_orientation_) {
-        histogram.add(fl.keypoints_un[i].angle, fc.keypoints_un[best_idx].angle, best_idx);
+        histogram.add(fl.keypoints_un[i].angle, fc.keypoints_un[best.index].angle, best.index);
       }
     }
   }
   if (check_orientation_) {
-    for (const size_t idx : histogram.rejected()) {
-      current.map_points[idx] = nullptr;
-      --matches;
-    }
+    undoRotationOutliers(histogram, current, matches);
   }
   return matches;
 }
@@ -221,33 +236,19 @@ int Matcher::searchByProjection(Frame& frame, const KeyFrame& kf, const std::set
     const float radius = th * pyramid.scale[level];
     const auto candidates =
         f.inArea(static_cast<float>(u), static_cast<float>(v), radius, std::max(0, level - 1), level + 1);
-    const uint8_t* d = mp->descriptor.ptr<uint8_t>();
-    int best = 256;
-    size_t best_idx = 0;
-    for (const size_t idx : candidates) {
-      if (frame.map_points[idx]) {
-        continue;
-      }
-      const int dist = hammingDistance(d, descriptorOf(f, idx));
-      if (dist < best) {
-        best = dist;
-        best_idx = idx;
-      }
-    }
-    if (best <= max_distance) {
-      frame.map_points[best_idx] = mp;
-      frame.outliers[best_idx] = false;
+    const BestMatch best = nearestCandidate(mp->descriptor.ptr<uint8_t>(), f, candidates,
+                                            [&](size_t idx) { return static_cast<bool>(frame.map_points[idx]); });
+    if (best.distance <= max_distance) {
+      frame.map_points[best.index] = mp;
+      frame.outliers[best.index] = false;
       ++matches;
       if (check_orientation_) {
-        histogram.add(fk.keypoints_un[i].angle, f.keypoints_un[best_idx].angle, best_idx);
+        histogram.add(fk.keypoints_un[i].angle, f.keypoints_un[best.index].angle, best.index);
       }
     }
   }
   if (check_orientation_) {
-    for (const size_t idx : histogram.rejected()) {
-      frame.map_points[idx] = nullptr;
-      --matches;
-    }
+    undoRotationOutliers(histogram, frame, matches);
   }
   return matches;
 }

@@ -72,6 +72,10 @@ class LocalMapper {
 
  private:
   void run();
+  // The next queued keyframe, marked busy; nullptr when the queue is empty (or, waiting, on stop).
+  std::shared_ptr<KeyFrame> takeNext(bool wait);
+  // Processes a keyframe takeNext gave, then clears busy and wakes whoever waits for the mapper.
+  void processTaken(const std::shared_ptr<KeyFrame>& kf);
   void process(const std::shared_ptr<KeyFrame>& kf);
   void processNewKeyFrame(const std::shared_ptr<KeyFrame>& kf);
   void cullRecentPoints(const std::shared_ptr<KeyFrame>& kf);
