@@ -25,6 +25,7 @@ def main() -> int:
     parser.add_argument("--first-seed", type=int, default=1)
     parser.add_argument("--standoff", type=float, default=3.0, help="the planner's standoff, for the clearance check")
     parser.add_argument("--clearance-margin", type=float, default=0.3)
+    parser.add_argument("--min-clearance", type=float, default=1.5, help="the planner's min_clearance (config/planning.yaml)")
     args = parser.parse_args()
     folder = args.out / "missions"
     folder.mkdir(parents=True, exist_ok=True)
@@ -50,6 +51,8 @@ def main() -> int:
     success = [bool(s.get("success")) for s in summaries]
     limit = args.standoff - args.clearance_margin
     violations = [s["seed"] for s in summaries if s.get("min_clearance_m") is not None and s["min_clearance_m"] < limit]
+    unsafe = [s["seed"] for s in summaries
+              if s.get("min_clearance_m") is not None and s["min_clearance_m"] < args.min_clearance]
     stats = {}
     for key in FIGURES:
         values = [s[key] for s in summaries if isinstance(s.get(key), (int, float))]
@@ -57,11 +60,13 @@ def main() -> int:
             stats[key] = {"median": float(np.median(values)), "p95": float(np.percentile(values, 95)),
                           "min": float(np.min(values)), "max": float(np.max(values))}
     result = {"runs": len(summaries), "success_rate": sum(success) / len(success), "clearance_limit_m": limit,
-              "clearance_violations": violations, "figures": stats,
+              "clearance_violations": violations, "min_clearance_m": args.min_clearance,
+              "below_min_clearance": unsafe, "figures": stats,
               "failures": {s["seed"]: s.get("abort_reason") for s in summaries if not s.get("success")}}
     (args.out / "missions.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"missions: success {sum(success)}/{len(success)} ({100 * result['success_rate']:.0f} %), "
-          f"clearance below {limit:g} m in runs {violations or 'none'}")
+          f"clearance below {limit:g} m (standoff - margin) in runs {violations or 'none'}, below the planner's "
+          f"{args.min_clearance:g} m in runs {unsafe or 'none'}")
     for key, s in stats.items():
         print(f"  {key}: median {s['median']:.3f}, p95 {s['p95']:.3f}, min {s['min']:.3f}, max {s['max']:.3f}")
     return 0

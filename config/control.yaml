@@ -10,7 +10,7 @@ yaw:                          # ROTATION: PI on yaw -> yaw rate (rad/s)
   limit: 0.6
   integral_limit: 0.1
 horizontal:                   # TRANSLATION: PI on the horizontal position -> speed (m/s)
-  kp: 0.6
+  kp: 1.0
   ki: 0.15
   proportional_limit: 0.5     # cruise speed between waypoints
   limit: 2.0                  # with the integral: holds against the wind up to the tilt limit (3.5 m/s, Bebop 2 at 10 deg)

@@ -201,3 +201,19 @@ def test_the_wind_estimate_outlives_the_waypoint():
     assert learned[0] > 0.5
     controller.reset()
     assert np.allclose(controller._xy_state.integral, learned)
+
+
+def test_a_drone_passing_through_the_waypoint_has_not_settled():
+    """Every sample of a pass at 0.25 m/s is within 15 cm for over a second, but the drone moves on:
+    settling there sent it into the next leg with 0.4 m/s to brake (a bench mission overshot 1.4 m)."""
+    controller = WaypointController(CONFIG)
+    target = Target((0.0, 0.0, 5.0), 0.0)
+    phases = []
+    for k in range(int(2.4 / 0.05)):
+        x = -0.3 + 0.25 * 0.05 * k
+        _, phase, _ = controller.step(PoseEstimate((x, 0.0, 5.0), 0.0, 0.05 * k), target, 0.05 * k, 0.05)
+        phases.append(phase)
+    assert Phase.TRANSLATION in phases and Phase.SETTLED not in phases
+    for k in range(48, 48 + 30):  # then it stops at 0.05 m: settled after the settle time
+        _, phase, _ = controller.step(PoseEstimate((0.05, 0.0, 5.0), 0.0, 0.05 * k), target, 0.05 * k, 0.05)
+    assert phase is Phase.SETTLED

@@ -1,7 +1,8 @@
 """The paper's per-waypoint state machine: ALTITUDE (P on z) -> ROTATION (PI on yaw) -> TRANSLATION
 (PI on the horizontal position), iterating until the three errors are inside their thresholds
 together for the settle time (SETTLED). "Inside for the settle time" is judged on the errors'
-means over that time (and the present error within twice the threshold): a gust that lifts a
+means over that time (with the present error within twice the threshold, and the drone having
+moved less than a threshold over that time, so it is not passing through): a gust that lifts a
 single sample past 15 cm does not restart the wait, which in gusty wind never ended. A waypoint
 not settled after `patience` s of TRANSLATION has its thresholds widened, linearly up to twice
 themselves at twice that time (`tolerance`, reported with the errors).
@@ -87,7 +88,8 @@ class WaypointController:
         self.phase = Phase.ALTITUDE
         self._yaw_state = PIState()
         self._progress: Optional[Tuple[float, float]] = None  # (the least horizontal error so far, when)
-        self._window: Deque[Tuple[float, float, float, float]] = collections.deque()  # (t, |dz|, |dyaw|, dxy)
+        # (t, |dz|, |dyaw|, dxy, dz, dx, dy) over the last settle time
+        self._window: Deque[Tuple[float, ...]] = collections.deque()
         self._window_start: Optional[float] = None
         self._translation_since: Optional[float] = None
         self.tolerance = 1.0  # the thresholds' present widening (1: as configured)
@@ -120,15 +122,19 @@ class WaypointController:
         waited = now - self._translation_since
         self.tolerance = 1.0 if t.patience <= 0 else 1.0 + min(1.0, max(0.0, waited / t.patience - 1.0))
         altitude, yaw, horizontal = (self.tolerance * x for x in (t.altitude, yaw_threshold, t.horizontal))
-        self._window.append((now, abs(e.z), abs(e.yaw), e.horizontal))
+        self._window.append((now, abs(e.z), abs(e.yaw), e.horizontal, e.z, *e.horizontal_world))
         while now - self._window[0][0] > t.settle_time:
             self._window.popleft()
         if abs(e.z) >= 2 * altitude or abs(e.yaw) >= 2 * yaw or e.horizontal >= 2 * horizontal:
             return False
         if now - self._window_start < t.settle_time:
             return False
-        mean = np.mean(np.array(self._window)[:, 1:], axis=0)
-        return bool(mean[0] < altitude and mean[1] < yaw and mean[2] < horizontal)
+        window = np.array(self._window)
+        mean = np.mean(window[:, 1:4], axis=0)
+        # and not passing through: over the window the drone moved less than a threshold
+        moved = window[-1, 4:] - window[0, 4:]
+        still = abs(moved[0]) < altitude and math.hypot(moved[1], moved[2]) < horizontal
+        return bool(still and mean[0] < altitude and mean[1] < yaw and mean[2] < horizontal)
 
     def step(self, pose: PoseEstimate, target: Target, now: float, dt: float) -> Tuple[BodyVelocity, Phase, Errors]:
         t = self.config.thresholds
