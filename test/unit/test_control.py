@@ -217,3 +217,14 @@ def test_a_drone_passing_through_the_waypoint_has_not_settled():
     for k in range(48, 48 + 30):  # then it stops at 0.05 m: settled after the settle time
         _, phase, _ = controller.step(PoseEstimate((0.05, 0.0, 5.0), 0.0, 0.05 * k), target, 0.05 * k, 0.05)
     assert phase is Phase.SETTLED
+
+
+def test_a_cross_wind_does_not_carry_the_drone_off_a_long_leg():
+    """10 m with 2 m/s across it: the cross-track error gets its share of the cruise command (with
+    the plain error the cruise towards a far target hardly corrected it: 1.5 m off, a bench abort)."""
+    quad, t = hovering()
+    start = quad.state.position.copy()
+    target = Target((start[0] + 10.0, start[1], start[2]), 0.0)
+    settled, trace, _ = fly_to(quad, t, target, 90.0, wind=np.array([0.0, 2.0, 0.0]))
+    assert settled is not None
+    assert np.abs(trace[:, 2] - start[1]).max() < 1.0  # the wind starts at once; the old controller: 5.6 m

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Optional
 
 import numpy as np
 
@@ -50,12 +51,14 @@ class VectorPIState:
     integral: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(2))
 
 
-def pi_control_2d(error: np.ndarray, state: VectorPIState, gains: PIGains, dt: float, stalled: bool = False):
+def pi_control_2d(error: np.ndarray, state: VectorPIState, gains: PIGains, dt: float, stalled: bool = False,
+                  across: Optional[np.ndarray] = None):
     """The horizontal PI on a 2-vector error: saturates the vector's norm, so the direction is kept.
 
     While the proportional part cruises (saturated) the integral is frozen, so a long leg does not
     wind it up, unless `stalled`: the drone makes no headway (a wind stronger than the cruise
-    command), and only the integral can give it more."""
+    command), and only the integral can give it more. `across`, the part of the error across the
+    leg flown, is integrated while cruising too: a cross wind is no step to wind up on."""
     error = np.asarray(error, dtype=float)
     if not (np.all(np.isfinite(error)) and math.isfinite(dt)) or dt < 0:
         return np.zeros(2), state
@@ -65,8 +68,10 @@ def pi_control_2d(error: np.ndarray, state: VectorPIState, gains: PIGains, dt: f
     if cruising:
         proportional *= gains.p_limit / np.linalg.norm(proportional)
     unsaturated = proportional + gains.ki * integral
-    if (stalled or not cruising) and (np.linalg.norm(unsaturated) < gains.limit or float(unsaturated @ error) < 0):
-        integral += error * dt
+    free = error if (stalled or not cruising) else (None if across is None else np.asarray(across, dtype=float))
+    if free is not None and np.all(np.isfinite(free)) and (
+            np.linalg.norm(unsaturated) < gains.limit or float(unsaturated @ free) < 0):
+        integral += free * dt
     if gains.ki > 0:
         bound = gains.integral_limit / gains.ki
         norm = np.linalg.norm(integral)

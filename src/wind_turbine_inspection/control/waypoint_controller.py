@@ -7,6 +7,9 @@ single sample past 15 cm does not restart the wait, which in gusty wind never en
 not settled after `patience` s of TRANSLATION has its thresholds widened, linearly up to twice
 themselves at twice that time (`tolerance`, reported with the errors).
 
+On a leg the horizontal PI sees the along-track error limited to what saturates the cruise and the
+cross-track error whole, so a cross wind is corrected as the drone cruises (`_track_error`).
+
 The horizontal integral is the controller's estimate of the wind, so it lives across phases and
 waypoints (it was reset at each, and a drone that began a leg in a wind stronger than its cruise
 command drifted away for ever); it also grows while a cruise makes no headway for `_STALL_S`.
@@ -105,6 +108,23 @@ class WaypointController:
         self._progress = None  # the error changes meaning (station, then target)
         self.phase = phase
 
+    def _track_error(self, error: np.ndarray, target_xy: np.ndarray) -> Tuple[np.ndarray, Optional[np.ndarray]]:
+        """The horizontal error the PI sees on a leg, and its part across the leg (station to
+        target): along the leg limited to what saturates the cruise, across it whole. With the
+        error as it is, a cruise towards a target 10 m away corrects a 1 m cross-track error by
+        0.05 m/s, so a cross wind carries the drone off the leg; this way the correction gets its
+        share of the cruise, and the across part is integrated while cruising."""
+        leg = target_xy - self._station
+        length = float(np.hypot(*leg))
+        gains = self.config.horizontal
+        if length < 1e-6 or gains.kp <= 0:
+            return error, None
+        along_unit = leg / length
+        along = float(error @ along_unit)
+        across = error - along * along_unit
+        limit = gains.p_limit / gains.kp
+        return max(-limit, min(limit, along)) * along_unit + across, across
+
     def _stalled(self, distance: float, now: float) -> bool:
         """No headway: the horizontal error has not shrunk by `_HEADWAY_M` for `_STALL_S`."""
         if self._progress is None or distance < self._progress[0] - _HEADWAY_M:
@@ -168,11 +188,14 @@ class WaypointController:
         if self.phase is not Phase.ALTITUDE:
             yaw_rate, self._yaw_state = pi_control(e.yaw, self._yaw_state, self.config.yaw, dt)
         if self.phase in (Phase.TRANSLATION, Phase.SETTLED):
-            horizontal = np.array(e.horizontal_world)
+            distance = e.horizontal
+            horizontal, across = self._track_error(np.array(e.horizontal_world),
+                                                   np.asarray(target.position[:2], dtype=float))
         else:  # station keeping until the translation
             horizontal = self._station - np.asarray(pose.position[:2], dtype=float)
+            distance, across = float(np.hypot(*horizontal)), None
         world, self._xy_state = pi_control_2d(horizontal, self._xy_state, self.config.horizontal, dt,
-                                              stalled=self._stalled(float(np.hypot(*horizontal)), now))
+                                              stalled=self._stalled(distance, now), across=across)
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         vx, vy = c * world[0] + s * world[1], -s * world[0] + c * world[1]  # into the body frame
         return BodyVelocity(vx=float(vx), vy=float(vy), vz=float(vz), yaw_rate=float(yaw_rate)), self.phase, e
