@@ -259,3 +259,21 @@ def test_the_same_image_gives_the_same_detection():
         again = detector.detect(image.copy())
         assert again.found == first.found and again.hub_uv == first.hub_uv
         assert again.blade_angles_deg == first.blade_angles_deg
+
+
+def test_a_band_of_even_width_to_the_border_is_no_blade():
+    """The simulator's hazy horizon passes the turbine's colour tests and, from the hub blob out,
+    seems to taper; but its outer part keeps its width to the border, where a cut blade narrows."""
+    config = load_detector_config("sim")
+    hub = np.array([300.0, 200.0])
+
+    def arm(outer_taper):
+        a = _arm("clutter", 180.0, 200.0, hub)
+        a.kind, a.reaches_border, a.taper, a.fill, a.root_width = "clutter", True, -0.4, 0.9, 10.0
+        a.outer_taper = outer_taper
+        return a
+
+    band, blade = arm(1.1), arm(0.7)
+    grouping.classify_arms([band, blade], config.grouping, config.tower)
+    assert band.kind == "clutter" and "even band" in band.reason
+    assert blade.kind == "blade", blade.reason

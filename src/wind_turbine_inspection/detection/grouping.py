@@ -85,6 +85,7 @@ class Arm:
     centre_line: Optional[np.ndarray] = None  # N x 2 image points (debugging, overlays)
     segment_ids: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0, int))
     edge_length: float = 0.0
+    outer_taper: float = 0.0  # width at 80-95 % of its extent over the width at 45-55 % (a blade: < 1)
     inferred: bool = False
 
     def score(self) -> float:
@@ -281,6 +282,10 @@ def _measure(arm: Arm, view: PolarView, rows: np.ndarray, first: int, region: np
     part = max(1, len(widths) // 4)
     arm.root_width = float(np.mean(widths[:part]))
     arm.far_width = float(np.mean(widths[-part:]))
+    n = len(widths)
+    middle_widths, outer_widths = widths[int(0.45 * n):max(int(0.55 * n), int(0.45 * n) + 1)], \
+        widths[int(0.8 * n):max(int(0.95 * n), int(0.8 * n) + 1)]
+    arm.outer_taper = float(np.mean(outer_widths) / max(np.mean(middle_widths), 1e-6))
     # the centre line: per radius, the coverage-weighted mean angle
     middle = float(rows[len(rows) // 2]) * view.step
     offsets = wrap_pi(rows * view.step - middle)
@@ -427,6 +432,10 @@ def classify_arms(arms: List[Arm], config: GroupingConfig, tower_config: TowerCo
             arm.reason = "too short"
         elif arm.taper > -config.min_taper:
             arm.reason = "does not taper"
+        elif arm.reaches_border and arm.outer_taper >= _BAND_OUTER_TAPER:
+            # a band of even width running out of the image (the hazy horizon, a road): a blade
+            # cut by the border still narrows all the way out
+            arm.reason = "an even band to the image border"
         elif arm.fill < config.min_mask_fill:
             arm.reason = "patchy along its axis"
         elif arm.root_width > config.max_width_ratio * arm.extent:
@@ -570,6 +579,7 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
                tip=hub + direction_vector(direction) * length, inferred=True)
 
 
+_BAND_OUTER_TAPER = 0.85  # an arm to the border whose outer part keeps this share of its width is no blade
 _HIDDEN_BLADE_TOLERANCE_DEG = 30.0  # clutter this far from the symmetric direction can hide a blade
 
 
