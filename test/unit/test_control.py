@@ -177,7 +177,8 @@ def test_a_waypoint_settles_in_gusty_wind():
     settled, trace, _ = fly_to(quad, t, target, 60.0, wind=gusty([0.0, 1.5, 0.0], 0.8, seed=2))
     assert settled is not None and settled - t < 40.0
     after = trace[trace[:, 0] >= settled]
-    assert np.hypot(after[0, 1] - target.position[0], after[0, 2] - target.position[1]) < 2 * CONFIG.thresholds.horizontal
+    error = np.hypot(after[0, 1] - target.position[0], after[0, 2] - target.position[1])
+    assert error < 2 * CONFIG.thresholds.horizontal
 
 
 def test_a_leg_into_a_wind_stronger_than_the_cruise_command():

@@ -8,7 +8,12 @@ import cv2
 import numpy as np
 import pytest
 
-from wind_turbine_inspection.detection import TurbineDetector, detector_config_from_mapping, grouping, load_detector_config
+from wind_turbine_inspection.detection import (
+    TurbineDetector,
+    detector_config_from_mapping,
+    grouping,
+    load_detector_config,
+)
 from wind_turbine_inspection.evaluation.detection_scoring import angle_difference_deg
 from wind_turbine_inspection.schema import ConfigError
 
@@ -223,7 +228,8 @@ def test_an_overexposed_sky_glow_is_not_turbine_outdoors():
     assert with_rule[turbine].mean() > 0.95
 
 
-def _arm(kind, angle_deg, length, hub=np.array([300.0, 200.0])):
+def _arm(kind, angle_deg, length, hub=(300.0, 200.0)):
+    hub = np.asarray(hub)
     direction = np.array([math.cos(math.radians(angle_deg)), -math.sin(math.radians(angle_deg))])
     line = hub + np.outer(np.linspace(10.0, length, 20), direction)
     return grouping.Arm(index=0, kind=kind, direction=math.radians(angle_deg), length=length, extent=length - 10.0,

@@ -37,7 +37,6 @@ from wind_turbine_inspection.control.gains import ControlConfig
 from wind_turbine_inspection.drones.commands import BodyVelocity
 from wind_turbine_inspection.geometry import wrap_angle
 
-
 _HEADWAY_M = 0.1  # progress below this is none (the pose's noise)
 _STALL_S = 2.0  # s without headway: the integral may grow while cruising
 

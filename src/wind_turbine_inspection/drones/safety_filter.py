@@ -58,8 +58,8 @@ class SafetyFilter:
         self.home = np.asarray(home_xy, dtype=float)[:2]
         self.ground_z = float(ground_z)
 
-    def filter(self, cmd: BodyVelocity, position: Optional[Sequence[float]] = None,
-               yaw: Optional[float] = None, measured: Optional[BodyVelocity] = None) -> Tuple[BodyVelocity, Optional[str]]:
+    def filter(self, cmd: BodyVelocity, position: Optional[Sequence[float]] = None, yaw: Optional[float] = None,
+               measured: Optional[BodyVelocity] = None) -> Tuple[BodyVelocity, Optional[str]]:
         """The command within the limits, and why it was changed (None when it was not).
         `measured`: the drone's velocity over the ground now, in the body frame."""
         limits, reasons = self.limits, []
