@@ -5,7 +5,7 @@ means over that time (with the present error within twice the threshold, and the
 moved less than a threshold over that time, so it is not passing through): a gust that lifts a
 single sample past 15 cm does not restart the wait, which in gusty wind never ended. A waypoint
 not settled after `patience` s of TRANSLATION has its thresholds widened, linearly up to twice
-themselves at twice that time (`tolerance`, reported with the errors).
+themselves at twice that time (`tolerance`, logged with each waypoint reached).
 
 On a leg the horizontal PI sees the along-track error limited to what saturates the cruise and the
 cross-track error whole, so a cross wind is corrected as the drone cruises (`_track_error`).
@@ -98,7 +98,8 @@ class WaypointController:
         self._station: Optional[np.ndarray] = None  # where the waypoint began: held until TRANSLATION
 
     def _enter(self, phase: Phase) -> None:
-        """Move to an earlier or the next phase; the integrator of the phase entered starts afresh."""
+        """Move to an earlier or the next phase: the yaw integrator restarts on ROTATION, the settle
+        window and the headway watch on any phase; the horizontal integral (the wind) is kept."""
         if phase is Phase.ROTATION:
             self._yaw_state = PIState()
         self._window.clear()
@@ -132,7 +133,7 @@ class WaypointController:
 
     def _inside_on_average(self, e: Errors, now: float, yaw_threshold: float) -> bool:
         """The three errors inside their thresholds on average over the last settle time, the present
-        ones within twice them."""
+        ones within twice them, and the drone not moving on (it moved less than a threshold)."""
         t = self.config.thresholds
         if self._window_start is None:
             self._window_start = now
