@@ -282,10 +282,7 @@ def _measure(arm: Arm, view: PolarView, rows: np.ndarray, first: int, region: np
     part = max(1, len(widths) // 4)
     arm.root_width = float(np.mean(widths[:part]))
     arm.far_width = float(np.mean(widths[-part:]))
-    n = len(widths)
-    middle_widths, outer_widths = widths[int(0.45 * n):max(int(0.55 * n), int(0.45 * n) + 1)], \
-        widths[int(0.8 * n):max(int(0.95 * n), int(0.8 * n) + 1)]
-    arm.outer_taper = float(np.mean(outer_widths) / max(np.mean(middle_widths), 1e-6))
+    arm.outer_taper = _mean_width(widths, 0.8, 0.95) / max(_mean_width(widths, 0.45, 0.55), 1e-6)
     # the centre line: per radius, the coverage-weighted mean angle
     middle = float(rows[len(rows) // 2]) * view.step
     offsets = wrap_pi(rows * view.step - middle)
@@ -332,6 +329,12 @@ def _measure(arm: Arm, view: PolarView, rows: np.ndarray, first: int, region: np
 
 
 _KERNEL_3x3 = np.ones((3, 3), np.uint8)
+
+
+def _mean_width(widths: np.ndarray, start: float, stop: float) -> float:
+    """The mean width between two fractions of the profile's length (at least one sample)."""
+    first = int(start * len(widths))
+    return float(np.mean(widths[first:max(int(stop * len(widths)), first + 1)]))
 
 
 def _weighted_line_fit(x: np.ndarray, y: np.ndarray) -> Tuple[float, float]:
