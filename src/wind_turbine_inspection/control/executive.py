@@ -27,6 +27,7 @@ from wind_turbine_inspection.control.mission_config import MissionConfig
 from wind_turbine_inspection.control.waypoint_controller import Errors, Phase, PoseEstimate, Target, WaypointController
 from wind_turbine_inspection.drones.commands import BodyVelocity
 from wind_turbine_inspection.drones.flying_state import FlyingState
+from wind_turbine_inspection.geometry import distance_to_segment
 from wind_turbine_inspection.planning.plan import PlannedWaypoint, WaypointKind
 
 
@@ -258,8 +259,9 @@ class Executive:
             else:
                 self.good_since = None
                 self.message = f"holding: {problem}"
-                if pose_ok and self.target is not None and self._drift(i.pose) > self.mission.max_drift_m:
-                    self._abort(go, f"drifted {self._drift(i.pose):.1f} m while holding ({problem})")
+                drift = self._drift(i.pose) if pose_ok and self.target is not None else 0.0
+                if drift > self.mission.max_drift_m:
+                    self._abort(go, f"drifted {drift:.1f} m while holding ({problem})")
                     return
                 if i.now - self.entered > self.mission.timeout("HOLD"):
                     self._abort(go, f"held {self.mission.timeout('HOLD'):g} s: {problem}")
@@ -349,7 +351,7 @@ class Executive:
             return 0.0
         start = self.leg[0]
         corner = np.array([start[0], start[1], end[2]])
-        return min(_distance_to_segment(position, start, corner), _distance_to_segment(position, corner, end))
+        return min(distance_to_segment(position, start, corner), distance_to_segment(position, corner, end))
 
     def _detect(self, i: Inputs, go, actions) -> None:
         if i.detection is not None:
@@ -403,9 +405,3 @@ class Executive:
                 targets.append(Target((home.position[0], home.position[1], z), home.yaw))
         self.search_targets = targets
 
-
-def _distance_to_segment(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    span = b - a
-    length2 = float(span @ span)
-    along = 0.0 if length2 < 1e-12 else min(1.0, max(0.0, float((point - a) @ span) / length2))
-    return float(np.linalg.norm(point - (a + along * span)))

@@ -23,7 +23,7 @@ from typing import List, Optional, Tuple
 import cv2
 import numpy as np
 
-from wind_turbine_inspection.geometry import PinholeCamera, Transform
+from wind_turbine_inspection.geometry import PinholeCamera, Transform, distance_to_segment
 from wind_turbine_inspection.sim.render.lighting import Lighting, exposure_gain
 from wind_turbine_inspection.sim.render.planar import (
     FIXED_SHIFT,
@@ -374,7 +374,7 @@ class SceneRenderer:
             items.append((distance, 0, index, polygon, clipped))
         vertices = view.to_camera(self.scene.vertices)
         for index, part in enumerate(self.scene.parts):
-            items.append((_segment_distance(position, *part.segment) - part.radius, 1, index, None, False))
+            items.append((distance_to_segment(position, *part.segment) - part.radius, 1, index, None, False))
         items.sort(key=lambda item: -item[0])
         projected = None
         for distance, kind, index, polygon, clipped in items:
@@ -508,12 +508,6 @@ def _slices(polygon: np.ndarray, width: int, height: int) -> List[np.ndarray]:
             pieces.append(piece)
     return pieces
 
-
-def _segment_distance(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    axis = b - a
-    length2 = float(axis @ axis)
-    t = 0.0 if length2 < 1e-12 else float(np.clip((point - a) @ axis / length2, 0.0, 1.0))
-    return float(np.linalg.norm(point - (a + axis * t)))
 
 
 __all__ = ["SceneRenderer"]

@@ -20,7 +20,7 @@ from typing import List, Optional, Tuple
 
 import numpy as np
 
-from wind_turbine_inspection.geometry import TurbineModel
+from wind_turbine_inspection.geometry import TurbineModel, distance_to_segment
 from wind_turbine_inspection.sim.detection_truth import defect_frame
 from wind_turbine_inspection.sim.render.lighting import Lighting
 from wind_turbine_inspection.sim.render.textures import RING_FACETS, RING_HEIGHT, RING_WIDTH, TextureSet
@@ -186,12 +186,6 @@ def _ring_facets(textures: TextureSet, planes: PlaneTable) -> Tuple[TexturedQuad
     return tuple(facets)
 
 
-def _segment_distance_2d(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    axis = b - a
-    length2 = float(axis @ axis)
-    t = 0.0 if length2 < 1e-12 else float(np.clip((point - a) @ axis / length2, 0.0, 1.0))
-    return float(np.linalg.norm(point - (a + axis * t)))
-
 
 def _angle_between(a: float, b: float) -> float:
     return abs((a - b + math.pi) % (2.0 * math.pi) - math.pi)
@@ -221,7 +215,7 @@ def _trees(scenario: Scenario, turbine: TurbineModel, textures: TextureSet, ligh
                 or _angle_between(azimuth, turbine.facing_yaw) < TREE_CLEAR_SECTOR):
             continue
         position = base + distance * np.array([math.cos(azimuth), math.sin(azimuth), 0.0])
-        if _segment_distance_2d(position[:2], takeoff[:2], turbine.hub[:2]) < TREE_CLEAR_CORRIDOR + height / 2.0:
+        if distance_to_segment(position[:2], takeoff[:2], turbine.hub[:2]) < TREE_CLEAR_CORRIDOR + height / 2.0:
             continue
         if any(np.linalg.norm(position[:2] - t.base[:2]) < 3.0 for t in placed):
             continue
