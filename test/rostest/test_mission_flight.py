@@ -76,6 +76,10 @@ class TestMissionFlight(unittest.TestCase):
         base = Transform.from_xyz_quaternion(slam["position"], slam["orientation_xyzw"])
         self.assertLess(float(np.linalg.norm((base @ mount).translation - sidecar["camera_pose"]["position"])), 1e-6)
         self.assertLess(float(np.linalg.norm(mount.translation)), 0.5)  # on the airframe
+        # DONE and the last ground truth travel on two connections: give the touchdown's sample a moment
+        settle = time.monotonic() + 3.0
+        while truth["msg"].pose.pose.position.z >= 0.05 and time.monotonic() < settle:
+            time.sleep(0.05)
         self.assertLess(truth["msg"].pose.pose.position.z, 0.05, "not on the ground at the end")
 
 

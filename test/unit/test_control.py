@@ -178,7 +178,24 @@ def test_a_waypoint_settles_in_gusty_wind():
     assert settled is not None and settled - t < 40.0
     after = trace[trace[:, 0] >= settled]
     error = np.hypot(after[0, 1] - target.position[0], after[0, 2] - target.position[1])
-    assert error < 2 * CONFIG.thresholds.horizontal
+    assert error < 2 * CONFIG.thresholds.horizontal  # the patience's widest
+
+
+def test_a_waypoint_settles_with_the_present_error_inside_the_threshold():
+    """A mean inside the threshold over the settle time is not enough: the photo is taken on
+    settling, and a drone still 0.27 m off a 0.2 m threshold took one there (CI)."""
+    controller = WaypointController(CONFIG)
+    target = Target((0.0, 0.0, 5.0), 0.0)
+    threshold = CONFIG.thresholds.horizontal
+    phases = []
+    for k in range(int(3.0 / 0.05)):  # swinging about a point inside: the mean inside, some samples not
+        x = (0.9 * threshold) * math.sin(2 * math.pi * 0.05 * k / 0.8) + 0.6 * threshold
+        _, phase, errors = controller.step(PoseEstimate((x, 0.0, 5.0), 0.0, 0.05 * k), target, 0.05 * k, 0.05)
+        phases.append((phase, errors.horizontal))
+    settled = [h for p, h in phases if p is Phase.SETTLED]
+    assert settled, "never settled"
+    first = next(h for p, h in phases if p is Phase.SETTLED)
+    assert first < threshold
 
 
 def test_a_leg_into_a_wind_stronger_than_the_cruise_command():

@@ -1,9 +1,10 @@
 """The paper's per-waypoint state machine: ALTITUDE (P on z) -> ROTATION (PI on yaw) -> TRANSLATION
 (PI on the horizontal position), iterating until the three errors are inside their thresholds
 together for the settle time (SETTLED). "Inside for the settle time" is judged on the errors'
-means over that time (with the present error within twice the threshold, and the drone having
-moved less than a threshold over that time, so it is not passing through): a gust that lifts a
-single sample past 15 cm does not restart the wait, which in gusty wind never ended. A waypoint
+means over that time and on the present errors (so the photo taken on settling is taken inside the
+threshold), with the drone having moved less than a threshold over that time (it is not passing
+through): a gust that lifts a single sample past 15 cm does not restart the wait, which in gusty
+wind never ended. A waypoint
 not settled after `patience` s of TRANSLATION has its thresholds widened, linearly up to twice
 themselves at twice that time (`tolerance`, logged with each waypoint reached).
 
@@ -132,8 +133,8 @@ class WaypointController:
         return now - self._progress[1] > _STALL_S
 
     def _inside_on_average(self, e: Errors, now: float, yaw_threshold: float) -> bool:
-        """The three errors inside their thresholds on average over the last settle time, the present
-        ones within twice them, and the drone not moving on (it moved less than a threshold)."""
+        """The three errors inside their thresholds on average over the last settle time and now, and
+        the drone not moving on (it moved less than a threshold)."""
         t = self.config.thresholds
         if self._window_start is None:
             self._window_start = now
@@ -145,7 +146,7 @@ class WaypointController:
         self._window.append((now, abs(e.z), abs(e.yaw), e.horizontal, e.z, *e.horizontal_world))
         while now - self._window[0][0] > t.settle_time:
             self._window.popleft()
-        if abs(e.z) >= 2 * altitude or abs(e.yaw) >= 2 * yaw or e.horizontal >= 2 * horizontal:
+        if abs(e.z) >= altitude or abs(e.yaw) >= yaw or e.horizontal >= horizontal:
             return False
         if now - self._window_start < t.settle_time:
             return False
