@@ -283,3 +283,21 @@ def test_a_band_of_even_width_to_the_border_is_no_blade():
     grouping.classify_arms([band, blade], config.grouping, config.tower)
     assert band.kind == "clutter" and "even band" in band.reason
     assert blade.kind == "blade", blade.reason
+
+
+@pytest.mark.parametrize("reach, expected", [(170.0, 170.0), (140.0, 150.0), (230.0, 150.0)])
+def test_a_tip_lost_in_the_mask_is_found_at_the_end_of_its_edges(reach, expected):
+    """A noisy thin tip's mask ends short (the traced length 10-25 % short turned the planner's rotor
+    fit the wrong way); the blade's edges reaching further give the tip, unless they reach so far that
+    they are something else's."""
+    hub = np.array([300.0, 200.0])
+    arm = _arm("blade", 30.0, 150.0)
+    unit = np.array([math.cos(math.radians(30.0)), -math.sin(math.radians(30.0))])
+    across = np.array([-unit[1], unit[0]])
+    edges = [np.r_[hub + 20.0 * unit + 4.0 * across, hub + reach * unit + 2.0 * across],
+             np.r_[hub + 20.0 * unit - 4.0 * across, hub + 0.9 * reach * unit - 2.0 * across]]
+    arm.segment_ids = np.array([0, 1])
+    grouping.extend_tip_to_edges(arm, np.array(edges, dtype=np.float32), hub)
+    assert arm.length == pytest.approx(expected, abs=0.5)
+    assert math.hypot(*(arm.tip - hub)) == pytest.approx(expected, abs=0.5)
+    assert angle_difference_deg(math.degrees(math.atan2(-(arm.tip - hub)[1], (arm.tip - hub)[0])), 30.0) < 0.1

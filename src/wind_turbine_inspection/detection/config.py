@@ -231,7 +231,8 @@ class AnglesConfig:
 
     source: Literal["axis", "tip"] = "axis"
     tip_fraction: float = 0.12  # the tip is the centroid of the blade's outermost fraction of its length
-    trace_tip: bool = False  # follow a curved blade along the mask to its real tip (grouping.trace_tip)
+    # follow the blade along the mask, then its edges, to its real tip (grouping.trace_tip, extend_tip_to_edges)
+    trace_tip: bool = False
 
     def validate(self) -> None:
         require(0.01 <= self.tip_fraction <= 0.5, "tip_fraction", "must be within 0.01..0.5")

@@ -9,7 +9,8 @@ The pipeline (each stage chosen and tuned in config/detection/*.yaml):
    the tower and clutter rejected, the blades kept (`grouping.py`);
 5. the hub re-estimated from the blade axes, and 4-5 repeated from it (`hub.iterations`), so a poor
    first guess (the tower's edges pull it towards the nacelle) does not decide the result;
-6. each blade's angle (axis or hub-to-tip) and visible length; a blade hidden by the tower inferred
+6. each blade's angle (axis or hub-to-tip) and visible length (to the tip the mask or, where a thin
+   tip breaks up, the blade's edges reach); a blade hidden by the tower inferred
    along the tower's axis; a confidence.
 
 `detect` never raises on image content (an image without a turbine gives found=False) and raises
@@ -152,6 +153,7 @@ class TurbineDetector:
         if config.angles.trace_tip:
             for blade in blades:
                 grouping.trace_tip(mask, blade, hub)
+                grouping.extend_tip_to_edges(blade, segments, hub)
         hidden = grouping.hidden_blade(blades, arms, hub, config.grouping, config.tower)
         all_blades = blades + ([hidden] if hidden is not None else [])
         angles = [grouping.blade_angle(b, config.angles.source, hub) for b in all_blades]

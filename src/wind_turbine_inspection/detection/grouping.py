@@ -584,6 +584,7 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
 
 _BAND_OUTER_TAPER = 0.85  # an arm to the border whose outer part keeps this share of its width is no blade
 _HIDDEN_BLADE_TOLERANCE_DEG = 30.0  # clutter this far from the symmetric direction can hide a blade
+_EDGE_REACH_LIMIT = 1.35  # extend_tip_to_edges: an edge reaching beyond this times the traced length is not the blade's
 
 
 def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0, max_steps: int = 2000) -> None:
@@ -643,3 +644,25 @@ def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0,
         offsets = np.arange(-math.ceil(half), math.ceil(half) + 1, 1.0)
     arm.tip = point
     arm.length = float(math.hypot(point[0] - hub[0], point[1] - hub[1]))
+
+
+def extend_tip_to_edges(arm: Arm, segments: np.ndarray, hub: np.ndarray) -> None:
+    """Move the tip out to the farthest end of the blade's own edge segments along it.
+
+    A thin tip's mask breaks up in image noise or against a cloud, and the traced tip falls 10-25 %
+    short; the planner's rotor-yaw fit compares the blades' lengths, so one short blade turns the
+    rotor plane the wrong way. The blade's edges, found along the whole blade, often reach the real
+    tip. An edge reaching beyond `_EDGE_REACH_LIMIT` times the traced length is something else.
+    """
+    if arm.tip is None or arm.inferred or not len(arm.segment_ids):
+        return
+    direction = np.asarray(arm.tip, np.float64) - hub
+    length = math.hypot(direction[0], direction[1])
+    if length < 1e-6:
+        return
+    unit = direction / length
+    ends = segments[arm.segment_ids].astype(np.float64).reshape(-1, 2) - hub
+    reach = float((ends @ unit).max())
+    if length < reach <= _EDGE_REACH_LIMIT * length:
+        arm.tip = hub + unit * reach
+        arm.length = reach
