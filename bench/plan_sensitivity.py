@@ -5,22 +5,32 @@ blade angles, from the detection view) is planned with D scaled by 0.8 .. 1.2, a
 compared with the same plan on the true turbine: hub error, the largest waypoint error, and the
 smallest clearance to the true turbine (target: standoff 3 m; issue 6).
 
+`--detector N`: the rotor plane from the simulation detector instead (random scenarios 0..N-1, the
+detection view rendered and detected): the error of the fitted rotor normal and the planned points'
+smallest true clearance, for `fit` and the paper's `perpendicular` plane, and for the true detection.
+
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/plan_sensitivity.py --out .build/bench
+     ... bench/plan_sensitivity.py --out .build/bench --detector 40
 """
 
 import argparse
 import dataclasses
 import json
+import math
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
 
+from wind_turbine_inspection.detection import TurbineDetector, load_detector_config
 from wind_turbine_inspection.drones import load_adapter
 from wind_turbine_inspection.geometry import Transform
 from wind_turbine_inspection.planning import Observation, estimate_turbine, load_planning_config, plan_inspection
 from wind_turbine_inspection.sim.detection_truth import detection_truth
-from wind_turbine_inspection.sim.scenario import load_scenario
+from wind_turbine_inspection.sim.render import SceneRenderer
+from wind_turbine_inspection.sim.scenario import load_scenario, random_scenario
+from wind_turbine_inspection.sim.simulator import scenario_camera
 from wind_turbine_inspection.sim.trajectories import detection_pose
 from wind_turbine_inspection.sim.world import build_world
 
@@ -52,10 +62,64 @@ def run(scenario_name: str, rotor_plane: str):
     return rows
 
 
+def rotor_plane_from_the_detector(count: int):
+    """Per random scenario: (true yaw, {source/mode: (normal error deg, smallest true clearance m)})."""
+    detector = TurbineDetector(load_detector_config("sim"))
+    adapter = load_adapter("bebop2")
+    base = load_planning_config()
+    rows, last_report = [], time.monotonic()
+    for seed in range(count):
+        scenario = random_scenario(seed)
+        world = build_world(scenario)
+        camera = scenario_camera(adapter.default_camera(), scenario.camera)
+        position, yaw = detection_pose(world)
+        pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
+        image = SceneRenderer(scenario, camera, world).render(pose, time_s=0.0, frame_index=0)
+        detection = detector.detect(image)
+        truth = detection_truth(world.turbine, camera, pose)
+        if time.monotonic() - last_report > 3.0:
+            print(f"  plan_sensitivity --detector: {seed + 1}/{count} scenarios", flush=True)
+            last_report = time.monotonic()
+        if not detection.found or len(detection.blade_angles) != 3 or not truth.rotor_in_view:
+            continue
+        sources = {"detector": Observation(tuple(detection.hub_uv), tuple(detection.blade_angles),
+                                           tuple(detection.blade_lengths_px)),
+                   "truth": Observation(tuple(truth.hub_uv), tuple(truth.blade_angles), tuple(truth.blade_lengths_px))}
+        row = {"seed": seed, "rotor_yaw_deg": scenario.turbine.rotor_yaw_deg}
+        for source, observation in sources.items():
+            for mode in ("fit", "perpendicular"):
+                config = dataclasses.replace(base, rotor_plane=mode, distance_to_hub=scenario.start.distance_to_hub)
+                turbine = estimate_turbine(observation, camera, pose, config, takeoff_xy=world.takeoff.translation[:2])
+                plan = plan_inspection(turbine, config, home=position)
+                error = (turbine.facing_yaw - world.turbine.facing_yaw + math.pi) % (2 * math.pi) - math.pi
+                row[f"{source}/{mode}"] = (math.degrees(error), float(world.turbine.distance(plan.positions).min()))
+        rows.append(row)
+    return rows
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", required=True, type=Path)
+    parser.add_argument("--detector", type=int, default=0, metavar="N",
+                        help="the rotor plane from the simulation detector on random scenarios 0..N-1")
     args = parser.parse_args()
+    if args.detector < 0:
+        print("plan_sensitivity: --detector must be >= 0", file=sys.stderr)
+        return 2
+    if args.detector:
+        rows = rotor_plane_from_the_detector(args.detector)
+        print(f"plan_sensitivity --detector: {len(rows)} of {args.detector} random detection views detected "
+              "with three blades (Bebop 2 camera)")
+        print("   plane                | normal error median / p90 / max (deg) | clearance median / min (m)")
+        for key in ("detector/fit", "detector/perpendicular", "truth/fit", "truth/perpendicular"):
+            errors = np.abs([r[key][0] for r in rows])
+            clearance = np.array([r[key][1] for r in rows])
+            print(f"   {key:20s} | {np.median(errors):5.1f} / {np.percentile(errors, 90):5.1f} / {errors.max():5.1f}"
+                  f"{'':15s} | {np.median(clearance):.2f} / {clearance.min():.2f}")
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "plan_rotor_plane.json").write_text(json.dumps(rows, indent=2) + "\n")
+        print(f"plan_sensitivity: wrote {args.out / 'plan_rotor_plane.json'}")
+        return 0
     scenarios = ["paper_sim"] + [f"random:{s}" for s in range(1, 11)]
     results = {}
     for rotor_plane in ("fit", "perpendicular"):

@@ -4,8 +4,13 @@ standoff: 3.0              # m in front of the rotor plane
 points_per_blade: 2        # mid-blade and tip (the paper's pattern); more spread evenly to the tip
 blade_length: 0.0          # m; 0 = measured from the detection
 rotor_plane: fit           # fit: the rotor's yaw from the blades' spacing and lengths; perpendicular: the paper's
-max_rotor_yaw_deg: 45.0
+max_rotor_yaw_deg: 25.0    # the fit searches within +- this of the line of sight
 length_weight: 1.0
+angle_noise_deg: 0.5       # the detector's noise: the fit's residuals are in these units (Huber's loss)
+length_noise: 0.03         # relative blade-length noise
+fit_min_improvement: 1.0   # chi-square the fit must gain over the paper's plane to replace it
+fit_max_length_chi2: 6.6   # and the lengths' chi-square in its plane at most this (1 dof, 99 %)
+rotor_yaw_prior_deg: 10.0  # Gaussian prior on the rotor's yaw from the line of sight
 include_home: true
 ground_z: 0.0              # m, the ground in the map frame (SLAM starts on the ground at takeoff)
 min_altitude: 1.0          # m above the ground

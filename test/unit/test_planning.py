@@ -1,6 +1,7 @@
 """Planning: back-projection, the waypoint pattern at every phase, safety checks, and the plan against
 the simulator's true turbine."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -186,3 +187,33 @@ def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
         if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP):
             clearance = float(truth.distances(np.asarray(w.position)[None, :])[f"blade{w.blade}"][0])
             assert abs(clearance - config.standoff) < 0.2, (w, clearance)
+
+
+def test_one_blade_length_far_off_keeps_the_papers_plane():
+    """A tip lost (or run on into clutter) makes one length 30 % off: no plane explains that, and the
+    fit must not turn the rotor for it (a bench mission planned a tip waypoint 0.9 m from its blade on
+    a yaw fitted 28 deg the wrong way). The true lengths still give the true yaw of a yawed rotor."""
+    adapter = load_adapter("bebop2")
+    camera = adapter.default_camera()
+    for scenario in ("paper_sim", "random:1"):
+        world = build_world(load_scenario(scenario))
+        position, yaw = detection_pose(world)
+        pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
+        true = observe(world, camera, pose)
+        config = PlanningConfig(distance_to_hub=world.scenario.start.distance_to_hub)
+        takeoff = world.takeoff.translation[:2]
+        fitted = estimate_turbine(true, camera, pose, config, takeoff_xy=takeoff)
+        assert abs(math.degrees(fitted.facing_yaw - world.turbine.facing_yaw)) < 1.5, scenario
+    world = build_world(load_scenario("paper_sim"))
+    position, yaw = detection_pose(world)
+    pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
+    true = observe(world, camera, pose)
+    config = PlanningConfig(distance_to_hub=world.scenario.start.distance_to_hub)
+    paper = estimate_turbine(true, camera, pose, dataclasses.replace(config, rotor_plane="perpendicular"))
+    for k in range(3):
+        for factor in (0.7, 1.3):
+            lengths = list(true.blade_lengths_px)
+            lengths[k] *= factor
+            wrong = Observation(true.hub_uv, true.blade_angles, tuple(lengths))
+            turbine = estimate_turbine(wrong, camera, pose, config)
+            assert turbine.facing_yaw == pytest.approx(paper.facing_yaw, abs=1e-9), (k, factor)

@@ -19,8 +19,13 @@ class PlanningConfig:
     # perpendicular: the paper's rotor plane, facing the line of sight; fit: the plane's yaw found from
     # the blades' spacing and lengths (estimate.py explains)
     rotor_plane: Literal["perpendicular", "fit"] = "fit"
-    max_rotor_yaw_deg: float = 45.0  # the fit searches within +- this
+    max_rotor_yaw_deg: float = 25.0  # the fit searches within +- this
     length_weight: float = 1.0  # weight of the blades' length mismatch against their spacing in the fit
+    angle_noise_deg: float = 0.5  # the detector's blade-angle noise, the unit of the fit's spacing residuals
+    length_noise: float = 0.03  # the detector's relative blade-length noise, the unit of the length residuals
+    fit_min_improvement: float = 1.0  # the fit replaces the paper's plane when it lowers the chi-square this much
+    fit_max_length_chi2: float = 6.6  # ... and the lengths agree with its plane (chi-square, 1 dof, 99 %)
+    rotor_yaw_prior_deg: float = 10.0  # a Gaussian prior on the yaw from the line of sight
     include_home: bool = True  # end with a HOME point above the takeoff spot
     back_off_transits: bool = True  # before a leg that ends farther from the rotor, back off first (plan.py)
     ground_z: float = 0.0  # m, the ground's height in the map frame (map = base_link at SLAM start)
@@ -43,6 +48,11 @@ class PlanningConfig:
         require(self.blade_length >= 0.0, "blade_length", "must be >= 0 (0 = from the detection)")
         require(0.0 < self.max_rotor_yaw_deg <= 80.0, "max_rotor_yaw_deg", "must be within (0, 80]")
         require(self.length_weight >= 0.0, "length_weight", "must be >= 0")
+        require(self.angle_noise_deg > 0.0, "angle_noise_deg", "must be > 0")
+        require(self.length_noise > 0.0, "length_noise", "must be > 0")
+        require(self.fit_min_improvement >= 0.0, "fit_min_improvement", "must be >= 0")
+        require(self.fit_max_length_chi2 > 0.0, "fit_max_length_chi2", "must be > 0")
+        require(self.rotor_yaw_prior_deg > 0.0, "rotor_yaw_prior_deg", "must be > 0")
         require(0.0 <= self.min_altitude < self.max_altitude, "max_altitude", "must be above min_altitude")
         require(self.geofence_radius > 0.0, "geofence_radius", "must be > 0")
         require(0.0 < self.min_clearance < self.standoff, "min_clearance",

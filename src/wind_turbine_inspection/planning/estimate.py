@@ -9,7 +9,8 @@
   puts the waypoint at radius r about r * sin psi off its blade (0.6 m at 10 deg for a 3.5 m tip).
   `rotor_plane: fit` (the default) finds the yaw instead: only the true plane makes the three
   back-projected blades evenly spaced and equally long (perspective tells psi from -psi), so the
-  yaw minimising that mismatch is taken, and the paper's plane is kept when the fit is no better.
+  yaw minimising that mismatch (residuals in units of the detector's angle and length noise, Huber's
+  loss) is taken; the paper's plane is kept unless the fit lowers the mismatch significantly.
 - Each blade's image direction is carried into the plane exactly: the pixel along it is
   back-projected and intersected with the plane, so camera roll and pitch (an AR.Drone's tilt) and
   lens distortion do not bend the angles; the tip's intersection gives the blade length unless one
@@ -95,9 +96,17 @@ def _rotate_z(vector: np.ndarray, angle: float) -> np.ndarray:
     return np.array([c * vector[0] - s * vector[1], s * vector[0] + c * vector[1], vector[2]])
 
 
-def _fit_yaw(mismatch, limit: float) -> float:
+def _huber(r: np.ndarray, k: float = 2.0) -> float:
+    """Sum of Huber's loss over normalised residuals: quadratic within k, linear beyond (one blade's
+    badly measured angle or length must not decide the plane)."""
+    a = np.abs(r)
+    return float(np.sum(np.where(a <= k, a * a, 2.0 * k * a - k * k)))
+
+
+def _fit_yaw(mismatch, limit: float, min_improvement: float) -> float:
     """The rotor yaw (from the line of sight) with the least mismatch: a 1 deg grid, then Brent within it.
-    Keeps 0 (the paper's plane) unless the fit is clearly better, so noise does not tilt the plane."""
+    Keeps 0 (the paper's plane) unless the fit lowers the mismatch (a chi-square in the measurements'
+    noise) by `min_improvement`, so noise does not tilt the plane."""
     from scipy.optimize import minimize_scalar
 
     grid = np.arange(-limit, limit + 1e-9, math.radians(1.0))
@@ -107,7 +116,7 @@ def _fit_yaw(mismatch, limit: float) -> float:
     refined = minimize_scalar(mismatch, bounds=(best - step, best + step), method="bounded",
                               options={"xatol": math.radians(0.02)})
     yaw = float(refined.x) if refined.fun <= costs.min() else best
-    return yaw if mismatch(yaw) < 0.5 * mismatch(0.0) else 0.0
+    return yaw if mismatch(0.0) - mismatch(yaw) >= min_improvement else 0.0
 
 
 def estimate_turbine(observation: Observation, camera: PinholeCamera, map_from_camera: Transform,
@@ -143,22 +152,30 @@ def estimate_turbine(observation: Observation, camera: PinholeCamera, map_from_c
         lengths = [float(np.linalg.norm(o)) for o, known in zip(offsets, measured) if known]
         return normal, angles, lengths
 
-    def mismatch(yaw: float) -> float:
-        try:
-            _, angles, lengths = blades_in_plane(yaw)
-        except ObservationError:
-            return math.inf
+    def residuals(yaw: float):
+        """The blades' spacing and length residuals in a plane at `yaw`, in units of their noise."""
+        _, angles, lengths = blades_in_plane(yaw)
         ordered = np.sort(angles)
         gaps = np.diff(np.append(ordered, ordered[0] + 2.0 * math.pi))
-        cost = float(np.sum((gaps - 2.0 * math.pi / n_blades) ** 2))
-        if len(lengths) == n_blades:
-            spread = np.asarray(lengths) / np.mean(lengths) - 1.0
-            cost += config.length_weight * float(np.sum(spread ** 2))
-        return cost
+        gap_noise = math.sqrt(2.0) * math.radians(config.angle_noise_deg)  # a gap is two angles' difference
+        spread = np.asarray(lengths) / np.mean(lengths) - 1.0 if len(lengths) == n_blades else np.zeros(0)
+        return (gaps - 2.0 * math.pi / n_blades) / gap_noise, spread / config.length_noise
+
+    def mismatch(yaw: float) -> float:
+        try:
+            spacing, length = residuals(yaw)
+        except ObservationError:
+            return math.inf
+        prior = yaw / math.radians(config.rotor_yaw_prior_deg)  # rotors yawed far from the line of sight are rare
+        return _huber(spacing) + config.length_weight * _huber(length) + prior * prior
 
     yaw = 0.0
     if config.rotor_plane == "fit":
-        yaw = _fit_yaw(mismatch, math.radians(config.max_rotor_yaw_deg))
+        yaw = _fit_yaw(mismatch, math.radians(config.max_rotor_yaw_deg), config.fit_min_improvement)
+        # the lengths are what tells the yaw: if they disagree with every plane (one blade's tip lost
+        # or run on into clutter), they tell nothing, and the paper's plane is kept
+        if yaw != 0.0 and float(np.sum(residuals(yaw)[1] ** 2)) > config.fit_max_length_chi2:
+            yaw = 0.0
     normal, angles, lengths = blades_in_plane(yaw)
 
     blade_length = config.blade_length or (float(np.median(lengths)) if lengths else 0.0)
