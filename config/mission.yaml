@@ -14,6 +14,8 @@ hold_recover_time: 1.0
 land_resend_period: 3.0
 min_battery_percent: 15.0          # below: return home and land
 max_drift_m: 1.5                   # m off the straight leg being flown (a wind the drone cannot beat): abort, land
+back_off_speed: 0.5                # m/s: an abort near the turbine backs away (BACK_OFF) ...
+back_off_time: 4.0                 # s ... for this long, on the drone's own velocity control, then lands
 timeouts:                          # s per state; running out aborts (HOLD too)
   TAKEOFF: 20.0
   CLIMB: 60.0

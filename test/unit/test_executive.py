@@ -305,3 +305,55 @@ def test_a_respawned_mission_in_flight_lands_without_a_start_request():
     assert world.tick().state is State.RETURN_HOME
     world.run_until(State.DONE)
     assert Action.TAKEOFF not in world.actions
+
+
+def inspecting(world):
+    fly_to_detect(world)
+    for _ in range(3):
+        world.tick(detection=DETECTED)
+    out = world.tick(plan=PLAN)
+    assert out.state is State.INSPECT
+    return out
+
+
+def test_an_abort_near_the_turbine_backs_away_before_landing():
+    """SLAM drifted the drone 2 m towards the rotor, then lost it; HOLD ran out and it landed straight
+    down past the lower blade, 0.9 m from it (a demo run). Near the turbine the abort flies backwards,
+    away from what the camera faces, on the drone's own velocity control, then lands."""
+    mission = load_mission_config()
+    world = World(executive(timeouts={"HOLD": 2.0}))
+    inspecting(world)
+    world.localisation_ok = False
+    out = world.run_until(State.BACK_OFF, 10.0)
+    assert "held 2 s" in out.message and out.command is not None
+    assert out.command.vx == pytest.approx(-mission.back_off_speed) and out.command.vy == 0.0
+    began = world.now
+    backing = []
+    while True:
+        out = world.tick()
+        if out.state is not State.BACK_OFF:
+            break
+        backing.append(out.command.vx)
+    assert out.state is State.LAND and (Action.LAND, None) in out.actions
+    assert world.now - began == pytest.approx(mission.back_off_time, abs=2 * DT)
+    assert all(vx == pytest.approx(-mission.back_off_speed) for vx in backing)
+    world.run_until(State.DONE)
+
+
+@pytest.mark.parametrize("where", ["climbing", "operator during back-off", "back_off_time 0"])
+def test_far_from_the_turbine_or_told_to_an_abort_lands_at_once(where):
+    world = World(executive(timeouts={"HOLD": 2.0}, back_off_time=0.0 if where == "back_off_time 0" else 4.0))
+    if where == "climbing":
+        world.tick(start=True)
+        world.run_until(State.CLIMB)
+        out = world.tick(abort=True)
+    else:
+        inspecting(world)
+        world.localisation_ok = False
+        if where == "operator during back-off":
+            world.run_until(State.BACK_OFF, 10.0)
+            out = world.tick(abort=True)
+        else:
+            out = world.run_until(State.LAND, 10.0)
+    assert out.state is State.LAND and (Action.LAND, None) in out.actions
+    assert State.BACK_OFF not in [o.state for o in world.outputs[:-1]] or where == "operator during back-off"

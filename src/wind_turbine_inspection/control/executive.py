@@ -4,8 +4,9 @@ IDLE -> TAKEOFF -> CLIMB -> DETECT (N consistent detections; SEARCH within limit
 not found) -> PLAN -> INSPECT (the waypoint state machine over the plan, a photo at every capture
 waypoint once settled) -> RETURN_HOME -> LAND -> DONE. HOLD (hover, zero command) while the pose is
 stale or the localisation lost or the drone's state silent, and back once they recover; ABORT ->
-LAND on a timeout, a failed plan, a lost search, low battery or an operator's abort; EMERGENCY on
-request (motors cut). Every waiting state has a timeout.
+LAND on a timeout, a failed plan, a lost search, low battery or an operator's abort (ABORT ->
+BACK_OFF -> LAND near the turbine: backwards for a few seconds first); EMERGENCY on request (motors
+cut). Every waiting state has a timeout.
 
 `Executive.step(inputs)` is pure in its inputs and the executive's own memory: the node feeds it the
 clock, the drone's flying state, the pose, and the answers to the requests it made; it returns the
@@ -44,10 +45,12 @@ class State(enum.Enum):
     DONE = "DONE"
     HOLD = "HOLD"
     ABORT = "ABORT"
+    BACK_OFF = "BACK_OFF"
     EMERGENCY = "EMERGENCY"
 
 
 FLYING_STATES = (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN, State.INSPECT, State.RETURN_HOME)
+COMMANDED_STATES = FLYING_STATES + (State.BACK_OFF,)  # the states whose command is flown (others hover)
 FINAL_STATES = (State.DONE, State.EMERGENCY)
 
 
@@ -203,6 +206,11 @@ class Executive:
                 self.last_takeoff_sent = i.now
         elif state in FLYING_STATES:
             command, errors, substate = self._fly(i, dt, go, actions)
+        if self.state is State.BACK_OFF:
+            if i.flying_state is FlyingState.LANDED or i.now - self.entered >= self.mission.back_off_time:
+                go(State.LAND, f"abort: {self.abort_reason}; backed away")
+            else:
+                command = BodyVelocity(vx=-self.mission.back_off_speed)  # the camera faces the rotor
         if self.state is State.LAND:
             if i.flying_state is FlyingState.LANDED:
                 suffix = f" ({self.abort_reason})" if self.abort_reason else ""
@@ -219,9 +227,15 @@ class Executive:
     # --- supervision --------------------------------------------------------------------------------
 
     def _abort(self, go, reason: str) -> None:
+        """ABORT, then LAND; near the turbine (inspecting, or holding from it) BACK_OFF first, since the
+        pose that put the drone there may be what failed, and straight down passes the lower blades."""
         self.abort_reason = self.abort_reason or reason
+        near = self.state is State.INSPECT or (self.state is State.HOLD and self.resume_state is State.INSPECT)
         go(State.ABORT, reason)
-        go(State.LAND, f"abort: {reason}")
+        if near and self.mission.back_off_time > 0:
+            go(State.BACK_OFF, f"abort: {reason}; backing away from the turbine before landing")
+        else:
+            go(State.LAND, f"abort: {reason}")
 
     def _supervise(self, i: Inputs, pose_ok: bool, go) -> None:
         if self.map_epoch is None:

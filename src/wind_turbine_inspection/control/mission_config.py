@@ -32,6 +32,10 @@ class MissionConfig:
     land_resend_period: float = 3.0  # s between land commands until the drone reports landed
     min_battery_percent: float = 15.0  # below: return home and land
     max_drift_m: float = 1.5  # farther than this off the leg flown (the wind wins): abort and land
+    # an abort near the turbine (INSPECT, or HOLD from it) first backs away, facing the rotor, on the
+    # drone's own velocity control (no pose needed), then lands: not straight down past the blades
+    back_off_speed: float = 0.5  # m/s backwards
+    back_off_time: float = 4.0  # s; 0: land where the drone is
     timeouts: Dict[str, float] = dataclasses.field(default_factory=lambda: dict(DEFAULT_TIMEOUTS))
 
     def validate(self) -> None:
@@ -44,6 +48,8 @@ class MissionConfig:
         for name in ("pose_timeout", "state_timeout", "hold_recover_time", "land_resend_period"):
             require(getattr(self, name) > 0, name, "must be > 0")
         require(self.max_drift_m > 0, "max_drift_m", "must be > 0")
+        require(0.0 < self.back_off_speed <= 2.0, "back_off_speed", "must be within (0, 2] m/s")
+        require(0.0 <= self.back_off_time <= 30.0, "back_off_time", "must be within 0..30 s")
         require(0.0 <= self.min_battery_percent < 100.0, "min_battery_percent", "must be within 0..100")
         for state, seconds in self.timeouts.items():
             require(state in DEFAULT_TIMEOUTS, f"timeouts.{state}",
