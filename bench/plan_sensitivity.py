@@ -2,8 +2,9 @@
 
 For paper_sim and random scenarios 1..10, the true detection of the simulator (exact hub pixel and
 blade angles, from the detection view) is planned with D scaled by 0.8 .. 1.2, and the plan is
-compared with the same plan on the true turbine: hub error, the largest waypoint error, and the
-smallest clearance to the true turbine (target: standoff 3 m; issue 6).
+compared with the same plan (the same margin for the rotor yaw's doubt) on the true turbine: hub
+error, the largest waypoint error, and the smallest clearance to the true turbine (target: standoff
+3 m; issue 6).
 
 `--detector N`: the rotor plane from the simulation detector instead (random scenarios 0..N-1, the
 detection view rendered and detected): the error of the fitted rotor normal and the planned points'
@@ -47,15 +48,18 @@ def run(scenario_name: str, rotor_plane: str):
     observation = Observation(tuple(truth.hub_uv), tuple(truth.blade_angles), tuple(truth.blade_lengths_px))
     d = world.scenario.start.distance_to_hub
     base = dataclasses.replace(load_planning_config(), rotor_plane=rotor_plane)
-    ideal = plan_inspection(world.turbine, dataclasses.replace(base, distance_to_hub=d), home=position)
     rows = []
     for scale in SCALES:
         config = dataclasses.replace(base, distance_to_hub=d * scale)
         turbine = estimate_turbine(observation, camera, pose, config, takeoff_xy=world.takeoff.translation[:2])
         plan = plan_inspection(turbine, config, home=position)
-        blade_points = [i for i, w in enumerate(plan.waypoints) if w.blade >= 0 or w.kind.name == "HUB"]
-        errors = np.linalg.norm(plan.positions[blade_points] - ideal.positions[blade_points], axis=1)
-        clearance = world.turbine.distance(plan.positions[blade_points])
+        # the ideal: the same pattern, with the same margin for the yaw's doubt, on the true turbine
+        ideal = plan_inspection(dataclasses.replace(world.turbine, facing_uncertainty=turbine.facing_uncertainty),
+                                dataclasses.replace(base, distance_to_hub=d), home=position)
+        points = [[w.position for w in p.waypoints
+                   if w.kind.name != "TRANSIT" and (w.blade >= 0 or w.kind.name == "HUB")] for p in (plan, ideal)]
+        errors = np.linalg.norm(np.array(points[0]) - np.array(points[1]), axis=1)
+        clearance = world.turbine.distance(np.array(points[0]))
         rows.append({"scale": scale, "hub_error_m": float(np.linalg.norm(turbine.hub - world.turbine.hub)),
                      "hub_error_of_d": float(np.linalg.norm(turbine.hub - world.turbine.hub) / d),
                      "max_waypoint_error_m": float(errors.max()), "min_clearance_m": float(clearance.min())})

@@ -11,6 +11,8 @@ length_noise: 0.03         # relative blade-length noise
 fit_min_improvement: 1.0   # chi-square the fit must gain over the paper's plane to replace it
 fit_max_length_chi2: 6.6   # and the lengths' chi-square in its plane at most this (1 dof, 99 %)
 rotor_yaw_prior_deg: 10.0  # Gaussian prior on the rotor's yaw from the line of sight
+rotor_yaw_margin_deg: 15.0 # the standoff holds for a rotor yawed this far from the paper's plane ...
+fitted_yaw_margin_deg: 10.0 # ... or from a fitted one (points across the rotor stand farther off)
 include_home: true
 ground_z: 0.0              # m, the ground in the map frame (SLAM starts on the ground at takeoff)
 min_altitude: 1.0          # m above the ground

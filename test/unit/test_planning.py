@@ -170,7 +170,8 @@ def observe(world, camera, pose):
 
 @pytest.mark.parametrize("scenario", ["paper_sim", "random:1", "random:4", "random:7"])
 def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
-    """Issue 6: hub within 2 % of D, every waypoint's clearance to the true blades within 0.2 m of the standoff."""
+    """Issue 6: hub within 2 % of D, every waypoint's clearance to the true blades within 0.2 m of the
+    standoff, plus the margin for the rotor's doubtful yaw (points across the rotor stand farther off)."""
     world = build_world(load_scenario(scenario))
     adapter = load_adapter("bebop2")
     camera = adapter.default_camera()
@@ -186,7 +187,10 @@ def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
     for w in plan.waypoints:
         if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP):
             clearance = float(truth.distances(np.asarray(w.position)[None, :])[f"blade{w.blade}"][0])
-            assert abs(clearance - config.standoff) < 0.2, (w, clearance)
+            across = abs(float((turbine.blade_point(w.blade, 1.0 if w.kind is WaypointKind.BLADE_TIP else 0.5)
+                                - turbine.hub) @ turbine.right))
+            margin = across * math.sin(turbine.facing_uncertainty)
+            assert config.standoff - 0.2 < clearance < config.standoff + margin + 0.2, (w, clearance, margin)
 
 
 def test_one_blade_length_far_off_keeps_the_papers_plane():
@@ -217,3 +221,24 @@ def test_one_blade_length_far_off_keeps_the_papers_plane():
             wrong = Observation(true.hub_uv, true.blade_angles, tuple(lengths))
             turbine = estimate_turbine(wrong, camera, pose, config)
             assert turbine.facing_yaw == pytest.approx(paper.facing_yaw, abs=1e-9), (k, factor)
+
+
+def test_the_standoff_holds_for_a_rotor_yawed_within_the_estimates_doubt():
+    """The paper's plane on a rotor that really faces 12 deg away (the doubt is 15 deg): every blade
+    point keeps the standoff from the real blades (without the margin a tip 3 m across came 0.6 m
+    nearer); the hub point, on the yaw's axis, is where it always was."""
+    config = PlanningConfig(standoff=3.0, rotor_plane="perpendicular")
+    estimate = TurbineModel(hub_height=8.0, blade_length=4.5, facing_yaw=0.0, phase=math.radians(30.0),
+                            facing_uncertainty=math.radians(config.rotor_yaw_margin_deg))
+    plan = plan_inspection(estimate, config)
+    flat = plan_inspection(dataclasses.replace(estimate, facing_uncertainty=0.0), config)
+    assert plan.waypoints[0].position == pytest.approx(flat.waypoints[0].position)
+    for yaw_deg in (-12.0, 12.0):
+        real = dataclasses.replace(estimate, facing_yaw=math.radians(yaw_deg), facing_uncertainty=0.0)
+        for with_margin, p in ((True, plan), (False, flat)):
+            blades = [w for w in p.waypoints if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP)]
+            nearest = min(float(real.distance(np.asarray(w.position)[None, :])[0]) for w in blades)
+            if with_margin:
+                assert nearest > config.standoff - 0.05, (yaw_deg, nearest)
+            else:
+                assert nearest < config.standoff - 0.4, (yaw_deg, nearest)  # what the margin is for

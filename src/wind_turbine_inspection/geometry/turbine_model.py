@@ -40,6 +40,8 @@ class TurbineModel:
     nacelle_height: float = 0.8
     tower_base_radius: float = 0.35
     tower_top_radius: float = 0.2
+    # rad: how far the real rotor may face from `facing_yaw` (an estimate's doubt; 0 for a known turbine)
+    facing_uncertainty: float = 0.0
 
     def __post_init__(self):
         for name in ("hub_height", "blade_length", "blade_root_chord", "blade_tip_chord", "hub_radius",
@@ -47,6 +49,8 @@ class TurbineModel:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"turbine {name} must be a positive length, got {value}")
+        if not (math.isfinite(self.facing_uncertainty) and 0.0 <= self.facing_uncertainty < math.pi / 2):
+            raise ValueError(f"turbine facing_uncertainty must be within [0, pi/2), got {self.facing_uncertainty}")
         if self.n_blades < 1:
             raise ValueError(f"turbine n_blades must be >= 1, got {self.n_blades}")
         if self.blade_length <= self.hub_radius:

@@ -26,6 +26,10 @@ class PlanningConfig:
     fit_min_improvement: float = 1.0  # the fit replaces the paper's plane when it lowers the chi-square this much
     fit_max_length_chi2: float = 6.6  # ... and the lengths agree with its plane (chi-square, 1 dof, 99 %)
     rotor_yaw_prior_deg: float = 10.0  # a Gaussian prior on the yaw from the line of sight
+    # the standoff is kept for a rotor yawed this far from the estimated plane: the paper's plane (not
+    # fitted: the yaw unknown) and a fitted one; a point r from the hub across the plane moves r sin(it)
+    rotor_yaw_margin_deg: float = 15.0
+    fitted_yaw_margin_deg: float = 10.0
     include_home: bool = True  # end with a HOME point above the takeoff spot
     back_off_transits: bool = True  # before a leg that ends farther from the rotor, back off first (plan.py)
     ground_z: float = 0.0  # m, the ground's height in the map frame (map = base_link at SLAM start)
@@ -53,6 +57,8 @@ class PlanningConfig:
         require(self.fit_min_improvement >= 0.0, "fit_min_improvement", "must be >= 0")
         require(self.fit_max_length_chi2 > 0.0, "fit_max_length_chi2", "must be > 0")
         require(self.rotor_yaw_prior_deg > 0.0, "rotor_yaw_prior_deg", "must be > 0")
+        for name in ("rotor_yaw_margin_deg", "fitted_yaw_margin_deg"):
+            require(0.0 <= getattr(self, name) <= 45.0, name, "must be within 0..45 deg")
         require(0.0 <= self.min_altitude < self.max_altitude, "max_altitude", "must be above min_altitude")
         require(self.geofence_radius > 0.0, "geofence_radius", "must be > 0")
         require(0.0 < self.min_clearance < self.standoff, "min_clearance",

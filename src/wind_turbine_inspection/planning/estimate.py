@@ -11,6 +11,9 @@
   back-projected blades evenly spaced and equally long (perspective tells psi from -psi), so the
   yaw minimising that mismatch (residuals in units of the detector's angle and length noise, Huber's
   loss) is taken; the paper's plane is kept unless the fit lowers the mismatch significantly.
+- The model carries how far the real rotor may face from the estimate (`facing_uncertainty`:
+  `fitted_yaw_margin_deg` for a fitted plane, `rotor_yaw_margin_deg` for the paper's), and the
+  pattern keeps its standoff for any rotor within it (plan.py).
 - Each blade's image direction is carried into the plane exactly: the pixel along it is
   back-projected and intersected with the plane, so camera roll and pitch (an AR.Drone's tilt) and
   lens distortion do not bend the angles; the tip's intersection gives the blade length unless one
@@ -169,13 +172,15 @@ def estimate_turbine(observation: Observation, camera: PinholeCamera, map_from_c
         prior = yaw / math.radians(config.rotor_yaw_prior_deg)  # rotors yawed far from the line of sight are rare
         return _huber(spacing) + config.length_weight * _huber(length) + prior * prior
 
-    yaw = 0.0
+    yaw, fitted = 0.0, False
     if config.rotor_plane == "fit":
         yaw = _fit_yaw(mismatch, math.radians(config.max_rotor_yaw_deg), config.fit_min_improvement)
         # the lengths are what tells the yaw: if they disagree with every plane (one blade's tip lost
         # or run on into clutter), they tell nothing, and the paper's plane is kept
         if yaw != 0.0 and float(np.sum(residuals(yaw)[1] ** 2)) > config.fit_max_length_chi2:
             yaw = 0.0
+        fitted = yaw != 0.0
+    uncertainty = math.radians(config.fitted_yaw_margin_deg if fitted else config.rotor_yaw_margin_deg)
     normal, angles, lengths = blades_in_plane(yaw)
 
     blade_length = config.blade_length or (float(np.median(lengths)) if lengths else 0.0)
@@ -195,6 +200,6 @@ def estimate_turbine(observation: Observation, camera: PinholeCamera, map_from_c
             blade_root_chord=config.root_chord_ratio * scale, blade_tip_chord=config.tip_chord_ratio * scale,
             hub_radius=hub_radius, nacelle_length=nacelle_length, nacelle_width=nacelle_length / 2.0,
             nacelle_height=nacelle_length / 2.0, tower_base_radius=config.tower_radius_ratio * scale,
-            tower_top_radius=0.6 * config.tower_radius_ratio * scale)
+            tower_top_radius=0.6 * config.tower_radius_ratio * scale, facing_uncertainty=uncertainty)
     except ValueError as err:
         raise ObservationError(f"the estimated turbine is impossible: {err}") from None

@@ -2,7 +2,9 @@
 along it out to the tip and back to the hub, facing the rotor so the camera looks perpendicular to
 the blade surface; a HOME point at the end. Each point is `standoff` in front of the surface it
 inspects (the modelled hub sphere, or the blade as a rod as thick as its chord): the standoff is
-the clearance kept, not a distance from the blade's axis."""
+the clearance kept, not a distance from the blade's axis; a point r across the rotor from the hub
+stands r sin(facing_uncertainty) farther off, so the standoff holds for a rotor that faces up to the
+estimate's uncertainty away from the estimate (a yaw turns the plane about the hub's vertical)."""
 
 from __future__ import annotations
 
@@ -79,8 +81,11 @@ def plan_inspection(turbine: TurbineModel, config: PlanningConfig,
     normal = turbine.normal
     facing = math.atan2(-normal[1], -normal[0])
 
+    doubt = math.sin(turbine.facing_uncertainty)
+
     def front(point, surface: float) -> Tuple[float, float, float]:
-        p = np.asarray(point, dtype=float) + normal * (config.standoff + surface)
+        across = abs(float((np.asarray(point, dtype=float) - turbine.hub) @ turbine.right))
+        p = np.asarray(point, dtype=float) + normal * (config.standoff + surface + across * doubt)
         return (float(p[0]), float(p[1]), float(p[2]))
 
     hub = front(turbine.hub, turbine.hub_radius)
