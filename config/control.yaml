@@ -10,7 +10,7 @@ yaw:                          # ROTATION: PI on yaw -> yaw rate (rad/s)
   limit: 0.6
   integral_limit: 0.1
 horizontal:                   # TRANSLATION: PI on the horizontal position -> speed (m/s)
-  kp: 1.0
+  kp: 0.6                     # 1.0 swung +-0.7 m with the command 0.3 s late and a 10 Hz pose (test_control)
   ki: 0.15
   proportional_limit: 0.5     # cruise speed between waypoints
   limit: 2.0                  # with the integral: holds against the wind up to the tilt limit (3.5 m/s, Bebop 2 at 10 deg)
