@@ -2,7 +2,7 @@
 Header header
 
 # Executive state: IDLE, TAKEOFF, CLIMB, SEARCH, DETECT, PLAN, INSPECT, RETURN_HOME, LAND, DONE,
-# HOLD, ABORT, EMERGENCY.
+# HOLD, ABORT, BACK_OFF (an abort near the turbine backs away before LAND), EMERGENCY.
 string state
 # Waypoint controller phase while inspecting: ALTITUDE, ROTATION, TRANSLATION, SETTLED; else "".
 string substate
