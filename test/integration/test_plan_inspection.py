@@ -32,11 +32,24 @@ def test_a_good_detection_gives_a_plan(tmp_path):
     assert data["hub"][0] == pytest_approx(10.0, 0.05) and abs(data["hub"][1]) < 0.05
     kinds = [w["kind"] for w in data["waypoints"]]
     assert [k for k in kinds if k != "TRANSIT"] == ["HUB"] + ["BLADE_MID", "BLADE_TIP", "HUB"] * 3 + ["HOME"]
-    assert kinds.count("TRANSIT") == 3  # backing off after each tip (planning/plan.py)
     hub, normal = data["hub"], data["rotor_normal"]
-    for w in data["waypoints"][:-1]:  # every waypoint but HOME 3 m in front of the surface, so 3-3.6 m of the plane
-        offset = sum((p - h) * n for p, h, n in zip(w["position"], hub, normal))
-        assert 3.0 < offset < 3.6
+
+    def depth(w):
+        return sum((p - h) * n for p, h, n in zip(w["position"], hub, normal))
+
+    for w in data["waypoints"][:-1]:  # every waypoint but HOME 3 m in front of the surface (and the yaw's margin)
+        assert 3.0 < depth(w) < 4.5
+    # backing off before every leg that ends farther out (at least after each tip): straight out from
+    # where the drone is to the next point's depth (planning/plan.py)
+    waypoints = data["waypoints"]
+    transits = [k for k, w in enumerate(waypoints) if w["kind"] == "TRANSIT"]
+    assert len(transits) >= 3
+    for k in transits:
+        before, transit, after = waypoints[k - 1], waypoints[k], waypoints[k + 1]
+        assert abs(depth(transit) - depth(after)) < 1e-3  # the file rounds
+        moved = [t - b for t, b in zip(transit["position"], before["position"])]
+        along = sum(m * n for m, n in zip(moved, normal))
+        assert sum(m * m for m in moved) == pytest_approx(along * along, 1e-3)  # along the normal only
 
 
 def pytest_approx(value, tolerance):

@@ -11,7 +11,7 @@ import rospy
 import rostest
 from std_srvs.srv import Trigger
 
-from wind_turbine_inspection.msg import InspectionPlan, TurbineDetection
+from wind_turbine_inspection.msg import InspectionPlan, TurbineDetection, Waypoint
 
 
 def detection(blades=(math.pi / 2, math.pi / 2 + 2.0944, math.pi / 2 + 4.1888), hub=(428.0, 240.0),
@@ -61,7 +61,9 @@ class TestPlannerBadInput(unittest.TestCase):
         while not plans and time.monotonic() < deadline:
             time.sleep(0.05)
         self.assertEqual(len(plans), 1)
-        self.assertEqual(len(plans[0].waypoints), 14)  # 11 of the paper's pattern and HOME, 3 back-off transits
+        kinds = [w.kind for w in plans[0].waypoints]
+        self.assertEqual(len(kinds) - kinds.count(Waypoint.TRANSIT), 11)  # the paper's pattern (10) and HOME
+        self.assertGreaterEqual(kinds.count(Waypoint.TRANSIT), 3)  # backing off, at least after each tip
 
 
 if __name__ == "__main__":

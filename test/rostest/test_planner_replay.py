@@ -44,7 +44,7 @@ class TestPlannerReplay(unittest.TestCase):
         kinds = [w.kind for w in plan.waypoints if w.kind != Waypoint.TRANSIT]  # transits: backing off after tips
         self.assertEqual(kinds, [Waypoint.HUB] + [Waypoint.BLADE_MID, Waypoint.BLADE_TIP, Waypoint.HUB] * 3
                          + [Waypoint.HOME])
-        self.assertEqual([w.kind for w in plan.waypoints].count(Waypoint.TRANSIT), 3)
+        self.assertGreaterEqual([w.kind for w in plan.waypoints].count(Waypoint.TRANSIT), 3)  # at least after each tip
         self.assertEqual(len(path.poses), len(plan.waypoints))
         self.assertGreater(len(markers.markers), len(plan.waypoints))
         self.assertAlmostEqual(plan.standoff, 3.0)

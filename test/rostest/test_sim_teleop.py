@@ -69,6 +69,9 @@ class TestSimTeleop(unittest.TestCase):
 
         self.link.takeoff()
         self.wait(lambda: self.link.flying_state.airborne, 15, "takeoff confirmed by the flying state")
+        # the autopilot flies the takeoff itself and ignores commands until it hovers (a forward second
+        # sent while it still climbed moved the drone 0.04 m in CI)
+        self.wait(lambda: self.link.flying_state is not FlyingState.TAKING_OFF, 15, "hovering after the takeoff")
         start, yaw = self.pose()
         self.assertGreater(start[2], 0.8, "a takeoff climbs to about 1 m")
 

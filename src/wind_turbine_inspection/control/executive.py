@@ -242,8 +242,7 @@ class Executive:
             self.map_epoch = i.map_epoch
         elif i.map_epoch != self.map_epoch:
             # The SLAM started a new map (reset, or the node restarted): home and the plan were in the
-            # old one, so nothing can be flown to; land where the drone is (it hovers in the
-            # standoff plane, so straight down keeps the clearance).
+            # old one, so nothing can be flown to; land (backing away first when inspecting).
             self.map_epoch = i.map_epoch
             self._abort(go, "the SLAM map started over: the plan's frame is gone")
             return
