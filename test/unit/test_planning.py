@@ -171,14 +171,15 @@ def observe(world, camera, pose):
 @pytest.mark.parametrize("scenario", ["paper_sim", "random:1", "random:4", "random:7"])
 def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
     """Issue 6: hub within 2 % of D, every waypoint's clearance to the true blades within 0.2 m of the
-    standoff, plus the margin for the rotor's doubtful yaw (points across the rotor stand farther off)."""
+    standoff (the estimate's accuracy: without the margin for the yaw's doubt, which the test below
+    checks)."""
     world = build_world(load_scenario(scenario))
     adapter = load_adapter("bebop2")
     camera = adapter.default_camera()
     position, yaw = detection_pose(world)
     pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
     d = world.scenario.start.distance_to_hub
-    config = PlanningConfig(distance_to_hub=d)
+    config = PlanningConfig(distance_to_hub=d, rotor_yaw_margin_deg=0.0, fitted_yaw_margin_deg=0.0)
     takeoff = world.takeoff.translation[:2]
     turbine = estimate_turbine(observe(world, camera, pose), camera, pose, config, takeoff_xy=takeoff)
     assert np.linalg.norm(turbine.hub - world.turbine.hub) < 0.02 * d
@@ -187,10 +188,7 @@ def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
     for w in plan.waypoints:
         if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP):
             clearance = float(truth.distances(np.asarray(w.position)[None, :])[f"blade{w.blade}"][0])
-            across = abs(float((turbine.blade_point(w.blade, 1.0 if w.kind is WaypointKind.BLADE_TIP else 0.5)
-                                - turbine.hub) @ turbine.right))
-            margin = across * math.sin(turbine.facing_uncertainty)
-            assert config.standoff - 0.2 < clearance < config.standoff + margin + 0.2, (w, clearance, margin)
+            assert abs(clearance - config.standoff) < 0.2, (w, clearance)
 
 
 def test_one_blade_length_far_off_keeps_the_papers_plane():
