@@ -101,6 +101,23 @@ def rotor_plane_from_the_detector(count: int):
     return rows
 
 
+def print_rotor_plane_table(rows, count: int) -> None:
+    print(f"plan_sensitivity --detector: {len(rows)} of {count} random detection views detected "
+          "with three blades (Bebop 2 camera)")
+    print("   plane                | normal error median / p90 / max (deg) | clearance median / min (m)")
+    for key in ("detector/fit", "detector/perpendicular", "truth/fit", "truth/perpendicular"):
+        errors = np.abs([r[key][0] for r in rows])
+        clearance = np.array([r[key][1] for r in rows])
+        print(f"   {key:20s} | {np.median(errors):5.1f} / {np.percentile(errors, 90):5.1f} / {errors.max():5.1f}"
+              f"{'':15s} | {np.median(clearance):.2f} / {clearance.min():.2f}")
+
+
+def write_json(folder: Path, name: str, data) -> None:
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / name).write_text(json.dumps(data, indent=2) + "\n")
+    print(f"plan_sensitivity: wrote {folder / name}")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", required=True, type=Path)
@@ -112,17 +129,8 @@ def main() -> int:
         return 2
     if args.detector:
         rows = rotor_plane_from_the_detector(args.detector)
-        print(f"plan_sensitivity --detector: {len(rows)} of {args.detector} random detection views detected "
-              "with three blades (Bebop 2 camera)")
-        print("   plane                | normal error median / p90 / max (deg) | clearance median / min (m)")
-        for key in ("detector/fit", "detector/perpendicular", "truth/fit", "truth/perpendicular"):
-            errors = np.abs([r[key][0] for r in rows])
-            clearance = np.array([r[key][1] for r in rows])
-            print(f"   {key:20s} | {np.median(errors):5.1f} / {np.percentile(errors, 90):5.1f} / {errors.max():5.1f}"
-                  f"{'':15s} | {np.median(clearance):.2f} / {clearance.min():.2f}")
-        args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / "plan_rotor_plane.json").write_text(json.dumps(rows, indent=2) + "\n")
-        print(f"plan_sensitivity: wrote {args.out / 'plan_rotor_plane.json'}")
+        print_rotor_plane_table(rows, args.detector)
+        write_json(args.out, "plan_rotor_plane.json", rows)
         return 0
     scenarios = ["paper_sim"] + [f"random:{s}" for s in range(1, 11)]
     results = {}
@@ -138,9 +146,7 @@ def main() -> int:
             worst_clearance = min(r["min_clearance_m"] for r in column)
             print(f"   {scale:7.1f} | {med['hub_error_m']:13.3f} | {100 * med['hub_error_of_d']:11.2f} % | "
                   f"{med['max_waypoint_error_m']:22.3f} | {med['min_clearance_m']:.3f} (worst {worst_clearance:.3f})")
-    args.out.mkdir(parents=True, exist_ok=True)
-    (args.out / "plan_sensitivity.json").write_text(json.dumps(results, indent=2) + "\n")
-    print(f"plan_sensitivity: wrote {args.out / 'plan_sensitivity.json'}")
+    write_json(args.out, "plan_sensitivity.json", results)
     return 0
 
 

@@ -86,26 +86,63 @@ def hovering(name="bebop2", yaw=0.0):
     return quad, t
 
 
-def fly_to(quad, t, target, seconds, period=1.0 / CONFIG.rate_hz, wind=CALM):
-    """Closed loop at the control rate; returns the time it settled, the trace of positions and yaws."""
+class NodeView:
+    """What the mission node sees and does, for `fly_to`: the pose every `pose_period` s and `pose_lag`
+    s old (a SLAM), the velocity differentiated from it (the node's smoothing), and each command
+    reaching the drone `delay` s late."""
+
+    def __init__(self, delay: float, pose_period: float = 0.1, pose_lag: float = 0.1):
+        self.delay, self.pose_period, self.pose_lag = delay, pose_period, pose_lag
+        self.history = collections.deque()
+        self.held, self.last, self.velocity, self.next_pose = None, None, np.zeros(3), -math.inf
+
+    def record(self, t, position):
+        self.history.append((t, position.copy()))
+        while self.history[0][0] < t - 1.0:
+            self.history.popleft()
+
+    def sample(self, state, t):
+        """(pose, world velocity) the node has at t."""
+        if self.held is None or t >= self.next_pose - 1e-9:
+            old = [h for h in self.history if h[0] <= t - self.pose_lag]
+            self.held = (t - self.pose_lag, old[-1][1] if old else state.position.copy())
+            self.next_pose = t + self.pose_period
+            if self.last is not None and self.held[0] > self.last[0]:
+                raw = (self.held[1] - self.last[1]) / (self.held[0] - self.last[0])
+                self.velocity = 0.7 * self.velocity + 0.3 * raw
+            self.last = self.held
+        return PoseEstimate(tuple(self.held[1]), state.yaw, self.held[0]), self.velocity
+
+
+def fly_to(quad, t, target, seconds, period=1.0 / CONFIG.rate_hz, wind=CALM, node=None):
+    """Closed loop at the control rate; returns the time it settled, the trace of positions and yaws,
+    and the phases. Without `node` (a NodeView) the controller sees the true pose and velocity and its
+    command reaches the drone at once."""
     controller = WaypointController(CONFIG)
     adapter = quad.adapter
     trace, phases, settled = [], [], None
+    queue = collections.deque()
     next_control = t
     end = t + seconds
     while t < end:
         if t >= next_control - 1e-9:
             s = quad.state
-            pose = PoseEstimate(tuple(s.position), s.yaw, t)
+            pose, velocity = (PoseEstimate(tuple(s.position), s.yaw, t), s.velocity) if node is None \
+                else node.sample(s, t)
             command, phase, errors = controller.step(pose, target, t, period)
-            body = s.level_pose().rotation.inv().apply(s.velocity)
-            quad.receive(adapter.command(command, BodyVelocity(vx=body[0], vy=body[1])), t)
+            body = s.level_pose().rotation.inv().apply(velocity)
+            late = 0.0 if node is None else node.delay
+            queue.append((t + late, adapter.command(command, BodyVelocity(vx=body[0], vy=body[1]))))
             phases.append(phase)
             if phase is Phase.SETTLED and settled is None:
                 settled = t
             next_control += period
+        while queue and queue[0][0] <= t + 1e-9:
+            quad.receive(queue.popleft()[1], t)
         t += DT
         quad.step(DT, t, wind(t) if callable(wind) else wind)
+        if node is not None:
+            node.record(t, quad.state.position)
         trace.append((t, *quad.state.position, quad.state.yaw))
     return settled, np.array(trace), phases
 
@@ -249,48 +286,14 @@ def test_a_cross_wind_does_not_carry_the_drone_off_a_long_leg():
     assert np.abs(trace[:, 2] - start[1]).max() < 1.0  # the wind starts at once; the old controller: 5.6 m
 
 
-def fly_with_lag(quad, t, target, seconds, delay, pose_period=0.1, pose_lag=0.1, wind=CALM):
-    """fly_to as the mission node flies it: the pose at 10 Hz and 0.1 s old (a SLAM), the velocity
-    differentiated from it (the node's smoothing), and each command reaching the drone `delay` late."""
-    controller = WaypointController(CONFIG)
-    period = 1.0 / CONFIG.rate_hz
-    queue, history, trace = collections.deque(), collections.deque(), []
-    held, last, velocity, next_pose, next_control, settled = None, None, np.zeros(3), t, t, None
-    end = t + seconds
-    while t < end:
-        if t >= next_control - 1e-9:
-            s = quad.state
-            if held is None or t >= next_pose - 1e-9:
-                old = [h for h in history if h[0] <= t - pose_lag]
-                held = (t - pose_lag, old[-1][1] if old else s.position.copy())
-                next_pose += pose_period
-                if last is not None and held[0] > last[0]:
-                    velocity = 0.7 * velocity + 0.3 * (held[1] - last[1]) / (held[0] - last[0])
-                last = held
-            command, phase, _ = controller.step(PoseEstimate(tuple(held[1]), s.yaw, held[0]), target, t, period)
-            if phase is Phase.SETTLED and settled is None:
-                settled = t
-            body = s.level_pose().rotation.inv().apply(velocity)
-            queue.append((t + delay, quad.adapter.command(command, BodyVelocity(vx=body[0], vy=body[1]))))
-            next_control += period
-        while queue and queue[0][0] <= t + 1e-9:
-            quad.receive(queue.popleft()[1], t)
-        t += DT
-        quad.step(DT, t, wind(t) if callable(wind) else wind)
-        history.append((t, quad.state.position.copy()))
-        while history[0][0] < t - 1.0:
-            history.popleft()
-        trace.append((t, *quad.state.position))
-    return settled, np.array(trace)
-
-
 def test_a_late_command_and_a_lagging_pose_do_not_set_the_drone_swinging():
     """cmd_vel 0.3 s late, the pose at 10 Hz and 0.1 s old, in paper_sim's wind: with horizontal kp
     1.0 the climb swung +-0.7 m and never settled (the fault bench's mission timed out in CLIMB)."""
     quad, t = hovering()
     start = quad.state.position.copy()
     target = Target((start[0], start[1], start[2] + 6.0), 0.0)
-    settled, trace = fly_with_lag(quad, t, target, 60.0, delay=0.3, wind=gusty([0.0, 0.5, 0.0], 0.2, seed=3))
+    settled, trace, _ = fly_to(quad, t, target, 60.0, wind=gusty([0.0, 0.5, 0.0], 0.2, seed=3),
+                               node=NodeView(delay=0.3))
     assert settled is not None and settled - t < 30.0
     late = trace[trace[:, 0] > trace[-1, 0] - 20.0]
     swing = np.hypot(late[:, 1] - target.position[0], late[:, 2] - target.position[1]).max()

@@ -168,20 +168,27 @@ def observe(world, camera, pose):
     return Observation(tuple(truth.hub_uv), tuple(truth.blade_angles), tuple(truth.blade_lengths_px))
 
 
-@pytest.mark.parametrize("scenario", ["paper_sim", "random:1", "random:4", "random:7"])
-def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
-    """Issue 6: hub within 2 % of D, every waypoint's clearance to the true blades within 0.2 m of the
-    standoff (the estimate's accuracy: without the margin for the yaw's doubt, which the test below
-    checks)."""
+def detection_view(scenario):
+    """(world, camera, the drone's position and the camera's pose there, the true detection) at the
+    scenario's detection view, with the Bebop 2 camera."""
     world = build_world(load_scenario(scenario))
     adapter = load_adapter("bebop2")
     camera = adapter.default_camera()
     position, yaw = detection_pose(world)
     pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
+    return world, camera, position, pose, observe(world, camera, pose)
+
+
+@pytest.mark.parametrize("scenario", ["paper_sim", "random:1", "random:4", "random:7"])
+def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
+    """Issue 6: hub within 2 % of D, every waypoint's clearance to the true blades within 0.2 m of the
+    standoff (the estimate's accuracy: without the margin for the yaw's doubt, which the test below
+    checks)."""
+    world, camera, position, pose, true = detection_view(scenario)
     d = world.scenario.start.distance_to_hub
     config = PlanningConfig(distance_to_hub=d, rotor_yaw_margin_deg=0.0, fitted_yaw_margin_deg=0.0)
     takeoff = world.takeoff.translation[:2]
-    turbine = estimate_turbine(observe(world, camera, pose), camera, pose, config, takeoff_xy=takeoff)
+    turbine = estimate_turbine(true, camera, pose, config, takeoff_xy=takeoff)
     assert np.linalg.norm(turbine.hub - world.turbine.hub) < 0.02 * d
     plan = plan_inspection(turbine, config, home=position)
     truth = world.turbine
@@ -195,21 +202,13 @@ def test_one_blade_length_far_off_keeps_the_papers_plane():
     """A tip lost (or run on into clutter) makes one length 30 % off: no plane explains that, and the
     fit must not turn the rotor for it (a bench mission planned a tip waypoint 0.9 m from its blade on
     a yaw fitted 28 deg the wrong way). The true lengths still give the true yaw of a yawed rotor."""
-    adapter = load_adapter("bebop2")
-    camera = adapter.default_camera()
     for scenario in ("paper_sim", "random:1"):
-        world = build_world(load_scenario(scenario))
-        position, yaw = detection_pose(world)
-        pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
-        true = observe(world, camera, pose)
+        world, camera, _, pose, true = detection_view(scenario)
         config = PlanningConfig(distance_to_hub=world.scenario.start.distance_to_hub)
         takeoff = world.takeoff.translation[:2]
         fitted = estimate_turbine(true, camera, pose, config, takeoff_xy=takeoff)
         assert abs(math.degrees(fitted.facing_yaw - world.turbine.facing_yaw)) < 1.5, scenario
-    world = build_world(load_scenario("paper_sim"))
-    position, yaw = detection_pose(world)
-    pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
-    true = observe(world, camera, pose)
+    world, camera, _, pose, true = detection_view("paper_sim")
     config = PlanningConfig(distance_to_hub=world.scenario.start.distance_to_hub)
     paper = estimate_turbine(true, camera, pose, dataclasses.replace(config, rotor_plane="perpendicular"))
     for k in range(3):

@@ -172,15 +172,14 @@ def estimate_turbine(observation: Observation, camera: PinholeCamera, map_from_c
         prior = yaw / math.radians(config.rotor_yaw_prior_deg)  # rotors yawed far from the line of sight are rare
         return _huber(spacing) + config.length_weight * _huber(length) + prior * prior
 
-    yaw, fitted = 0.0, False
+    yaw = 0.0  # from the paper's plane; non-zero only when a fit is kept
     if config.rotor_plane == "fit":
         yaw = _fit_yaw(mismatch, math.radians(config.max_rotor_yaw_deg), config.fit_min_improvement)
         # the lengths are what tells the yaw: if they disagree with every plane (one blade's tip lost
         # or run on into clutter), they tell nothing, and the paper's plane is kept
         if yaw != 0.0 and float(np.sum(residuals(yaw)[1] ** 2)) > config.fit_max_length_chi2:
             yaw = 0.0
-        fitted = yaw != 0.0
-    uncertainty = math.radians(config.fitted_yaw_margin_deg if fitted else config.rotor_yaw_margin_deg)
+    uncertainty = math.radians(config.fitted_yaw_margin_deg if yaw != 0.0 else config.rotor_yaw_margin_deg)
     normal, angles, lengths = blades_in_plane(yaw)
 
     blade_length = config.blade_length or (float(np.median(lengths)) if lengths else 0.0)
