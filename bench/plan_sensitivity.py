@@ -9,9 +9,10 @@ error, the largest waypoint error, and the smallest clearance to the true turbin
 `--detector N`: the rotor plane from the simulation detector instead (random scenarios 0..N-1, the
 detection view rendered and detected): the error of the fitted rotor normal and the planned points'
 smallest true clearance, for `fit` and the paper's `perpendicular` plane, and for the true detection.
+`--tilt-deg S`: the drone hovers tilted, as in wind (roll and pitch drawn from N(0, S), seeded).
 
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/plan_sensitivity.py --out .build/bench
-     ... bench/plan_sensitivity.py --out .build/bench --detector 40
+     ... bench/plan_sensitivity.py --out .build/bench --detector 40 [--tilt-deg 2]
 """
 
 import argparse
@@ -66,18 +67,19 @@ def run(scenario_name: str, rotor_plane: str):
     return rows
 
 
-def rotor_plane_from_the_detector(count: int):
+def rotor_plane_from_the_detector(count: int, tilt_deg: float = 0.0):
     """Per random scenario: (true yaw, {source/mode: (normal error deg, smallest true clearance m)})."""
     detector = TurbineDetector(load_detector_config("sim"))
     adapter = load_adapter("bebop2")
     base = load_planning_config()
     rows, last_report = [], time.monotonic()
+    tilts = np.random.default_rng(0).normal(0.0, math.radians(tilt_deg), (count, 2))
     for seed in range(count):
         scenario = random_scenario(seed)
         world = build_world(scenario)
         camera = scenario_camera(adapter.default_camera(), scenario.camera)
         position, yaw = detection_pose(world)
-        pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
+        pose = Transform.from_xyz_rpy(position, (*tilts[seed], yaw)) @ adapter.camera_mount()
         image = SceneRenderer(scenario, camera, world).render(pose, time_s=0.0, frame_index=0)
         detection = detector.detect(image)
         truth = detection_truth(world.turbine, camera, pose)
@@ -123,12 +125,14 @@ def main() -> int:
     parser.add_argument("--out", required=True, type=Path)
     parser.add_argument("--detector", type=int, default=0, metavar="N",
                         help="the rotor plane from the simulation detector on random scenarios 0..N-1")
+    parser.add_argument("--tilt-deg", type=float, default=0.0, metavar="S",
+                        help="with --detector: the drone's roll and pitch drawn from N(0, S) deg, as in wind")
     args = parser.parse_args()
-    if args.detector < 0:
-        print("plan_sensitivity: --detector must be >= 0", file=sys.stderr)
+    if args.detector < 0 or not 0.0 <= args.tilt_deg <= 20.0:
+        print("plan_sensitivity: --detector must be >= 0 and --tilt-deg within 0..20", file=sys.stderr)
         return 2
     if args.detector:
-        rows = rotor_plane_from_the_detector(args.detector)
+        rows = rotor_plane_from_the_detector(args.detector, args.tilt_deg)
         print_rotor_plane_table(rows, args.detector)
         write_json(args.out, "plan_rotor_plane.json", rows)
         return 0

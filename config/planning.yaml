@@ -3,7 +3,10 @@ distance_to_hub: 10.0      # m, D: the takeoff-to-hub estimate (paper_sim: 10 m)
 standoff: 3.0              # m in front of the rotor plane
 points_per_blade: 2        # mid-blade and tip (the paper's pattern); more spread evenly to the tip
 blade_length: 0.0          # m; 0 = measured from the detection
-rotor_plane: fit           # fit: the rotor's yaw from the blades' spacing and lengths; perpendicular: the paper's
+# perpendicular: the paper's plane, facing the line of sight, with rotor_yaw_margin_deg of doubt;
+# fit: the yaw from the blades' spacing and lengths (exact on exact lengths, but the detector's
+# lengths turn it up to 23 deg the wrong way: docs/planning.md, "Which rotor plane")
+rotor_plane: perpendicular
 max_rotor_yaw_deg: 25.0    # the fit searches within +- this of the line of sight
 length_weight: 1.0
 angle_noise_deg: 0.5       # the detector's noise: the fit's residuals are in these units (Huber's loss)

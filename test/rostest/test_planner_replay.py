@@ -3,6 +3,7 @@
 latched plan, path and markers describe the true turbine (hub within 2 % of D, the paper's pattern)."""
 
 import json
+import math
 import time
 import unittest
 
@@ -16,6 +17,7 @@ from visualization_msgs.msg import MarkerArray
 
 from wind_turbine_inspection.geometry import Transform
 from wind_turbine_inspection.msg import InspectionPlan, TurbineDetection, Waypoint
+from wind_turbine_inspection.planning import load_planning_config
 
 
 class TestPlannerReplay(unittest.TestCase):
@@ -49,9 +51,15 @@ class TestPlannerReplay(unittest.TestCase):
         self.assertGreater(len(markers.markers), len(plan.waypoints))
         self.assertAlmostEqual(plan.standoff, 3.0)
         normal = np.array([plan.rotor_normal.x, plan.rotor_normal.y, plan.rotor_normal.z])
-        for w in plan.waypoints[:-1]:  # 3 m in front of the surfaces: 3-3.6 m in front of the rotor plane
+        # 3 m in front of the surfaces: 3-3.6 m in front of the rotor plane, and a point r across the
+        # rotor r sin(doubt) farther for the margin of the rotor's yaw (planning.md)
+        config = load_planning_config()
+        doubt = math.sin(math.radians(max(config.rotor_yaw_margin_deg, config.fitted_yaw_margin_deg)))
+        right = np.array([-normal[1], normal[0], 0.0]) / np.linalg.norm(normal[:2])
+        for w in plan.waypoints[:-1]:
             p = np.array([w.pose.position.x, w.pose.position.y, w.pose.position.z])
-            self.assertTrue(3.0 < float((p - hub) @ normal) < 3.6)
+            across = abs(float((p - hub) @ right))
+            self.assertTrue(3.0 < float((p - hub) @ normal) < 3.6 + across * doubt, (w.kind, p, across))
 
 
 if __name__ == "__main__":

@@ -186,7 +186,7 @@ def test_with_the_true_d_the_plan_meets_the_true_turbine(scenario):
     checks)."""
     world, camera, position, pose, true = detection_view(scenario)
     d = world.scenario.start.distance_to_hub
-    config = PlanningConfig(distance_to_hub=d, rotor_yaw_margin_deg=0.0, fitted_yaw_margin_deg=0.0)
+    config = PlanningConfig(distance_to_hub=d, rotor_plane="fit", rotor_yaw_margin_deg=0.0, fitted_yaw_margin_deg=0.0)
     takeoff = world.takeoff.translation[:2]
     turbine = estimate_turbine(true, camera, pose, config, takeoff_xy=takeoff)
     assert np.linalg.norm(turbine.hub - world.turbine.hub) < 0.02 * d
@@ -204,12 +204,12 @@ def test_one_blade_length_far_off_keeps_the_papers_plane():
     a yaw fitted 28 deg the wrong way). The true lengths still give the true yaw of a yawed rotor."""
     for scenario in ("paper_sim", "random:1"):
         world, camera, _, pose, true = detection_view(scenario)
-        config = PlanningConfig(distance_to_hub=world.scenario.start.distance_to_hub)
+        config = PlanningConfig(distance_to_hub=world.scenario.start.distance_to_hub, rotor_plane="fit")
         takeoff = world.takeoff.translation[:2]
         fitted = estimate_turbine(true, camera, pose, config, takeoff_xy=takeoff)
         assert abs(math.degrees(fitted.facing_yaw - world.turbine.facing_yaw)) < 1.5, scenario
     world, camera, _, pose, true = detection_view("paper_sim")
-    config = PlanningConfig(distance_to_hub=world.scenario.start.distance_to_hub)
+    config = PlanningConfig(distance_to_hub=world.scenario.start.distance_to_hub, rotor_plane="fit")
     paper = estimate_turbine(true, camera, pose, dataclasses.replace(config, rotor_plane="perpendicular"))
     for k in range(3):
         for factor in (0.7, 1.3):

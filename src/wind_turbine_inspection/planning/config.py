@@ -17,8 +17,9 @@ class PlanningConfig:
     points_per_blade: int = 2  # inspection points per blade: 1 = tip, 2 = mid + tip, n = evenly to the tip
     blade_length: float = 0.0  # m; 0 = measure it from the detection
     # perpendicular: the paper's rotor plane, facing the line of sight; fit: the plane's yaw found from
-    # the blades' spacing and lengths (estimate.py explains)
-    rotor_plane: Literal["perpendicular", "fit"] = "fit"
+    # the blades' spacing and lengths (estimate.py explains; docs/planning.md says why it is not the
+    # default: the detector's lengths are not good enough for it)
+    rotor_plane: Literal["perpendicular", "fit"] = "perpendicular"
     max_rotor_yaw_deg: float = 25.0  # the fit searches within +- this
     length_weight: float = 1.0  # weight of the blades' length mismatch against their spacing in the fit
     angle_noise_deg: float = 0.5  # the detector's blade-angle noise, the unit of the fit's spacing residuals

@@ -7,10 +7,12 @@
 - The rotor plane is vertical. The paper lays it perpendicular to the horizontal line of sight to
   the hub (`rotor_plane: perpendicular`); a rotor yawed by psi away from the line of sight then
   puts the waypoint at radius r about r * sin psi off its blade (0.6 m at 10 deg for a 3.5 m tip).
-  `rotor_plane: fit` (the default) finds the yaw instead: only the true plane makes the three
-  back-projected blades evenly spaced and equally long (perspective tells psi from -psi), so the
-  yaw minimising that mismatch (residuals in units of the detector's angle and length noise, Huber's
-  loss) is taken; the paper's plane is kept unless the fit lowers the mismatch significantly.
+  `rotor_plane: fit` finds the yaw instead: only the true plane makes the three back-projected
+  blades evenly spaced and equally long (perspective tells psi from -psi), so the yaw minimising that
+  mismatch (residuals in units of the detector's angle and length noise, Huber's loss) is taken; the
+  paper's plane is kept unless the fit lowers the mismatch significantly. Perspective is weak (a
+  10 deg yaw changes the lengths by about 6 % at 14 m, the detector's length error reaches 10-20 %
+  on thin tips), so the fit is exact on exact lengths but not the default (docs/planning.md).
 - The model carries how far the real rotor may face from the estimate (`facing_uncertainty`:
   `fitted_yaw_margin_deg` for a fitted plane, `rotor_yaw_margin_deg` for the paper's), and the
   pattern keeps its standoff for any rotor within it (plan.py).
