@@ -114,11 +114,14 @@ class NodeView:
         return PoseEstimate(tuple(self.held[1]), state.yaw, self.held[0]), self.velocity
 
 
-def fly_to(quad, t, target, seconds, period=1.0 / CONFIG.rate_hz, wind=CALM, node=None):
+def fly_to(quad, t, target, seconds, period=1.0 / CONFIG.rate_hz, wind=CALM, node=None, preload=False):
     """Closed loop at the control rate; returns the time it settled, the trace of positions and yaws,
     and the phases. Without `node` (a NodeView) the controller sees the true pose and velocity and its
-    command reaches the drone at once."""
+    command reaches the drone at once. `preload`: the wind estimate starts from the drone's tilt, as the
+    executive does when it takes over from the autopilot's hover."""
     controller = WaypointController(CONFIG)
+    if preload:
+        controller.preload_wind(quad.adapter.hold_command_from_pose(quad.state.pose()))
     adapter = quad.adapter
     trace, phases, settled = [], [], None
     queue = collections.deque()
@@ -189,6 +192,41 @@ def test_wind_is_rejected_by_the_integrator():
     wind = np.array([0.0, 1.5, 0.0])
     settled, trace, _ = fly_to(quad, t, target, 40.0, wind=wind)
     assert abs(trace[-1, 2] - p[1]) < CONFIG.thresholds.horizontal  # held its place against 1.5 m/s
+
+
+@pytest.mark.parametrize("name", ["bebop2", "ardrone2"])
+def test_taking_over_from_the_hover_in_a_strong_wind_starts_from_its_tilt(name):
+    """A bench mission (random:12, 2.8 m/s) aborted 4 s into the climb, blown 1.5 m off: the autopilot's
+    hover had held the drone tilted against the wind, the controller took over with a zero wind
+    estimate and the integral needed 10-20 s to learn it. Starting it from the hover's tilt
+    (DroneAdapter.hold_command) keeps the climb on its line."""
+    wind = np.array([2.0, -2.0, 0.0])  # 2.8 m/s, diagonal to the heading
+    drifts = {}
+    for preload in (False, True):
+        quad, t = hovering(name, yaw=0.4)
+        end = t + 5.0
+        while t < end:  # the autopilot's hover holds the drone against the wind
+            t += DT
+            quad.step(DT, t, wind)
+        assert math.hypot(quad.state.pitch_forward, quad.state.roll_left) > math.radians(5.0)
+        start = quad.state.position.copy()
+        target = Target((start[0], start[1], start[2] + 4.0), quad.state.yaw)
+        settled, trace, _ = fly_to(quad, t, target, 20.0, wind=wind, preload=preload)
+        drifts[preload] = float(np.linalg.norm(trace[:, 1:3] - start[:2], axis=1).max())
+        assert settled is not None or not preload, name
+    assert drifts[False] > 1.0, drifts  # the hazard is real
+    assert drifts[True] < 0.3, drifts
+
+
+def test_the_wind_preload_is_bounded_and_ignores_nonsense():
+    controller = WaypointController(CONFIG)
+    controller.preload_wind((math.nan, 1.0))
+    pose = PoseEstimate((0.0, 0.0, 5.0), 0.0, 0.0)
+    command, _, _ = controller.step(pose, Target((0.0, 0.0, 5.0), 0.0), 0.0, 0.05)
+    assert command.vx == pytest.approx(0.0) and command.vy == pytest.approx(0.0)
+    controller.preload_wind((50.0, 0.0))
+    command, _, _ = controller.step(pose, Target((0.0, 0.0, 5.0), 0.0), 0.05, 0.05)
+    assert command.vx == pytest.approx(CONFIG.horizontal.integral_limit, rel=0.01)
 
 
 def gusty(mean, std, time_constant=2.0, seed=2):

@@ -15,6 +15,7 @@ from wind_turbine_inspection.drones import (
     load_adapter,
 )
 from wind_turbine_inspection.drones.commands import GRAVITY, TiltSetpoint, VelocitySetpoint
+from wind_turbine_inspection.geometry import Transform
 from wind_turbine_inspection.paths import config_path
 from wind_turbine_inspection.schema import ConfigError, read_yaml_mapping
 
@@ -260,3 +261,23 @@ def test_drone_files_can_be_ros_parameters(name):
 def test_unknown_drone_name():
     with pytest.raises(ConfigError, match="unknown drone 'mavic'"):
         load_adapter("mavic")
+
+
+def test_the_hold_command_flies_the_tilt_the_hover_holds():
+    """The command that, with the drone at rest, makes the adapter ask for the tilt it hovers at now;
+    from a pose's roll and pitch, in a frame of another heading; zero for a velocity-commanded drone."""
+    bebop = load_adapter("bebop2")
+    pitch, roll_left = math.radians(6.0), math.radians(-3.0)
+    hold = bebop.hold_command(pitch, roll_left)
+    twist = bebop.command(hold, BodyVelocity(vx=0.0, vy=0.0))
+    tilt = bebop.interpret(twist)
+    assert tilt.pitch_forward == pytest.approx(pitch, abs=1e-6)
+    assert tilt.roll_left == pytest.approx(roll_left, abs=1e-6)
+    attitude = Transform.from_xyz_rpy([0.0, 0.0, 0.0], (-roll_left, pitch, 1.0))
+    own = bebop.hold_command_from_pose(attitude)
+    assert own == pytest.approx((math.cos(1.0) * hold.vx - math.sin(1.0) * hold.vy,
+                                 math.sin(1.0) * hold.vx + math.cos(1.0) * hold.vy))
+    assert bebop.hold_command_from_pose(attitude, yaw=0.0) == pytest.approx((hold.vx, hold.vy))
+    assert bebop.hold_command(math.nan, math.radians(80.0)).vy == pytest.approx(
+        bebop.hold_command(0.0, math.radians(10.0)).vy)  # NaN is no tilt; the tilt is the drone's limit at most
+    assert load_adapter("tum_sim").hold_command(pitch, roll_left) == BodyVelocity(vx=0.0, vy=0.0)

@@ -357,3 +357,16 @@ def test_far_from_the_turbine_or_told_to_an_abort_lands_at_once(where):
             out = world.run_until(State.LAND, 10.0)
     assert out.state is State.LAND and (Action.LAND, None) in out.actions
     assert State.BACK_OFF not in [o.state for o in world.outputs[:-1]] or where == "operator during back-off"
+
+
+def test_the_first_take_over_from_the_hover_starts_the_wind_estimate_from_it():
+    """The hover's hold (DroneAdapter.hold_command, from the tilt) seeds the controller's wind estimate
+    once, on the first tick it flies; later holds (after a HOLD, say) leave the learnt estimate alone."""
+    ex = executive()
+    world = World(ex)
+    world.tick(start=True)
+    world.run_until(State.CLIMB, hover_hold=(0.6, -0.3))
+    world.tick(hover_hold=(0.6, -0.3))  # the first tick the controller flies
+    assert ex.controller.wind_command == pytest.approx([0.6, -0.3], abs=0.05)
+    world.tick(hover_hold=(-1.0, 1.0))
+    assert ex.controller.wind_command == pytest.approx([0.6, -0.3], abs=0.05)

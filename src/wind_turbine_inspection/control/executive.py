@@ -86,6 +86,9 @@ class Inputs:
     emergency: bool = False
     battery_percent: Optional[float] = None
     map_epoch: int = 0  # counts the localisation's map restarts; a new map voids every target in the old one
+    # the command (world frame, m/s) that holds the drone as the autopilot's hover holds it now
+    # (DroneAdapter.hold_command from its tilt), None when the drone is not in the autopilot's hover
+    hover_hold: Optional[Tuple[float, float]] = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -136,6 +139,7 @@ class Executive:
         self.message = "waiting for the start"
         self.map_epoch: Optional[int] = None  # the map the mission's targets are in
         self.leg: Optional[Tuple[np.ndarray, np.ndarray]] = None  # (where the drone began, the target)
+        self.wind_preloaded = False  # the controller's wind estimate started from the hover's tilt
 
     # --- the tick -------------------------------------------------------------------------------
 
@@ -307,6 +311,11 @@ class Executive:
             self.target = Target(homes[-1].position, homes[-1].yaw) if homes else self.home
         if self.target is None:
             self.target = self.home
+        if not self.wind_preloaded and i.hover_hold is not None:
+            # the first take-over from the autopilot's hover: without the wind it was holding against,
+            # the integral would take 10-20 s to learn it while the wind carried the drone off
+            self.controller.preload_wind(i.hover_hold)
+            self.wind_preloaded = True
         drift = self._drift(pose)
         if drift > self.mission.max_drift_m:
             self._abort(go, f"blown {drift:.1f} m off its course (more wind than the drone can fly against?)")

@@ -14,6 +14,8 @@ cross-track error whole, so a cross wind is corrected as the drone cruises (`_tr
 The horizontal integral is the controller's estimate of the wind, so it lives across phases and
 waypoints (it was reset at each, and a drone that began a leg in a wind stronger than its cruise
 command drifted away for ever); it also grows while a cruise makes no headway for `_STALL_S`.
+It starts from the command that holds the drone as the autopilot's hover did (`preload_wind`, the
+executive's first take-over): learnt from zero, a 2.8 m/s wind carried a Bebop 1.4 m off first.
 
 Improvements on the paper, kept small: the altitude P keeps running in the later phases (so a
 rotation or a translation does not drift the height), the yaw PI keeps running during
@@ -97,6 +99,22 @@ class WaypointController:
         self._translation_since: Optional[float] = None
         self.tolerance = 1.0  # the thresholds' present widening (1: as configured)
         self._station: Optional[np.ndarray] = None  # where the waypoint began: held until TRANSLATION
+
+    @property
+    def wind_command(self) -> np.ndarray:
+        """The integral's share of the horizontal command (world frame, m/s): the wind estimate."""
+        return self.config.horizontal.ki * self._xy_state.integral
+
+    def preload_wind(self, command_world: Tuple[float, float]) -> None:
+        """Start the wind estimate (the horizontal integral) at the command that holds the drone now
+        (world frame, m/s), as when taking over from the autopilot's hover in a steady wind."""
+        gains = self.config.horizontal
+        if gains.ki <= 0.0 or not all(math.isfinite(v) for v in command_world):
+            return
+        integral = np.asarray(command_world, dtype=float) / gains.ki
+        bound = gains.integral_limit / gains.ki
+        norm = float(np.linalg.norm(integral))
+        self._xy_state = VectorPIState(integral * (bound / norm) if norm > bound else integral)
 
     def _enter(self, phase: Phase) -> None:
         """Move to an earlier or the next phase: the yaw integrator restarts on ROTATION, the settle

@@ -9,7 +9,7 @@ Subclasses (bebop2, ardrone2, tum_sim) hold what is behaviour rather than data.
 from __future__ import annotations
 
 import math
-from typing import Any, ClassVar, Optional, Union
+from typing import Any, ClassVar, Optional, Tuple, Union
 
 from wind_turbine_inspection.drones.commands import (
     BodyVelocity,
@@ -65,6 +65,23 @@ class DroneAdapter:
         if measured is not None and not measured.is_finite():
             measured = None
         return self.mapping.to_twist(cmd, measured)
+
+    def hold_command(self, pitch_forward: float, roll_left: float) -> BodyVelocity:
+        """The command that holds the drone as its autopilot's hover holds it now, tilted this way
+        against the wind (rad; nose down and to the left positive): the controller's first wind
+        estimate, so that taking over from the hover does not let the wind carry the drone off."""
+        vx, vy = self.mapping.hold_velocity(pitch_forward, roll_left)
+        return BodyVelocity(vx=vx, vy=vy)
+
+    def hold_command_from_pose(self, attitude: Transform, yaw: Optional[float] = None) -> Tuple[float, float]:
+        """hold_command for a drone tilted as `attitude` says (base_link in a gravity-aligned frame,
+        REP-103: roll about x, nose-down pitch positive), in the x and y of a frame where the drone's
+        heading is `yaw` (default: the attitude's own frame)."""
+        roll, pitch, own_yaw = attitude.rpy
+        hold = self.hold_command(pitch, -roll)  # rolling right (positive roll) accelerates to the right
+        heading = own_yaw if yaw is None else yaw
+        c, s = math.cos(heading), math.sin(heading)
+        return c * hold.vx - s * hold.vy, s * hold.vx + c * hold.vy
 
     def hover(self) -> TwistCommand:
         """The Twist that holds the drone where it is: all zero for every driver we know."""

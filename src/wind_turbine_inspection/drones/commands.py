@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Optional
+from typing import Optional, Tuple
 
 GRAVITY = 9.80665  # m/s^2
 
@@ -112,6 +112,14 @@ class NormalisedTilt:
                             linear_z=_clamp(cmd.vz / self.max_vertical_speed, 1.0),
                             angular_z=_clamp(cmd.yaw_rate / self.max_yaw_rate, 1.0))
 
+    def hold_velocity(self, pitch_forward: float, roll_left: float) -> Tuple[float, float]:
+        """The body velocity command that, with the drone at rest (measured velocity 0), flies this
+        tilt: what holds it against the present wind when the autopilot's hover holds it there now."""
+        def one(tilt: float) -> float:
+            limited = _clamp(tilt, self.max_tilt) if math.isfinite(tilt) else 0.0
+            return self.velocity_time_constant * GRAVITY * math.tan(limited)
+        return one(pitch_forward), one(roll_left)
+
     def interpret(self, twist: TwistCommand) -> TiltSetpoint:
         """The drone's side: out-of-range or non-finite fractions are clamped, as the drivers do."""
         return TiltSetpoint(pitch_forward=_clamp(twist.linear_x, 1.0) * self.max_tilt,
@@ -134,6 +142,10 @@ class Velocity:
                             linear_y=_clamp(cmd.vy, self.max_horizontal_speed),
                             linear_z=_clamp(cmd.vz, self.max_vertical_speed),
                             angular_z=_clamp(cmd.yaw_rate, self.max_yaw_rate))
+
+    def hold_velocity(self, pitch_forward: float, roll_left: float) -> Tuple[float, float]:
+        """A velocity-commanded drone's own loop holds it against the wind at a zero command."""
+        return 0.0, 0.0
 
     def interpret(self, twist: TwistCommand) -> VelocitySetpoint:
         return VelocitySetpoint(vx=_clamp(twist.linear_x, self.max_horizontal_speed),
