@@ -144,6 +144,7 @@ if(CATKIN_ENABLE_TESTING)
     test/rostest/test_planner_replay.py
     test/rostest/test_sim_teleop.py
     test/rostest/test_slam_bad_input.py
+    test/rostest/test_slam_levelled.py
     test/rostest/test_slam_replay.py
     test/rostest/test_synthetic_depth_bad_input.py
     DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -163,6 +164,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=ardrone2)
   add_rostest(test/rostest/sim_teleop.test ARGS interface:=tum_sim)
   add_rostest(test/rostest/slam_bad_input.test)
+  add_rostest(test/rostest/slam_levelled.test)
   add_rostest(test/rostest/slam_replay.test)
   add_rostest(test/rostest/synthetic_depth_bad_input.test)
 endif()

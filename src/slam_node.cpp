@@ -11,7 +11,8 @@
 // Parameters  ~core (the sections of config/slam.yaml) and the rest of config/slam_node.yaml's
 //             slam_node section; docs/slam.md lists them.
 //
-// The map frame is base_link when the SLAM initialised (DESIGN.md), raised by ~base_height_at_init:
+// The map frame is base_link when the SLAM initialised (DESIGN.md), raised by ~base_height_at_init
+// and levelled by the driver's odometry (~level_with_odometry: its roll and pitch then):
 // T_map_base(t) = T_up * T_bc * T_c0c(t) * T_bc^-1 with T_bc the base -> camera mount (from TF or
 // parameters) and T_c0c the core's camera pose. Bad input (NaN / inf / zero depth, depth of another
 // size, an image before camera_info, stamps going back) is dropped or tracked without depth, with a
@@ -40,6 +41,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <ctime>
@@ -254,6 +256,7 @@ class SlamNode {
     cfg_.param<double>("debug_image_rate", debug_image_rate_, 5.0);
     cfg_.param<int>("max_path_poses", max_path_poses_, 20000);
     cfg_.param<double>("base_height_at_init", base_height_at_init_, 0.0);
+    cfg_.param<bool>("level_with_odometry", level_with_odometry_, true);
     extrinsic_source_ = text("extrinsic_source", "auto");
     cfg_.param<double>("extrinsic_timeout", extrinsic_timeout_, 3.0);
     std::string output_dir;
@@ -586,6 +589,7 @@ class SlamNode {
     if (r.initialised) {
       ROS_INFO_STREAM("slam_node: initialised at " << image->header.stamp << " with " << r.depth_keypoints
                                                    << " keypoints with depth, " << r.map_points << " map points");
+      levelMap();
     }
     if (r.relocalised) {
       ROS_INFO_STREAM("slam_node: relocalised at " << image->header.stamp);
@@ -597,6 +601,7 @@ class SlamNode {
     publishState(r.state);
     if (r.pose_valid) {
       Eigen::Isometry3d T_up = Eigen::Isometry3d::Identity();
+      T_up.linear() = R_level_;
       T_up.translation().z() = base_height_at_init_;
       const Eigen::Isometry3d T_map_base = T_up * *T_bc * r.T_world_camera * T_bc->inverse();
       T_map_world_ = T_up * *T_bc;
@@ -607,6 +612,35 @@ class SlamNode {
     last_stamp_ = image->header.stamp;
     last_camera_ = camera;
     publishDebugImage();
+  }
+
+  // The map's z must be up: a map begun in the air (the SLAM initialises after takeoff), the drone
+  // tilted 9 deg into a 2.8 m/s wind, put the plan's "vertical" rotor 9 deg off and hid the tilt
+  // the mission needs. The driver's odometry (its IMU) knows the base's roll and pitch then; the
+  // map keeps the base's heading and position at initialisation. No odometry: as before (level).
+  void levelMap() {
+    R_level_ = Eigen::Matrix3d::Identity();
+    if (!level_with_odometry_ || odom_frame_.empty()) {
+      return;
+    }
+    geometry_msgs::TransformStamped odom;
+    try {
+      odom = tf_buffer_.lookupTransform(odom_frame_, base_frame_, ros::Time(0));
+    } catch (const tf2::TransformException& e) {
+      ROS_INFO_STREAM("slam_node: no " << odom_frame_ << " -> " << base_frame_
+                                       << " at initialisation: the map's z is the base's then (" << e.what() << ")");
+      return;
+    }
+    const Eigen::Matrix3d R = toEigen(odom.transform).linear();
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    const Eigen::Matrix3d tilt = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
+    if (!tilt.allFinite()) {
+      return;
+    }
+    R_level_ = tilt;
+    const double degrees = std::acos(std::clamp(tilt(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
+    ROS_INFO_STREAM("slam_node: the base was tilted " << degrees << " deg at initialisation (from "
+                                                      << odom_frame_ << "): the map is levelled");
   }
 
   cv::Mat depthMetres(const sensor_msgs::Image& msg, const cv::Size& size) {
@@ -900,6 +934,8 @@ class SlamNode {
   std::string extrinsic_source_, trajectory_folder_;
   bool publish_map_to_odom_ = false, publish_tf_ = true;
   double transform_tolerance_ = 0.1, odom_tf_rate_ = 20.0, sync_timeout_ = 0.5, map_points_rate_ = 1.0;
+  Eigen::Matrix3d R_level_ = Eigen::Matrix3d::Identity();  // map <- base's heading frame at initialisation
+  bool level_with_odometry_ = true;
   double debug_image_rate_ = 5.0, base_height_at_init_ = 0.0, extrinsic_timeout_ = 3.0, time_jump_reset_ = 1.0;
   int queue_size_ = 2, max_path_poses_ = 20000;
   Eigen::Isometry3d param_mount_ = Eigen::Isometry3d::Identity();
