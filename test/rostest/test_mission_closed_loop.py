@@ -42,6 +42,8 @@ class TestMissionClosedLoop(unittest.TestCase):
         final = states[-1]
         self.assertEqual(final.state, "DONE", f"the mission ended in {final.state}: {final.message}")
         events = read_mission_log(output_dir)
+        starts = [k for k, e in enumerate(events) if e["event"] == "start"]
+        events = events[starts[-1]:] if starts else events  # this run's (the log appends to a kept folder)
         end = [e for e in events if e["event"] == "end"][-1]
         self.assertIsNone(end.get("abort_reason"), end)
         self.assertTrue(plans, "no plan was published")
