@@ -218,6 +218,35 @@ def test_taking_over_from_the_hover_in_a_strong_wind_starts_from_its_tilt(name):
     assert drifts[True] < 0.3, drifts
 
 
+@pytest.mark.parametrize("name", ["bebop2", "ardrone2", "tum_sim"])
+def test_backing_off_in_a_wind_towards_the_rotor_moves_away_from_it(name):
+    """BACK_OFF flies open loop (no pose needed): backwards plus the wind the controller had learnt
+    (executive.back_off_command). With the plain backwards command a tilt-commanded drone in 2.8 m/s
+    towards the rotor moved 1.7 m towards it in 4 s (bench mission random:2, 0.12 m from a blade)."""
+    from wind_turbine_inspection.control.executive import back_off_command
+    wind = np.array([2.8, 0.0, 0.0])  # the drone faces +x, the rotor ahead: the wind blows it there
+    moved = {}
+    for with_wind in (False, True):
+        quad, t = hovering(name)
+        start = quad.state.position.copy()
+        settled, _, _ = fly_to(quad, t, Target(tuple(start), 0.0), 40.0, wind=wind, preload=True)
+        controller = WaypointController(CONFIG)  # the wind the position controller learnt, as fly_to's
+        controller.preload_wind(quad.adapter.hold_command_from_pose(quad.state.pose()))
+        t, x0 = t + 40.0, quad.state.position[0]
+        command = back_off_command(0.5, controller.wind_command if with_wind else (0.0, 0.0), quad.state.yaw)
+        end = t + 4.0
+        while t < end:
+            s = quad.state
+            body = s.level_pose().rotation.inv().apply(s.velocity)
+            quad.receive(quad.adapter.command(command, BodyVelocity(vx=body[0], vy=body[1])), t)
+            t += DT
+            quad.step(DT, t, wind)
+        moved[with_wind] = float(quad.state.position[0] - x0)
+    assert moved[True] < -1.2, moved  # backwards, about 0.5 m/s for 4 s, less the lag
+    if name != "tum_sim":  # tum_simulator's own velocity loop holds against the wind either way
+        assert moved[False] > 0.0, moved
+
+
 def test_the_wind_preload_is_bounded_and_ignores_nonsense():
     controller = WaypointController(CONFIG)
     controller.preload_wind((math.nan, 1.0))

@@ -105,6 +105,17 @@ class Outputs:
     reached: Optional[int] = None  # the plan waypoint settled at this tick
 
 
+def back_off_command(speed: float, wind_command_world: Sequence[float], yaw: Optional[float]) -> BodyVelocity:
+    """BACK_OFF's command: backwards at `speed` plus the controller's wind estimate (world frame) turned
+    into the body by the heading. Without the wind a tilt-commanded drone drifts downwind: a bench
+    mission (random:2, 2.8 m/s towards the rotor) backed off forwards, to 0.12 m from a blade."""
+    if yaw is None or not math.isfinite(yaw) or not all(math.isfinite(v) for v in wind_command_world):
+        return BodyVelocity(vx=-speed)
+    c, s = math.cos(yaw), math.sin(yaw)
+    wx, wy = float(wind_command_world[0]), float(wind_command_world[1])
+    return BodyVelocity(vx=-speed + c * wx + s * wy, vy=-s * wx + c * wy)
+
+
 class Executive:
     def __init__(self, mission: MissionConfig, control: ControlConfig, auto_start: bool = False,
                  plan_given: bool = False, restarted: bool = False):
@@ -140,6 +151,7 @@ class Executive:
         self.map_epoch: Optional[int] = None  # the map the mission's targets are in
         self.leg: Optional[Tuple[np.ndarray, np.ndarray]] = None  # (where the drone began, the target)
         self.wind_preloaded = False  # the controller's wind estimate started from the hover's tilt
+        self.last_yaw: Optional[float] = None  # the heading of the last pose flown with (BACK_OFF without one)
 
     # --- the tick -------------------------------------------------------------------------------
 
@@ -213,8 +225,9 @@ class Executive:
         if self.state is State.BACK_OFF:
             if i.flying_state is FlyingState.LANDED or i.now - self.entered >= self.mission.back_off_time:
                 go(State.LAND, f"abort: {self.abort_reason}; backed away")
-            else:
-                command = BodyVelocity(vx=-self.mission.back_off_speed)  # the camera faces the rotor
+            else:  # the camera faces the rotor: backwards, holding against the wind as the controller did
+                command = back_off_command(self.mission.back_off_speed, self.controller.wind_command,
+                                           i.pose.yaw if i.pose is not None and i.pose.is_finite() else self.last_yaw)
         if self.state is State.LAND:
             if i.flying_state is FlyingState.LANDED:
                 suffix = f" ({self.abort_reason})" if self.abort_reason else ""
@@ -297,6 +310,7 @@ class Executive:
     def _fly(self, i: Inputs, dt: float, go, actions) -> Tuple[Optional[BodyVelocity], Optional[Errors], str]:
         pose = i.pose
         state = self.state
+        self.last_yaw = pose.yaw
         if self.home is None:
             ground = self.ground or PoseEstimate((pose.position[0], pose.position[1], pose.position[2] - 1.0),
                                                  pose.yaw, pose.stamp)
