@@ -12,7 +12,8 @@
 //             slam_node section; docs/slam.md lists them.
 //
 // The map frame is base_link when the SLAM initialised (DESIGN.md), raised by ~base_height_at_init
-// and levelled by the driver's odometry (~level_with_odometry: its roll and pitch then):
+// and levelled by the driver's odometry (~level_with_odometry: its roll and pitch then; not for a
+// stabilised camera, /drone/frames/camera_stabilised, whose frame is level already):
 // T_map_base(t) = T_up * T_bc * T_c0c(t) * T_bc^-1 with T_bc the base -> camera mount (from TF or
 // parameters) and T_c0c the core's camera pose. Bad input (NaN / inf / zero depth, depth of another
 // size, an image before camera_info, stamps going back) is dropped or tracked without depth, with a
@@ -257,6 +258,7 @@ class SlamNode {
     cfg_.param<int>("max_path_poses", max_path_poses_, 20000);
     cfg_.param<double>("base_height_at_init", base_height_at_init_, 0.0);
     cfg_.param<bool>("level_with_odometry", level_with_odometry_, true);
+    nh_.param<bool>("/drone/frames/camera_stabilised", camera_stabilised_, false);
     extrinsic_source_ = text("extrinsic_source", "auto");
     cfg_.param<double>("extrinsic_timeout", extrinsic_timeout_, 3.0);
     std::string output_dir;
@@ -614,13 +616,15 @@ class SlamNode {
     publishDebugImage();
   }
 
-  // The map's z must be up: a map begun in the air (the SLAM initialises after takeoff), the drone
-  // tilted 9 deg into a 2.8 m/s wind, put the plan's "vertical" rotor 9 deg off and hid the tilt
-  // the mission needs. The driver's odometry (its IMU) knows the base's roll and pitch then; the
-  // map keeps the base's heading and position at initialisation. No odometry: as before (level).
+  // The map's z must be up: with a camera fixed to the body (AR.Drone 2), a map begun in the air
+  // (the SLAM initialises after takeoff) with the drone tilted into the wind (8 deg in 2.8 m/s)
+  // would lean the plan's vertical rotor and every altitude by that much. The driver's odometry
+  // (its IMU) knows the base's roll and pitch then; the map keeps the base's heading and position
+  // at initialisation. No odometry: as before. A stabilised camera (the Bebop 2's horizon-level crop) is level already: its frame is the body's
+  // heading frame, so the SLAM's map is too (levelling it by the body's tilt tilted it instead).
   void levelMap() {
     R_level_ = Eigen::Matrix3d::Identity();
-    if (!level_with_odometry_ || odom_frame_.empty()) {
+    if (!level_with_odometry_ || odom_frame_.empty() || camera_stabilised_) {
       return;
     }
     geometry_msgs::TransformStamped odom;
@@ -935,7 +939,7 @@ class SlamNode {
   bool publish_map_to_odom_ = false, publish_tf_ = true;
   double transform_tolerance_ = 0.1, odom_tf_rate_ = 20.0, sync_timeout_ = 0.5, map_points_rate_ = 1.0;
   Eigen::Matrix3d R_level_ = Eigen::Matrix3d::Identity();  // map <- base's heading frame at initialisation
-  bool level_with_odometry_ = true;
+  bool level_with_odometry_ = true, camera_stabilised_ = false;
   double debug_image_rate_ = 5.0, base_height_at_init_ = 0.0, extrinsic_timeout_ = 3.0, time_jump_reset_ = 1.0;
   int queue_size_ = 2, max_path_poses_ = 20000;
   Eigen::Isometry3d param_mount_ = Eigen::Isometry3d::Identity();

@@ -67,6 +67,7 @@ frames:
   camera_mount_rpy_deg: [-90.0, 0.0, -90.0]
   driver_publishes_odom_tf: true      # ~publish_odom_tf defaults to true
   driver_publishes_camera_tf: true
+  camera_stabilised: true             # a horizon-level crop of the fisheye, whatever the body's tilt
 
 camera:
   # bebop_driver/data/bebop2_camera_calib.yaml

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """slam_node levels its map by the driver's odometry: initialised while odom -> base_link says the
 drone hovers tilted (roll 6 deg, pitch -8 deg, as in a 2.8 m/s wind), the base keeps that tilt in
-the map (map z up) and the map keeps the base's heading (yaw 0)."""
+the map (map z up) and the map keeps the base's heading (yaw 0). With a stabilised camera (~stabilised:
+the Bebop 2's level crop) the camera's frame is level already and the map is not tilted again."""
 
 import math
 import os
@@ -72,10 +73,11 @@ class TestSlamLevelled(unittest.TestCase):
             self.assertTrue(self.poses, self.rosout.lines()[-10:])
             o = self.poses[-1].pose.orientation
         roll, pitch, yaw = Transform.from_xyz_quaternion([0, 0, 0], [o.x, o.y, o.z, o.w]).rpy
-        self.assertAlmostEqual(roll, ROLL, delta=math.radians(0.5))
-        self.assertAlmostEqual(pitch, PITCH, delta=math.radians(0.5))
+        stabilised = bool(rospy.get_param("~stabilised", False))
+        self.assertAlmostEqual(roll, 0.0 if stabilised else ROLL, delta=math.radians(0.5))
+        self.assertAlmostEqual(pitch, 0.0 if stabilised else PITCH, delta=math.radians(0.5))
         self.assertAlmostEqual(yaw, 0.0, delta=math.radians(0.5))
-        self.assertTrue(self.rosout.said("the map is levelled"), self.rosout.lines()[-10:])
+        self.assertEqual(self.rosout.said("the map is levelled"), not stabilised, self.rosout.lines()[-10:])
 
 
 if __name__ == "__main__":

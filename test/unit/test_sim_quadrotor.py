@@ -192,3 +192,10 @@ def test_sim_config_loads_and_rejects_bad_values(tmp_path):
 
     with pytest.raises(ConfigError, match="airframe.takeoff_height: must be > 0"):
         load_sim_config(bad)
+
+
+@pytest.mark.parametrize("name", ["bebop2", "ardrone2", "tum_sim"])
+def test_the_simulated_camera_is_stabilised_as_the_drones_config_says(name):
+    """The SLAM node and the synthetic depth read /drone/frames/camera_stabilised; the simulator must
+    render that camera (a Bebop levelled twice flew 1.3 m off its waypoints)."""
+    assert load_sim_config().sensors(name).camera_stabilised == load_adapter(name).frames.camera_stabilised

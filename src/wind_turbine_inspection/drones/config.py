@@ -91,6 +91,9 @@ class FramesConfig:
     driver_publishes_odom_tf: bool = False
     # The driver (or its description package) broadcasts base -> camera; else we must.
     driver_publishes_camera_tf: bool = False
+    # The camera keeps the horizon level whatever the body's tilt (the Bebop 2 crops a level view out of
+    # its fisheye): its frame is the body's heading frame, not the tilted body's.
+    camera_stabilised: bool = False
 
     def validate(self) -> None:
         require(bool(self.base) and bool(self.camera), "base", "frame names must not be empty")
