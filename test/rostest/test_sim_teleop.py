@@ -67,8 +67,17 @@ class TestSimTeleop(unittest.TestCase):
         self.wait(lambda: self.link.flying_state is FlyingState.LANDED, 10, "the drone reports landed")
         self.wait(self.link.driver_listening, 10, "the simulator subscribes cmd_vel")
 
-        self.link.takeoff()
-        self.wait(lambda: self.link.flying_state.airborne, 15, "takeoff confirmed by the flying state")
+        # the takeoff topic may connect after cmd_vel did (a lone takeoff was lost in CI): send it again
+        # every second until the drone is airborne, as the executive does every 3 s
+        sent = [rospy.Time(0)]
+
+        def airborne():
+            if not self.link.flying_state.airborne and (rospy.Time.now() - sent[0]).to_sec() >= 1.0:
+                self.link.takeoff()
+                sent[0] = rospy.Time.now()
+            return self.link.flying_state.airborne
+
+        self.wait(airborne, 15, "takeoff confirmed by the flying state")
         # the autopilot flies the takeoff itself and ignores commands until it hovers (a forward second
         # sent while it still climbed moved the drone 0.04 m in CI)
         self.wait(lambda: self.link.flying_state is not FlyingState.TAKING_OFF, 15, "hovering after the takeoff")
