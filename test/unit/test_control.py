@@ -229,7 +229,7 @@ def test_backing_off_in_a_wind_towards_the_rotor_moves_away_from_it(name):
     for with_wind in (False, True):
         quad, t = hovering(name)
         start = quad.state.position.copy()
-        settled, _, _ = fly_to(quad, t, Target(tuple(start), 0.0), 40.0, wind=wind, preload=True)
+        fly_to(quad, t, Target(tuple(start), 0.0), 40.0, wind=wind, preload=True)  # holds, the wind learnt
         controller = WaypointController(CONFIG)  # the wind the position controller learnt, as fly_to's
         controller.preload_wind(quad.adapter.hold_command_from_pose(quad.state.pose()))
         t, x0 = t + 40.0, quad.state.position[0]

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from wind_turbine_inspection.geometry import OPTICAL_MOUNT_RPY, Transform, wrap_angle
+from wind_turbine_inspection.geometry import OPTICAL_MOUNT_RPY, Transform, rotate_xy, wrap_angle
 
 
 def test_optical_mount_maps_camera_axes_to_body_axes():
@@ -39,3 +39,11 @@ def test_quaternions_must_be_rotations():
                                             (-3 * math.pi / 2, math.pi / 2), (4 * math.pi + 0.1, 0.1)])
 def test_wrap_angle(angle, wrapped):
     assert wrap_angle(angle) == pytest.approx(wrapped)
+
+
+def test_rotate_xy_turns_a_horizontal_vector_as_a_heading_does():
+    heading = 0.7
+    body_to_world = Transform.from_xyz_yaw([0.0, 0.0, 0.0], heading)
+    world = body_to_world.rotation.apply([1.5, -0.4, 0.0])
+    assert rotate_xy(1.5, -0.4, heading) == pytest.approx((world[0], world[1]))
+    assert rotate_xy(*rotate_xy(1.5, -0.4, heading), -heading) == pytest.approx((1.5, -0.4))

@@ -28,7 +28,7 @@ from wind_turbine_inspection.control.mission_config import MissionConfig
 from wind_turbine_inspection.control.waypoint_controller import Errors, Phase, PoseEstimate, Target, WaypointController
 from wind_turbine_inspection.drones.commands import BodyVelocity
 from wind_turbine_inspection.drones.flying_state import FlyingState
-from wind_turbine_inspection.geometry import distance_to_segment
+from wind_turbine_inspection.geometry import distance_to_segment, rotate_xy
 from wind_turbine_inspection.planning.plan import PlannedWaypoint, WaypointKind
 
 
@@ -111,9 +111,8 @@ def back_off_command(speed: float, wind_command_world: Sequence[float], yaw: Opt
     mission (random:2, 2.8 m/s towards the rotor) backed off forwards, to 0.12 m from a blade."""
     if yaw is None or not math.isfinite(yaw) or not all(math.isfinite(v) for v in wind_command_world):
         return BodyVelocity(vx=-speed)
-    c, s = math.cos(yaw), math.sin(yaw)
-    wx, wy = float(wind_command_world[0]), float(wind_command_world[1])
-    return BodyVelocity(vx=-speed + c * wx + s * wy, vy=-s * wx + c * wy)
+    wx, wy = rotate_xy(float(wind_command_world[0]), float(wind_command_world[1]), -yaw)
+    return BodyVelocity(vx=-speed + wx, vy=wy)
 
 
 class Executive:

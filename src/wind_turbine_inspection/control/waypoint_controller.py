@@ -38,7 +38,7 @@ import numpy as np
 from wind_turbine_inspection.control.controllers import PIState, VectorPIState, p_control, pi_control, pi_control_2d
 from wind_turbine_inspection.control.gains import ControlConfig
 from wind_turbine_inspection.drones.commands import BodyVelocity
-from wind_turbine_inspection.geometry import wrap_angle
+from wind_turbine_inspection.geometry import rotate_xy, wrap_angle
 
 _HEADWAY_M = 0.1  # progress below this is none (the pose's noise)
 _STALL_S = 2.0  # s without headway: the integral may grow while cruising
@@ -215,6 +215,5 @@ class WaypointController:
             distance, across = float(np.hypot(*horizontal)), None
         world, self._xy_state = pi_control_2d(horizontal, self._xy_state, self.config.horizontal, dt,
                                               stalled=self._stalled(distance, now), across=across)
-        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
-        vx, vy = c * world[0] + s * world[1], -s * world[0] + c * world[1]  # into the body frame
+        vx, vy = rotate_xy(float(world[0]), float(world[1]), -pose.yaw)  # into the body frame
         return BodyVelocity(vx=float(vx), vy=float(vy), vz=float(vz), yaw_rate=float(yaw_rate)), self.phase, e

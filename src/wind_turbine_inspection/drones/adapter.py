@@ -21,7 +21,7 @@ from wind_turbine_inspection.drones.commands import (
 )
 from wind_turbine_inspection.drones.config import DroneConfig
 from wind_turbine_inspection.drones.flying_state import FlyingState, FlyingStateTable
-from wind_turbine_inspection.geometry import PinholeCamera, Transform
+from wind_turbine_inspection.geometry import PinholeCamera, Transform, rotate_xy
 
 
 class DroneAdapter:
@@ -79,9 +79,7 @@ class DroneAdapter:
         heading is `yaw` (default: the attitude's own frame)."""
         roll, pitch, own_yaw = attitude.rpy
         hold = self.hold_command(pitch, -roll)  # rolling right (positive roll) accelerates to the right
-        heading = own_yaw if yaw is None else yaw
-        c, s = math.cos(heading), math.sin(heading)
-        return c * hold.vx - s * hold.vy, s * hold.vx + c * hold.vy
+        return rotate_xy(hold.vx, hold.vy, own_yaw if yaw is None else yaw)
 
     def hover(self) -> TwistCommand:
         """The Twist that holds the drone where it is: all zero for every driver we know."""

@@ -24,6 +24,7 @@ from typing import Optional, Sequence, Tuple, Union
 import numpy as np
 
 from wind_turbine_inspection.drones.commands import BodyVelocity
+from wind_turbine_inspection.geometry import rotate_xy
 from wind_turbine_inspection.paths import resolve_config_file
 from wind_turbine_inspection.schema import load_yaml, require
 
@@ -90,8 +91,7 @@ class SafetyFilter:
         if yaw_rate != cmd.yaw_rate:
             reasons.append("yaw rate capped")
         if position is not None and yaw is not None and all(math.isfinite(p) for p in (*position, yaw)):
-            c, s = math.cos(yaw), math.sin(yaw)
-            world = np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+            world = np.array(rotate_xy(v[0], v[1], yaw))
             offset = np.asarray(position[:2], dtype=float) - self.home
             distance = float(np.linalg.norm(offset))
             if distance > limits.geofence_radius - limits.margin and distance > 1e-6:
@@ -101,7 +101,7 @@ class SafetyFilter:
                     keep = max(0.0, (limits.geofence_radius - distance) / limits.margin)
                     world -= outward_dir * outward * (1.0 - keep)
                     reasons.append(f"{distance:.1f} m from home: outward speed cut at the geofence")
-            v = np.array([c * world[0] + s * world[1], -s * world[0] + c * world[1]])
+            v = np.array(rotate_xy(float(world[0]), float(world[1]), -yaw))
             altitude = float(position[2]) - self.ground_z
             if vz > 0 and altitude > limits.max_altitude - limits.margin:
                 vz *= max(0.0, (limits.max_altitude - altitude) / limits.margin)

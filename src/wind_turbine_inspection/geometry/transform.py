@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Sequence
+from typing import Sequence, Tuple
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -69,6 +69,13 @@ class Transform:
         """Heading of the x axis in the target frame's horizontal plane (rad, CCW from +x)."""
         x_axis = self.rotation.apply([1.0, 0.0, 0.0])
         return math.atan2(x_axis[1], x_axis[0])
+
+
+def rotate_xy(x: float, y: float, angle: float) -> Tuple[float, float]:
+    """A horizontal vector turned by `angle` (rad, CCW from above): body to world by the heading, or
+    world to body by minus the heading."""
+    c, s = math.cos(angle), math.sin(angle)
+    return c * x - s * y, s * x + c * y
 
 
 def wrap_angle(angle: float) -> float:
