@@ -52,23 +52,27 @@ def camera_info(stamp):
     return msg
 
 
+def input_publishers(test):
+    """The image, depth and camera_info publishers, once slam_node subscribes all three."""
+    images = rospy.Publisher("/test/image_raw", Image, queue_size=10)
+    depths = rospy.Publisher("/test/depth", Image, queue_size=10)
+    infos = rospy.Publisher("/test/camera_info", CameraInfo, queue_size=10)
+    deadline = time.monotonic() + 20.0
+    while time.monotonic() < deadline and min(p.get_num_connections() for p in (images, depths, infos)) == 0:
+        time.sleep(0.1)
+    test.assertGreater(images.get_num_connections(), 0, "slam_node does not subscribe the image")
+    return images, depths, infos
+
+
 class TestSlamBadInput(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
         self.states = []
         rospy.Subscriber("/slam/state", String, self.on_state, queue_size=100)
         self.rosout = RosoutWatch("slam")
-        self.images = rospy.Publisher("/test/image_raw", Image, queue_size=10)
-        self.depths = rospy.Publisher("/test/depth", Image, queue_size=10)
-        self.infos = rospy.Publisher("/test/camera_info", CameraInfo, queue_size=10)
         self.buffer = tf2_ros.Buffer(rospy.Duration(30.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
-        deadline = time.monotonic() + 20.0
-        while time.monotonic() < deadline and (self.images.get_num_connections() == 0
-                                               or self.depths.get_num_connections() == 0
-                                               or self.infos.get_num_connections() == 0):
-            time.sleep(0.1)
-        self.assertGreater(self.images.get_num_connections(), 0, "slam_node does not subscribe the image")
+        self.images, self.depths, self.infos = input_publishers(self)
         self.t = 100.0
 
     def on_state(self, msg):

@@ -16,13 +16,12 @@ import rospy
 import rostest
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, TransformStamped
-from sensor_msgs.msg import CameraInfo, Image
 
 from wind_turbine_inspection.geometry import Transform
 from wind_turbine_inspection.ros.rosout_watch import RosoutWatch
 
 sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))  # the source folder (catkin's relay runs us)
-from test_slam_bad_input import HEIGHT, WIDTH, camera_info, depth, image, textured
+from test_slam_bad_input import HEIGHT, WIDTH, camera_info, depth, image, input_publishers, textured
 
 ROLL, PITCH, YAW = math.radians(6.0), math.radians(-8.0), 0.7
 
@@ -33,14 +32,8 @@ class TestSlamLevelled(unittest.TestCase):
         self.poses = []
         rospy.Subscriber("/slam/pose", PoseStamped, self.on_pose, queue_size=100)
         self.rosout = RosoutWatch("slam")
-        self.images = rospy.Publisher("/test/image_raw", Image, queue_size=10)
-        self.depths = rospy.Publisher("/test/depth", Image, queue_size=10)
-        self.infos = rospy.Publisher("/test/camera_info", CameraInfo, queue_size=10)
         self.odom = tf2_ros.TransformBroadcaster()
-        deadline = time.monotonic() + 20.0
-        while time.monotonic() < deadline and self.images.get_num_connections() == 0:
-            time.sleep(0.1)
-        self.assertGreater(self.images.get_num_connections(), 0, "slam_node does not subscribe the image")
+        self.images, self.depths, self.infos = input_publishers(self)
 
     def on_pose(self, msg):
         with self.lock:
