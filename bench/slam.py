@@ -1,14 +1,16 @@
 """Benchmark: the SLAM (issue 5) on simulator flights, every depth source, scored with evaluate_slam.
 
 Parts (all by default; --parts to choose):
-  paper     paper_sim inspection flight, 60 s at 30 Hz, tum_sim 640 x 360 (no altimeter in the bag):
-            true depth, constant, init_only and scene, and variants of scene (the ground truth standing
-            in for an altimeter and IMU, the turbine at D, bf 40) and of the others (bf 400)
+  paper     paper_sim inspection flight, 60 s at 30 Hz, tum_sim 640 x 360, its navdata's altd the
+            altimeter and rotX / rotY the attitude: true depth, constant, init_only and scene, and
+            variants of scene (no altimeter, the ground truth standing in for the altimeter and IMU,
+            the turbine at D, bf 40, the core's th_depth 20) and of the others (bf 400)
   bebop     the same flight as bebop2, 856 x 480 with distortion, its odometry's z the altimeter: true
             depth, constant, init_only, scene (the best mode), scene without the altimeter, with the
             takeoff height 5 % off, threaded mapping
-  blackout  the bebop2 flight with 1 s of black frames at 30 s (slam_offline injects them): scene
-  random    the ten random scenarios (seeds 1..10), inspection flight, 60 s at 30 Hz, bebop2: scene
+  blackout  the bebop2 flight with 1 s of black frames at 30 s (slam_offline injects them): scene, and
+            scene with th_depth 20
+  random    the ten random scenarios (seeds 1..10, --seeds to choose), inspection flight, 60 s at 30 Hz, bebop2: scene
   long      a 10-minute flight at 10 Hz (climb, then four orbits of the tower at the takeoff distance),
             bebop2: scene; resident memory and the map's size at the end
 
@@ -134,11 +136,17 @@ def main():
     parser.add_argument("--keep-bags", action="store_true")
     parser.add_argument("--duration", type=float, default=60.0, help="s of the 60 s flights")
     parser.add_argument("--long-minutes", type=float, default=10.0)
+    parser.add_argument("--seeds", default="1-10", help="random scenarios of the random part: 1-10, or 4,5,9")
     args = parser.parse_args()
     parts = [p for p in args.parts.split(",") if p]
     unknown = set(parts) - set(PARTS)
     if unknown:
         print(f"slam bench: unknown parts {', '.join(sorted(unknown))}", file=sys.stderr)
+        return 2
+    try:
+        seeds = parse_seeds(args.seeds)
+    except ValueError:
+        print(f"slam bench: --seeds {args.seeds!r} is not a list like 1-10 or 4,5,9", file=sys.stderr)
         return 2
     args.out.mkdir(parents=True, exist_ok=True)
     detail = args.out / "slam"
@@ -159,10 +167,13 @@ def main():
     turbine = work / "turbine.yaml"
     with open(turbine, "w", encoding="utf-8") as stream:
         stream.write("synthetic_depth:\n  turbine_depth: true\n")
+    th20 = work / "scene_th20.yaml"  # the scene profile with the "true" one's th_depth (before 2026-12-12 22:00)
+    with open(th20, "w", encoding="utf-8") as stream:
+        stream.write("slam_node:\n  depth_profiles:\n    scene: {depth: {bf: 400.0, th_depth: 20.0}}\n")
     try:
         if "paper" in parts:
             tum = work / "paper_sim_inspection_tum_sim.bag"
-            log("paper_sim inspection flight, tum_sim 640 x 360, 30 Hz, true depth at 30 Hz (no altimeter in the bag)")
+            log("paper_sim inspection flight, tum_sim 640 x 360, 30 Hz, true depth at 30 Hz, navdata (altimeter) 5 Hz")
             if not record(tum, "paper_sim", "inspection", "tum_sim", args.duration, 30, 30):
                 raise RuntimeError("recording the paper_sim flight failed")
             for name, options in [
@@ -170,6 +181,8 @@ def main():
                 ("paper_constant", ["--depth", "constant", "--distance", "10"]),
                 ("paper_init_only", ["--depth", "init_only", "--distance", "10"]),
                 ("paper_scene", ["--depth", "scene"]),
+                ("paper_scene_no_altimeter", ["--depth", "scene", "--height-source", "takeoff", "--attitude", "level"]),
+                ("paper_scene_th20", ["--depth", "scene", "--depth-config", str(th20)]),
                 ("paper_scene_gt_altimeter_imu", ["--depth", "scene", "--height-source", "ground_truth",
                                                   "--attitude", "ground_truth"]),
                 ("paper_scene_turbine", ["--depth", "scene", "--depth-config", str(turbine)]),
@@ -196,19 +209,22 @@ def main():
                 ("bebop_scene_height_plus5", ["--depth", "scene", "--camera-height", "1.05"]),
                 ("bebop_scene_height_minus5", ["--depth", "scene", "--camera-height", "0.95"]),
                 ("bebop_scene_threaded", ["--depth", "scene", "--threaded"]),
+                ("bebop_scene_th20", ["--depth", "scene", "--depth-config", str(th20)]),
             ]:
                 results["runs"].append({"part": "bebop", **evaluate(bebop, name, detail, work, options)})
                 save()
         if "blackout" in parts:
-            results["runs"].append({"part": "blackout", **evaluate(bebop, "blackout_scene", detail, work,
-                                                                   ["--depth", "scene", "--blackout", "30:1"])})
-            save()
+            for name, options in [("blackout_scene", ["--depth", "scene", "--blackout", "30:1"]),
+                                  ("blackout_scene_th20", ["--depth", "scene", "--blackout", "30:1",
+                                                           "--depth-config", str(th20)])]:
+                results["runs"].append({"part": "blackout", **evaluate(bebop, name, detail, work, options)})
+                save()
         if not args.keep_bags and ("bebop" in parts or "blackout" in parts):
             bebop.unlink(missing_ok=True)
         if "random" in parts:
             from wind_turbine_inspection.sim.scenario import random_scenario
 
-            for seed in range(1, 11):
+            for seed in seeds:
                 bag = work / f"random_{seed}_inspection_bebop2.bag"
                 scenario = random_scenario(seed)
                 log(f"random:{seed} ({scenario.environment.ground}, D {scenario.start.distance_to_hub:.2f} m, "
@@ -245,6 +261,17 @@ def main():
     summary(results)
     log(f"wrote {out_json}")
     return 0
+
+
+def parse_seeds(text):
+    """'1-10' or '4,5,9' (or both, '1-3,7') -> a list of ints; ValueError otherwise."""
+    seeds = []
+    for item in text.split(","):
+        first, _, last = item.strip().partition("-")
+        seeds += list(range(int(first), int(last or first) + 1))
+    if not seeds:
+        raise ValueError(text)
+    return seeds
 
 
 def write_bf400(work):
