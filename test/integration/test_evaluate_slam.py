@@ -36,6 +36,9 @@ def test_scores_a_simulator_bag(tmp_path, hover_bag, mode):
     assert r["ground_truth"]["topic"] == "/sim/ground_truth" and r["trajectory_frame"] == "base_link"
     if mode != "constant":
         assert r["ate_se3_rmse_m"] < 0.05
+    if mode == "scene":  # the AR.Drone's navdata: altd the altimeter, rotX / rotY the attitude
+        assert "navdata's altd (/ardrone/navdata)" in r["synthetic_depth"]["camera_height_source"]
+        assert r["synthetic_depth"]["attitude"] == "navdata"
     assert (tmp_path / "result.png").stat().st_size > 10000
     assert len((tmp_path / "result.tum").read_text().splitlines()) >= 40
 
@@ -54,6 +57,8 @@ def test_bad_input_exits_2_with_one_line(tmp_path, hover_bag):
         (["--bag", str(hover_bag), "--out", out, "--gt-topic", "/none"], "no topic /none"),
         (["--bag", str(hover_bag), "--out", out, "--image-topic", "/sim/turbine"], "no sensor_msgs/Image"),
         (["--bag", str(hover_bag), "--out", out, "--blackout", "soon"], "START:DURATION"),
+        (["--bag", str(hover_bag), "--out", out, "--navdata-topic", "/none"], "no ardrone_autonomy/Navdata topic"),
+        (["--bag", str(hover_bag), "--out", out, "--height-source", "odometry"], "no driver odometry"),
         (["--out", out], "required"),
     ]
     for args, words in cases:

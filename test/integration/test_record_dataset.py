@@ -23,6 +23,10 @@ def test_writes_a_bag_that_rosbag_reads(tmp_path):
         assert topics["/ardrone/front/image_raw"].message_count == 6
         assert "/sim/depth" not in topics
         assert topics["/ardrone/odometry"].msg_type == "nav_msgs/Odometry"
+        assert topics["/ardrone/navdata"].msg_type == "ardrone_autonomy/Navdata"
+        navdata = [msg for _, msg, _ in bag.read_messages(topics=["/ardrone/navdata"])]
+        assert len(navdata) == 3  # 5 Hz over 0.5 s
+        assert all(m.state == 4 and m.altd > 500 for m in navdata)  # hovering; the orbit flies above 0.5 m
         assert bag.get_compression_info().compression == "bz2"
     assert not list(tmp_path.glob("*.partial"))
 

@@ -28,6 +28,7 @@ def test_streams_rates_and_order():
     assert kinds.count("depth") == 6
     assert kinds.count("ground_truth") == 101
     assert kinds.count("odometry") == 6  # the Bebop's 5 Hz
+    assert "navdata" not in kinds  # the Bebop's state comes without an altimeter
     stamps = [s.stamp for s in stream]
     assert stamps == sorted(stamps) and stamps[0] == EPOCH
     camera_stamps = {s.stamp for s in stream if s.kind == "camera"}
@@ -49,6 +50,22 @@ def test_tum_sim_has_no_odometry_and_an_ideal_camera():
     stream = samples("tum_sim")
     assert not any(s.kind == "odometry" for s in stream)
     assert next(s.data for s in stream if s.kind == "camera").shape == (360, 640, 3)
+
+
+@pytest.mark.parametrize("interface", ["tum_sim", "ardrone2"])
+def test_the_ardrone_navdata_carries_the_altimeter(interface):
+    world = build_world(SCENARIO)
+    climb = make_trajectory("inspection", world)
+    stream = list(dataset_samples(SCENARIO, load_adapter(interface), load_sim_config(), climb,
+                                  DatasetOptions(duration=12.0, camera_rate_hz=1.0, depth_rate_hz=0.0)))
+    navdata = [s for s in stream if s.kind == "navdata"]
+    assert len(navdata) == 61  # the simulator's state rate, 5 Hz, as sim_node sends it
+    ground = world.takeoff.translation[2]
+    for sample in navdata[::10]:
+        body, body_velocity, height, t = sample.data
+        assert height == pytest.approx(body.translation[2] - ground) and t == pytest.approx(sample.stamp - EPOCH)
+    heights = [s.data[2] for s in navdata]
+    assert heights[0] == pytest.approx(1.0, abs=0.01) and heights[-1] > heights[0] + 2.0  # the takeoff, the climb
 
 
 @pytest.mark.parametrize("options, words", [(dict(depth_rate_hz=-1.0), "depth rate"),

@@ -1,8 +1,8 @@
 """Writing simulator datasets into ROS 1 bags with rosbag's own writer (no master needed).
 
-Topics are those of the impersonated driver (camera, camera_info, odometry, flying state) plus the
-simulator's ground truth (/sim/*), the static camera mount on /tf_static (latched, so rosbag play
-republishes it latched) and the ground-truth pose on /tf as world -> ground_truth/<base>.
+Topics are those of the impersonated driver (camera, camera_info, odometry, the AR.Drone's navdata)
+plus the simulator's ground truth (/sim/*), the static camera mount on /tf_static (latched, so rosbag
+play republishes it latched) and the ground-truth pose on /tf as world -> ground_truth/<base>.
 Compression: none or bz2 (never LZ4, which other tools in our chain cannot read).
 """
 
@@ -22,6 +22,7 @@ from wind_turbine_inspection.ros.messages import (
     defects_truth_json,
     depth_image,
     detection_truth_msg,
+    fill_navdata,
     odometry,
     rgb_image,
     transform_stamped,
@@ -87,6 +88,20 @@ class DatasetBag:
         self.write(self.adapter.topics.odometry, odometry(pose, body_velocity, stamp, odom_frame, frames.base), stamp)
         if frames.driver_publishes_odom_tf:
             self.write("/tf", TFMessage(transforms=[transform_stamped(pose, stamp, odom_frame, frames.base)]), stamp)
+
+    def write_navdata(self, stamp, pose: Transform, body_velocity, height: float, time_s: float) -> None:
+        """The AR.Drone's Navdata (flying state HOVERING: the recorded flights are airborne throughout)."""
+        from wind_turbine_inspection.drones import FlyingState
+        from wind_turbine_inspection.drones.driver_messages import message_class
+
+        config = self.adapter.config
+        msg = message_class(config.message_types["flying_state"])()
+        msg.header.stamp, msg.header.frame_id = stamp, self.adapter.frames.base
+        setattr(msg, config.flying_state.field, self.adapter.flying_state_code(FlyingState.HOVERING))
+        if config.flying_state.battery_field:
+            setattr(msg, config.flying_state.battery_field, 100.0)
+        fill_navdata(msg, pose, body_velocity, height, time_s)
+        self.write(self.adapter.topics.flying_state, msg, stamp)
 
     def write_detection_truth(self, stamp, truth, camera: PinholeCamera) -> None:
         self.write("/sim/detection_truth", detection_truth_msg(truth, camera, stamp, self.adapter.frames.camera), stamp)

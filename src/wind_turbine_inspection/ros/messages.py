@@ -60,6 +60,20 @@ def odometry(pose: Transform, body_velocity, stamp, frame_id: str, child: str, y
     return msg
 
 
+def fill_navdata(msg, pose: Transform, body_velocity, height: float, time_s: float) -> None:
+    """The ardrone_autonomy Navdata fields beside state and battery, in the driver's units: rotX/Y/Z
+    in degrees, vx/vy/vz in mm/s in the body frame, altd (the altimeter) in mm above the ground, tm in
+    microseconds. Fields the message lacks are skipped."""
+    rpy = np.degrees(pose.rpy)
+    for name, value in (("rotX", rpy[0]), ("rotY", rpy[1]), ("rotZ", rpy[2]),
+                        ("vx", body_velocity[0] * 1000.0), ("vy", body_velocity[1] * 1000.0),
+                        ("vz", body_velocity[2] * 1000.0), ("tm", time_s * 1e6)):
+        if hasattr(msg, name):
+            setattr(msg, name, float(value))
+    if hasattr(msg, "altd"):
+        msg.altd = int(round(height * 1000.0))
+
+
 def transform_stamped(transform: Transform, stamp, parent: str, child: str) -> TransformStamped:
     msg = TransformStamped()
     msg.header.stamp, msg.header.frame_id, msg.child_frame_id = stamp, parent, child

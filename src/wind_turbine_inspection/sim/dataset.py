@@ -1,5 +1,5 @@
 """A scripted flight rendered into a time-ordered stream of samples (camera frames, true depth, ground
-truth, the driver's odometry, detection truth), ROS-free; `record_dataset` writes them into a bag.
+truth, the driver's odometry, the AR.Drone's navdata with its altimeter, detection truth), ROS-free; `record_dataset` writes them into a bag.
 Deterministic: the same scenario, trajectory and options give the same samples, byte for byte."""
 
 from __future__ import annotations
@@ -18,6 +18,8 @@ from wind_turbine_inspection.sim.simulator import scenario_camera
 from wind_turbine_inspection.sim.trajectories import Trajectory
 from wind_turbine_inspection.sim.world import build_world
 
+NAVDATA_TYPE = "ardrone_autonomy/Navdata"
+
 # Bag stamps start here rather than at 0, which ROS tools read as "no stamp".
 EPOCH = 1.0
 
@@ -25,7 +27,7 @@ EPOCH = 1.0
 @dataclasses.dataclass(frozen=True)
 class Sample:
     stamp: float  # s
-    kind: str  # static, camera, depth, ground_truth, odometry, detection_truth
+    kind: str  # static, camera, depth, ground_truth, odometry, navdata, detection_truth
     data: Any
 
 
@@ -77,6 +79,11 @@ def dataset_samples(scenario: Scenario, adapter: DroneAdapter, config: SimConfig
         schedules["depth"] = RateSchedule(min(options.depth_rate_hz, camera_rate))
     if odometry is not None:
         schedules["odometry"] = RateSchedule(sensors.odometry_rate_hz)
+    # the AR.Drone drivers report attitude, velocity and the altimeter in the navdata that carries the
+    # flying state (sent at the simulator's state rate, as sim_node does)
+    if adapter.config.message_types.get("flying_state") == NAVDATA_TYPE:
+        schedules["navdata"] = RateSchedule(config.state_rate_hz)
+    ground_z = float(world.takeoff.translation[2])
 
     yield Sample(EPOCH, "static", {"camera": camera, "world": world_description(world)})
     frame = 0
@@ -94,6 +101,9 @@ def dataset_samples(scenario: Scenario, adapter: DroneAdapter, config: SimConfig
             yield Sample(stamp, "ground_truth", (body, body.rotation.inv().apply(velocity), yaw_rate))
         if "odometry" in due:
             yield Sample(stamp, "odometry", odometry.update(t, body, velocity))
+        if "navdata" in due:  # (body pose, body velocity, height above the ground, time)
+            yield Sample(stamp, "navdata", (body, body.rotation.inv().apply(velocity),
+                                            float(body.translation[2]) - ground_z, t))
         if "camera" in due:
             base = trajectory.level_pose(t) if sensors.camera_stabilised else body
             camera_pose = base @ mount
