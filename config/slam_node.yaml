@@ -19,6 +19,8 @@ synthetic_depth:
   turbine_depth: false      # true: D on the turbine (its tower's column) until the SLAM is initialised;
                             # off: no measurable gain on paper_sim, and the mask catches clouds or
                             # gravel on some random scenarios (docs/slam.md)
+  ground_skips_structure: true  # no ground depth on white, smooth structure (the tower, the lower blades:
+                            # near the rotor a few metres away, the plane behind them 15-30 m)
   turbine:
     scale: 0.5              # segmentation at half size
     max_saturation: 20      # HSV S of the white turbine (1-14 in the simulator; the haze at the horizon ~36)
@@ -30,6 +32,8 @@ synthetic_depth:
     max_share_below_horizon: 0.15  # ... and of the image's area
     column_margin: 0.0      # the mask is the tower's column, this many tower widths either side
     horizon_rows: 2         # the tower part must reach this close to the horizon (it crosses it)
+    max_texture: 3.0        # white structure: grey step between neighbours (3 x 3, smoother direction)
+    structure_margin_px: 2  # ... grown by this (px at scale), so corners on its outline are inside
 
 synthetic_depth_node:
   image_topic: ""           # "" = the drone's (/drone/topics/image)
@@ -77,8 +81,11 @@ slam_node:
   # Overrides of the core's parameters (config/slam.yaml) per depth source: bf says how far depth is
   # trusted (docs/slam.md). An exact depth (the simulator's, a good RGB-D camera) and the scene mode's
   # ground plane (exact on flat ground at a known height) are trusted as exact; D everywhere is a guess.
+  # The scene's th_depth makes its whole ground plane "close" (bf th_depth / fx: 30 m at the Bebop's fx,
+  # 43 m at the AR.Drone's, against ground_max_depth 30 m): at the hub's height the ground in view is
+  # 15-30 m away, and points from its depth hold the height where the turbine gives no texture.
   depth_profiles:
     "true": {depth: {bf: 400.0, th_depth: 20.0}}
-    scene: {depth: {bf: 400.0, th_depth: 20.0}}
+    scene: {depth: {bf: 400.0, th_depth: 40.0}}
     constant: {}
     init_only: {}

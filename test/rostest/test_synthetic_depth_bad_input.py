@@ -57,7 +57,8 @@ class TestSyntheticDepthBadInput(unittest.TestCase):
             time.sleep(0.1)
         self.assertGreater(self.images.get_num_connections(), 0, "synthetic_depth_node does not subscribe the image")
         self.t = 100.0
-        self.rgb = np.full((HEIGHT, WIDTH, 3), 120, np.uint8)
+        self.rgb = np.zeros((HEIGHT, WIDTH, 3), np.uint8)
+        self.rgb[:] = (60, 130, 50)  # grass (a flat grey would be white structure: no ground depth there)
 
     def on_depth(self, msg):
         with self.lock:

@@ -23,6 +23,7 @@ from wind_turbine_inspection.depth import (
     make_strategy,
     synthetic_depth_config_from_mapping,
     turbine_mask,
+    white_structure,
 )
 from wind_turbine_inspection.drones import load_adapter
 from wind_turbine_inspection.geometry import PinholeCamera, Transform
@@ -194,7 +195,45 @@ def test_turbine_mask_checks_its_input():
         turbine_mask(grey(), np.zeros((10, 10), bool))
 
 
+def test_white_structure_is_the_smooth_white_not_the_grass_or_rough_gravel():
+    rng = np.random.default_rng(5)
+    rgb = np.zeros((360, 640, 3), np.uint8)
+    rgb[:180] = (90, 140, 220)  # blue sky
+    rgb[180:] = (60, 130, 50)  # grass
+    rgb[120:360, 300:316] = (230, 230, 230)  # a white tower on it
+    rgb[250:300, 100:200] = rng.integers(110, 200, (50, 100, 1), dtype=np.uint8)  # rough grey gravel
+    rgb[330:332, 500:502] = (240, 240, 240)  # a speck of white on the grass
+    mask = white_structure(rgb)
+    assert mask[130:350, 300:316].all()
+    assert mask[200:300, 297:299].all() and not mask[200:300, 290:294].any()  # its outline, grown by 4 px
+    assert not mask[250:300, 105:195].any() and not mask[325:337, 495:507].any()
+    assert not mask[200:360, :250].any() and not mask[:180, :280].any()  # grass, sky
+    with pytest.raises(ValueError):
+        white_structure(np.zeros((360, 640), np.uint8))
+
+
 # --- the scene mode --------------------------------------------------------------------------------
+
+def test_the_ground_plane_skips_the_tower_and_lower_blades_near_the_rotor(takeoff_view):
+    """At the hub's height 4 m before the rotor the lower blades and the tower cover much of the view
+    below the horizon, a few metres away, where the ground plane behind them is 13-30 m away."""
+    v = takeoff_view
+    hub = v["world"].turbine.hub
+    body = Transform.from_xyz_yaw(hub + 4.0 * np.array([math.cos(v["world"].takeoff.yaw + math.pi),
+                                                         math.sin(v["world"].takeoff.yaw + math.pi), 0.0]),
+                                  v["world"].takeoff.yaw)
+    pose = body @ v["adapter"].camera_mount()
+    rgb, truth = v["renderer"].render(pose), v["renderer"].render_depth(pose)
+    ctx = DepthContext(initialised=True, camera_height=float(pose.translation[2]), height_is_live=True)
+
+    def right_share(config):
+        depth = make_strategy("scene", config).depth_for(rgb, v["camera"], ctx)
+        valid = np.isfinite(depth) & np.isfinite(truth)
+        assert valid.sum() > 5000  # the ground either side of the turbine
+        return float(np.mean(np.abs(depth[valid] - truth[valid]) < 0.1 * truth[valid]))
+
+    assert right_share(CONFIG) > 0.99  # 0.998 here
+    assert right_share(dataclasses.replace(CONFIG, ground_skips_structure=False)) < 0.9  # 0.775: what it was
 
 def test_scene_before_initialisation_d_on_the_turbine_ground_below_nothing_above(takeoff_view):
     v = takeoff_view

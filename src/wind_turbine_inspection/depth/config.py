@@ -26,6 +26,9 @@ class TurbineMaskConfig:
     max_share_below_horizon: float = 0.15  # ... and at most this fraction of the image's area
     column_margin: float = 0.0  # the mask is the tower's column, this many tower widths either side
     horizon_rows: int = 2  # the tower part reaches this close to the horizon (px at `scale`)
+    # white structure (`white_structure`, where the ground plane gives no depth): the same colour, smooth
+    max_texture: float = 3.0  # mean absolute grey step between neighbours (3 x 3, the smoother direction)
+    structure_margin_px: int = 2  # grown by this (px at `scale`): corners on its outline get no ground depth
 
     def validate(self) -> None:
         require(0.1 <= self.scale <= 1.0, "scale", "must be within 0.1..1")
@@ -38,6 +41,8 @@ class TurbineMaskConfig:
         require(0.0 < self.max_share_below_horizon <= 1.0, "max_share_below_horizon", "must be within (0, 1]")
         require(0.0 <= self.column_margin <= 20.0, "column_margin", "must be within 0..20")
         require(1 <= self.horizon_rows <= 50, "horizon_rows", "must be within 1..50")
+        require(0.0 <= self.max_texture <= 255.0, "max_texture", "must be within 0..255")
+        require(0 <= self.structure_margin_px <= 31, "structure_margin_px", "must be within 0..31")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -57,6 +62,9 @@ class SyntheticDepthConfig:
     # D on the turbine mask before initialisation: off, since it adds nothing measurable to the ground
     # plane on paper_sim and the white-on-sky mask catches clouds or gravel on some random scenarios
     turbine_depth: bool = False
+    # no ground depth on white, smooth structure below the horizon (the tower, the lower blades): near
+    # the rotor they are a few metres away where the plane behind them is 15-30 m
+    ground_skips_structure: bool = True
     turbine: TurbineMaskConfig = dataclasses.field(default_factory=TurbineMaskConfig)
 
     def validate(self) -> None:

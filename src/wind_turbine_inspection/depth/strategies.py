@@ -4,8 +4,9 @@
   the camera; on the first frame most features are grass 2-20 m away and the horizon 400 m away.
 - `init_only`: D everywhere until the SLAM has a map, then no depth (later points are triangulated
   and keep the scale the first frame gave).
-- `scene` (ours): until the SLAM has a map, D on the turbine (`turbine_mask`), the ground plane
-  from the camera's height and attitude below the horizon, NaN for the sky and the far scenery;
+- `scene` (ours): until the SLAM has a map, the ground plane from the camera's height and attitude
+  below the horizon but not on white structure standing on it (`white_structure`: the tower, the
+  lower blades), optionally D on the turbine (`turbine_mask`), NaN for the sky and the far scenery;
   after it, NaN (so the scale is the first frame's, as in init_only but right), or with
   `ground_after_init` and a live altitude the ground plane alone on every frame (the turbine is
   at D only where the drone took off).
@@ -23,7 +24,7 @@ import numpy as np
 from wind_turbine_inspection.depth.config import SyntheticDepthConfig
 from wind_turbine_inspection.depth.context import DepthContext
 from wind_turbine_inspection.depth.ground import GroundPlane
-from wind_turbine_inspection.depth.turbine_mask import turbine_mask
+from wind_turbine_inspection.depth.turbine_mask import turbine_mask, white_structure
 from wind_turbine_inspection.geometry import PinholeCamera
 
 
@@ -95,7 +96,11 @@ class SceneDepth(DepthStrategy):
             depth = self.ground.depth(camera, rotation, context.camera_height)
         else:
             depth = self._filled(camera, np.nan)
-        if self.config.turbine_depth or after_init:
+        structure = None
+        if self.config.ground_skips_structure:
+            structure = white_structure(rgb, self.config.turbine)
+            depth[structure] = np.nan
+        if (self.config.turbine_depth and not after_init) or (after_init and structure is None):
             mask = turbine_mask(rgb, self.ground.below_horizon(camera, rotation), self.config.turbine)
             # the turbine is at D where the drone took off; later frames see it nearer: no depth there
             depth[mask] = np.nan if after_init else np.float32(self.config.distance)

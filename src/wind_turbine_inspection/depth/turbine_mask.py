@@ -15,6 +15,11 @@ of the turbine at D from the takeoff spot; the blades get no depth. Off by defau
 scenarios the nacelle seen from the side lets clouds into the column.
 
 Runs on a reduced image (`scale`): about 3 ms at 856 x 480.
+
+`white_structure` is the plain colour-and-smoothness part of it, without the geometry: every white,
+smooth surface. The scene mode gives such pixels no ground depth: below the horizon they are the
+turbine's tower and lower blades (grass and soil are coloured, grey gravel is rough), which stand
+in front of the ground, a few metres away near the rotor where the plane behind them is 15-30 m.
 """
 
 from __future__ import annotations
@@ -88,6 +93,33 @@ def turbine_mask(rgb: np.ndarray, below_horizon: np.ndarray, config: TurbineMask
         keep = np.unique(column_labels[np.isin(part_labels, towers)])
         keep = keep[keep > 0]
         mask = (np.isin(column_labels, keep) & accepted[labels]).astype(np.uint8)
+    if (w, h) != (width, height):
+        mask = cv2.resize(mask, (width, height), interpolation=cv2.INTER_NEAREST)
+    return mask.astype(bool)
+
+
+def white_structure(rgb: np.ndarray, config: TurbineMaskConfig = _DEFAULT) -> np.ndarray:
+    """H x W bool: white or light grey, smooth surfaces of an RGB uint8 image (the turbine, clouds),
+    speckle removed and grown by `structure_margin_px`, so that corners on their outline are inside."""
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise ValueError(f"expected an H x W x 3 uint8 RGB image, got {rgb.dtype} {rgb.shape}")
+    height, width = rgb.shape[:2]
+    w = max(8, int(round(width * config.scale)))
+    h = max(8, int(round(height * config.scale)))
+    small = cv2.resize(rgb, (w, h), interpolation=cv2.INTER_AREA) if (w, h) != (width, height) else rgb
+    hsv = cv2.cvtColor(small, cv2.COLOR_RGB2HSV)
+    white = (hsv[:, :, 1] <= config.max_saturation) & (hsv[:, :, 2] >= config.min_value)
+    gray = cv2.cvtColor(small, cv2.COLOR_RGB2GRAY)
+    step_u, step_v = np.zeros_like(gray), np.zeros_like(gray)
+    step_u[:, 1:] = cv2.absdiff(gray[:, 1:], gray[:, :-1])
+    step_v[1:] = cv2.absdiff(gray[1:], gray[:-1])
+    # the smoother direction counts: a thin blade is smooth along its length, gravel is rough every way
+    texture = cv2.min(cv2.blur(step_u, (3, 3)), cv2.blur(step_v, (3, 3)))
+    mask = (white & (texture <= config.max_texture)).astype(np.uint8)
+    mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))  # gravel's smooth specks
+    if config.structure_margin_px > 0:
+        size = 2 * config.structure_margin_px + 1
+        mask = cv2.dilate(mask, np.ones((size, size), np.uint8))
     if (w, h) != (width, height):
         mask = cv2.resize(mask, (width, height), interpolation=cv2.INTER_NEAREST)
     return mask.astype(bool)
