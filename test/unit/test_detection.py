@@ -255,6 +255,32 @@ def test_the_blade_the_tower_hides_or_merges_with(evidence, expected):
         assert hidden.length == pytest.approx(150.0)
 
 
+def test_a_blade_pointing_at_the_camera_is_short_and_wide_at_the_spinner_but_kept():
+    """Seen from below, a blade pointing up at the camera is a short stub as wide at its root as the
+    spinner: "too wide for its length" unless it narrows to a tip and is long enough not to be the
+    spinner's nose alone (outdoor configuration)."""
+    def arm(length, extent, root, far, taper):
+        a = _arm("clutter", 80.0, length)
+        return dataclasses.replace(a, extent=extent, root_width=root, far_width=far, taper=taper, fill=1.0)
+
+    def kinds(config):
+        arms = [dataclasses.replace(_arm("clutter", 190.0, 150.0), root_width=16.0, far_width=8.0, taper=-1.0,
+                                    fill=1.0),
+                dataclasses.replace(_arm("clutter", 340.0, 140.0), root_width=20.0, far_width=7.0, taper=-1.3,
+                                    fill=1.0),
+                arm(61.0, 39.5, 22.6, 11.7, -0.83),  # the end-on blade of MAH02363_MP4-0193
+                arm(31.0, 14.0, 13.2, 3.6, -1.16),  # the spinner's nose (MAH02363_MP4-0401)
+                arm(60.0, 40.0, 25.0, 20.0, -0.2)]  # a blob that hardly narrows
+        grouping.classify_arms(arms, config.grouping, config.tower)
+        return [a.kind for a in arms]
+
+    outdoor = load_detector_config("outdoor")
+    assert outdoor.grouping.foreshortened_taper > 0
+    assert kinds(outdoor) == ["blade", "blade", "blade", "clutter", "clutter"]
+    off = dataclasses.replace(outdoor, grouping=dataclasses.replace(outdoor.grouping, foreshortened_taper=0.0))
+    assert kinds(off) == ["blade", "blade", "clutter", "clutter", "clutter"]
+
+
 def test_the_same_image_gives_the_same_detection():
     """cv2.warpPolar leaves the samples beyond the image unset unless told to fill them: results
     changed from call to call. A hub near the border has many such samples."""

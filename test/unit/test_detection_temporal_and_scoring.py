@@ -113,3 +113,4 @@ def test_outdoor_detector_on_the_real_photographs():
     assert summary["detection_rate"] >= 0.9
     assert summary["hub_median_px"] <= 6.0
     assert summary["angle_median_deg"] <= 3.0
+    assert summary["all_blades_rate"] >= 0.9  # 1.0 on this half (0.89 before end-on blades were kept)

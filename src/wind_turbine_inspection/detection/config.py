@@ -156,6 +156,11 @@ class GroupingConfig:
     min_relative_length: float = 0.15  # a blade shorter than this fraction of the longest is clutter
     min_taper: float = 0.15  # relative narrowing from root to tip a blade needs
     max_width_ratio: float = 0.45  # blade width at its root / its extent: wider is not a blade
+    # ... unless it narrows at least this much (relative taper), its far part is within the ratio and it
+    # is at least `foreshortened_min_relative` as long as the longest blade: a blade pointing at the
+    # camera is short, and the spinner widens its root (the spinner's nose alone is shorter; 0 = off)
+    foreshortened_taper: float = 0.6
+    foreshortened_min_relative: float = 0.3
     min_mask_fill: float = 0.6  # fraction of the blade's extent covered by the mask
     rays: int = 360  # rays from the hub (polar resampling of the mask)
     ray_step_px: float = 1.0  # radial sampling step
@@ -179,6 +184,7 @@ class GroupingConfig:
         require(self.min_blade_separation_deg > 0, "min_blade_separation_deg", "must be > 0")
         require(0 <= self.min_relative_length < 1, "min_relative_length", "must be within 0..1")
         require(0 <= self.min_mask_fill <= 1, "min_mask_fill", "must be within 0..1")
+        require(self.foreshortened_taper >= 0, "foreshortened_taper", "must be >= 0 (0 = off)")
 
 
 @dataclasses.dataclass(frozen=True)

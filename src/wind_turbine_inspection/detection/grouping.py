@@ -420,6 +420,7 @@ def classify_arms(arms: List[Arm], config: GroupingConfig, tower_config: TowerCo
                   scale: float = 1.0) -> None:
     """Blade, tower or clutter. `slack_px` (in the view's pixels) widens the "points at the hub" test
     by the uncertainty of the hub guess."""
+    end_on = set()  # ids of the blades accepted though wide for their length (pointing at the camera)
     for arm in arms:
         if arm.reason:
             arm.kind = "clutter"
@@ -441,14 +442,25 @@ def classify_arms(arms: List[Arm], config: GroupingConfig, tower_config: TowerCo
             arm.reason = "an even band to the image border"
         elif arm.fill < config.min_mask_fill:
             arm.reason = "patchy along its axis"
-        elif arm.root_width > config.max_width_ratio * arm.extent:
+        elif arm.root_width > config.max_width_ratio * arm.extent and not _foreshortened(arm, config):
             arm.reason = "too wide for its length"
         else:
             arm.kind = "blade"
+            if arm.root_width > config.max_width_ratio * arm.extent:
+                end_on.add(id(arm))
     longest = max((a.length for a in arms if a.kind == "blade"), default=0.0)
     for arm in arms:
         if arm.kind == "blade" and arm.length < config.min_relative_length * longest:
             arm.kind, arm.reason = "clutter", "much shorter than the longest blade"
+        elif id(arm) in end_on and arm.length < config.foreshortened_min_relative * longest:
+            arm.kind, arm.reason = "clutter", "too wide for its length"
+
+
+def _foreshortened(arm: Arm, config: GroupingConfig) -> bool:
+    """A blade pointing at the camera: short, its root as wide as the spinner it grows from, but
+    narrowing to a tip like any blade (a blob or the nacelle does not)."""
+    return config.foreshortened_taper > 0 and arm.taper <= -config.foreshortened_taper \
+        and arm.far_width <= config.max_width_ratio * arm.extent
 
 
 def _tower_direction(arm: Arm, tower_config: TowerConfig) -> bool:
