@@ -1,5 +1,6 @@
 """A scripted flight rendered into a time-ordered stream of samples (camera frames, true depth, ground
-truth, the driver's odometry, the AR.Drone's navdata with its altimeter, detection truth), ROS-free; `record_dataset` writes them into a bag.
+truth, the driver's odometry, the AR.Drone's navdata with its altimeter, detection truth), ROS-free;
+`record_dataset` writes them into a bag.
 Deterministic: the same scenario, trajectory and options give the same samples, byte for byte."""
 
 from __future__ import annotations
