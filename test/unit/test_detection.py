@@ -327,3 +327,41 @@ def test_a_tip_lost_in_the_mask_is_found_at_the_end_of_its_edges(reach, expected
     assert arm.length == pytest.approx(expected, abs=0.5)
     assert math.hypot(*(arm.tip - hub)) == pytest.approx(expected, abs=0.5)
     assert angle_difference_deg(math.degrees(math.atan2(-(arm.tip - hub)[1], (arm.tip - hub)[0])), 30.0) < 0.1
+
+
+def test_the_time_savers_change_nothing():
+    """The texture test on the mask's box only, the seeded components picked by comparison or by
+    lookup, and a polar view cut at the mask's box give what the whole-image versions give."""
+    from wind_turbine_inspection.detection import segmentation
+
+    rng = np.random.default_rng(5)
+    image, _ = draw_turbine(40.0, hub=(250.0, 140.0), blade_px=90.0, tower=False)
+    image[100:180, 200:300] = np.clip(image[100:180, 200:300] + rng.integers(-9, 10, (80, 100, 1)), 0, 255)
+    config = load_detector_config("sim").segmentation
+    colour = cv2.inRange(segmentation.convert(cv2.blur(image, (3, 3)), "hsv"), config.low, config.high)
+    whole = segmentation.smooth_pixels(image, config.texture_px, config.max_texture)
+    boxed = segmentation._within_mask_box(colour, config.texture_px + 2, lambda y0, y1, x0, x1: (
+        segmentation.smooth_pixels(image[y0:y1, x0:x1], config.texture_px, config.max_texture)))
+    inside = colour > 0
+    assert 0.05 < whole[inside].mean() / 255 < 0.95  # rough and smooth parts: the test has work to do
+    assert np.array_equal(whole[inside], boxed[inside])
+    assert whole[-1, -1] == 255 and boxed[-1, -1] == 0  # the sky far from the turbine was not looked at
+
+    specks = np.where(rng.random((120, 160)) > 0.7, 255, 0).astype(np.uint8)
+    count, labels = cv2.connectedComponents(specks, connectivity=8)
+    assert count > 2 * segmentation._MAX_COMPARED_LABELS
+    for chosen in (np.array([1, 1, 2]), np.arange(1, count, 2)):  # compared, then looked up
+        expected = np.where(np.isin(labels, chosen), 255, 0).astype(np.uint8)
+        assert np.array_equal(segmentation._labels_in(labels, count, np.append(chosen, 0)), expected)
+
+    mask = np.zeros((360, 640), np.uint8)
+    cv2.line(mask, (300, 200), (420, 120), 255, 9)
+    bounds = cv2.boundingRect(cv2.findNonZero(mask))
+    bounds = (bounds[0], bounds[1], bounds[0] + bounds[2], bounds[1] + bounds[3])
+    group = load_detector_config("sim").grouping
+    full = grouping.polar_view(mask, np.array([300.0, 200.0]), 6.0, group)
+    cut = grouping.polar_view(mask, np.array([300.0, 200.0]), 6.0, group, bounds=bounds)
+    assert cut.samples.shape[1] < full.samples.shape[1] / 2
+    assert cut.radius_step == pytest.approx(full.radius_step, rel=1e-9)
+    assert np.allclose(cut.reach, full.reach)
+    assert full.reach.max() > 100

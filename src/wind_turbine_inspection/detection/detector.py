@@ -103,11 +103,12 @@ class TurbineDetector:
             mask, (max(8, int(round(mask.shape[1] * coarse))), max(8, int(round(mask.shape[0] * coarse)))),
             interpolation=cv2.INTER_AREA)
         slack = grouping_config.first_disk_px * coarse
+        small_bounds = lines.mask_roi(small, 1)
         candidates = []
         for guess in guesses:
             hub_small = (np.asarray(guess, np.float64) + 0.5) * coarse - 0.5
             radius = max(slack, self.config.hub.hub_blob_factor * grouping.hub_blob_radius(small, hub_small) + coarse)
-            view = grouping.polar_view(small, hub_small, radius, grouping_config, scale=coarse)
+            view = grouping.polar_view(small, hub_small, radius, grouping_config, scale=coarse, bounds=small_bounds)
             arms = grouping.measure_arms(view, grouping_config, config.hub, config.angles, scale=coarse)
             grouping.classify_arms(arms, grouping_config, config.tower, slack, scale=coarse)
             blades = grouping.select_blades(arms, hub_small, grouping_config)
@@ -133,9 +134,11 @@ class TurbineDetector:
         if config.hub.close_factor > 0:
             mask = close_around(mask, hub, config.hub.close_factor * root_width)
         max_radius = 1.3 * reach + 20.0
+        bounds = lines.mask_roi(mask, 1)
         support, arms, blades, residuals = -1.0, [], [], np.zeros(0)
         for _ in range(max(1, config.hub.iterations)):
-            new_arms, new_blades = self._blades_around(hub, self._disk_radius(mask, hub), segments, mask, max_radius)
+            new_arms, new_blades = self._blades_around(hub, self._disk_radius(mask, hub), segments, mask, max_radius,
+                                                       bounds)
             if len(new_blades) < 2:
                 break
             new_hub, new_residuals = self._hub_from(new_blades, segments, new_arms)
@@ -185,10 +188,10 @@ class TurbineDetector:
         return self.config.hub.hub_blob_factor * grouping.hub_blob_radius(mask, hub) + 1.0
 
     def _blades_around(self, hub: np.ndarray, radius: float, segments: np.ndarray, mask: np.ndarray,
-                       max_radius: Optional[float] = None) -> Tuple[List[Arm], List[Arm]]:
+                       max_radius: Optional[float] = None, bounds=None) -> Tuple[List[Arm], List[Arm]]:
         """One full-resolution pass: the arms around `hub`, classified, and the blades among them."""
         config = self.config
-        view = grouping.polar_view(mask, hub, radius, config.grouping, max_radius=max_radius)
+        view = grouping.polar_view(mask, hub, radius, config.grouping, max_radius=max_radius, bounds=bounds)
         arms = grouping.measure_arms(view, config.grouping, config.hub, config.angles)
         grouping.assign_segments(arms, segments, hub, config.grouping)
         grouping.classify_arms(arms, config.grouping, config.tower)

@@ -107,22 +107,27 @@ class Arm:
 class PolarView:
     """The mask resampled around one hub guess: rows are our angles (CCW, `step` apart), columns radii.
 
-    `coverage` is the interpolated mask (0..1), so a blade's edge pixels keep their sub-pixel share;
-    `reach` is, per ray, where it leaves the mask for good (gaps up to `ray_gap_px` crossed).
+    `samples` is the interpolated mask (0..255), so a blade's edge pixels keep their sub-pixel share
+    (`coverage`); `reach` is, per ray, where it leaves the mask for good (gaps up to `ray_gap_px` crossed).
     """
 
     hub: np.ndarray
     disk_radius: float
     step: float  # rad between rows
     radius_step: float  # px between columns
-    coverage: np.ndarray  # float32, rays x radii
-    binary: np.ndarray  # uint8, coverage >= 0.5
+    samples: np.ndarray  # uint8, rays x radii
+    binary: np.ndarray  # uint8, samples >= 128
     reach: np.ndarray  # px from the hub, per ray
     image_shape: Tuple[int, int]
 
     @property
     def first_column(self) -> int:
-        return min(self.coverage.shape[1] - 1, int(math.ceil(self.disk_radius / self.radius_step)))
+        return min(self.samples.shape[1] - 1, int(math.ceil(self.disk_radius / self.radius_step)))
+
+    def coverage(self, rows: np.ndarray, first: int, last: int) -> np.ndarray:
+        """The mask's share (float32, 0..1) of the samples of `rows` between two columns (only an arm's
+        window is ever needed, so the whole view is not converted)."""
+        return self.samples[rows, first:last].astype(np.float32) * np.float32(1.0 / 255.0)
 
 
 def hub_blob_radius(mask: np.ndarray, hub: np.ndarray, window: int = 48) -> float:
@@ -141,11 +146,13 @@ def hub_blob_radius(mask: np.ndarray, hub: np.ndarray, window: int = 48) -> floa
 
 
 def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: GroupingConfig, scale: float = 1.0,
-               max_radius: Optional[float] = None) -> PolarView:
+               max_radius: Optional[float] = None, bounds: Optional[Tuple[int, int, int, int]] = None) -> PolarView:
     """Resample the mask around the hub (one cv2.warpPolar) and find each ray's reach.
 
     `scale` is the mask's size relative to the full image (pixel parameters are converted);
-    `max_radius` limits the rays (default: to the farthest image corner).
+    `max_radius` limits the rays (default: to the farthest image corner). `bounds` (x0, y0, x1, y1),
+    the mask's bounding box, only saves time: the rays are sampled where they would be without it,
+    but not beyond the box, where the mask is empty.
     """
     height, width = mask.shape[:2]
     hub = np.asarray(hub, np.float64)
@@ -155,17 +162,23 @@ def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: Gr
         radius = min(radius, max(8.0, float(max_radius)))
     step_px = max(0.5, config.ray_step_px * scale) if scale < 1.0 else config.ray_step_px
     columns = max(4, int(math.ceil(radius / step_px)))
+    if bounds is not None:
+        x0, y0, x1, y1 = bounds
+        box = np.array([[x0, y0], [x1, y0], [x0, y1], [x1, y1]], np.float64)
+        needed = float(np.hypot(*(box - hub).T).max()) + 2.0
+        kept = max(4, min(columns, int(math.ceil(needed * columns / radius)) + 1))
+        radius, columns = radius * kept / columns, kept
     n = config.rays
     # WARP_FILL_OUTLIERS: without it warpPolar remaps with BORDER_TRANSPARENT and leaves the samples
     # beyond the image as whatever the new buffer held (results changed from run to run)
     polar = cv2.warpPolar(mask, (columns, n), (float(hub[0]), float(hub[1])), radius,
                           cv2.INTER_LINEAR + cv2.WARP_POLAR_LINEAR + cv2.WARP_FILL_OUTLIERS)
-    # OpenCV's rows turn clockwise on the screen from +u; ours turn counter-clockwise
-    polar = polar[(-np.arange(n)) % n]
+    # OpenCV's rows turn clockwise on the screen from +u; ours turn counter-clockwise: row k is its -k
+    polar = np.concatenate([polar[:1], polar[:0:-1]])
     radius_step = radius / columns
     disk_radius = max(_MIN_HUB_DISK_PX * scale, float(disk_radius))
     start = min(columns - 1, int(math.ceil(disk_radius / radius_step)))
-    binary = (polar >= 128).astype(np.uint8)
+    binary = cv2.threshold(polar, 127, 1, cv2.THRESH_BINARY)[1]  # samples >= 128
     empty = 1 - binary[:, start:]
     gap = max(1, int(round(config.ray_gap_px * scale / radius_step)))
     if gap > 1:
@@ -173,8 +186,8 @@ def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: Gr
         empty = cv2.erode(empty, np.ones((1, gap), np.uint8), anchor=(0, 0), borderType=cv2.BORDER_CONSTANT,
                           borderValue=1)
     ends = np.where(empty.any(axis=1), np.argmax(empty, axis=1), empty.shape[1])
-    return PolarView(hub=hub, disk_radius=disk_radius, step=TWO_PI / n, radius_step=radius_step,
-                     coverage=polar.astype(np.float32) * np.float32(1.0 / 255.0), binary=binary,
+    return PolarView(hub=hub, disk_radius=disk_radius, step=TWO_PI / n, radius_step=radius_step, samples=polar,
+                     binary=binary,
                      reach=(start + ends) * radius_step, image_shape=(height, width))
 
 
@@ -265,7 +278,7 @@ def _measure(arm: Arm, view: PolarView, rows: np.ndarray, first: int, region: np
     hub = view.hub
     # the region grown by one sample keeps the partial coverage of the edges (sub-pixel)
     grown = cv2.dilate(region, _KERNEL_3x3)
-    cover = view.coverage[rows, first:first + region.shape[1]] * grown
+    cover = view.coverage(rows, first, first + region.shape[1]) * grown
     rho = (first + np.arange(region.shape[1])) * view.radius_step
     total = cover.sum(axis=0)
     widths = total * rho * view.step  # px across, per radius
@@ -331,6 +344,13 @@ def _measure(arm: Arm, view: PolarView, rows: np.ndarray, first: int, region: np
 _KERNEL_3x3 = np.ones((3, 3), np.uint8)
 
 
+def _median(values: np.ndarray) -> float:
+    """np.median of a short 1-D array, without its overhead (it is called thousands of times an image)."""
+    ordered = np.sort(values)
+    n = len(ordered)
+    return float(0.5 * (ordered[(n - 1) // 2] + ordered[n // 2]))
+
+
 def _mean_width(widths: np.ndarray, start: float, stop: float) -> float:
     """The mean width between two fractions of the profile's length (at least one sample)."""
     first = int(start * len(widths))
@@ -339,7 +359,7 @@ def _mean_width(widths: np.ndarray, start: float, stop: float) -> float:
 
 def _weighted_line_fit(x: np.ndarray, y: np.ndarray) -> Tuple[float, float]:
     """(intercept, slope) of y against x by least squares."""
-    mx, my = float(x.mean()), float(y.mean())
+    mx, my = float(x.sum()) / len(x), float(y.sum()) / len(y)
     dx = x - mx
     denominator = float(dx @ dx)
     slope = float(dx @ (y - my)) / denominator if denominator > 1e-12 else 0.0
@@ -357,7 +377,7 @@ def _width_trend(rho: np.ndarray, widths: np.ndarray, rounds: int = 3) -> Option
             break
         fit = _weighted_line_fit(rho[keep], widths[keep])
         residual = widths - (fit[0] + fit[1] * rho)
-        spread = 1.4826 * float(np.median(np.abs(residual[keep]))) + 0.3
+        spread = 1.4826 * _median(np.abs(residual[keep])) + 0.3
         new_keep = residual <= 2.5 * spread
         if np.array_equal(new_keep, keep):
             break
@@ -394,7 +414,7 @@ def _robust_line(xs: np.ndarray, ys: np.ndarray, w: np.ndarray, rounds: int = 2)
         distance = np.abs((xs - centre[0]) * axis[1] - (ys - centre[1]) * axis[0])
         rms = math.sqrt(float((w[keep] * distance[keep] ** 2).sum() / w[keep].sum()))
         result = (centre, axis, rms, int(keep.sum()))
-        sigma = 1.4826 * float(np.median(distance[keep])) + 0.2
+        sigma = 1.4826 * _median(distance[keep]) + 0.2
         new_keep = distance <= 3.0 * sigma
         if new_keep.sum() < 3 or np.array_equal(new_keep, keep):
             break

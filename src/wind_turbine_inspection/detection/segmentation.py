@@ -106,12 +106,33 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     core = None
     if config.max_blue_excess < 255:
         # clouds and haze are white lit by the blue sky: grey in saturation, but bluer than the turbine
-        neutral = np.where(cv2.subtract(rgb[:, :, 2], rgb[:, :, 0]) > config.max_blue_excess, 0, 255).astype(np.uint8)
+        blue_excess = cv2.subtract(cv2.extractChannel(rgb, 2), cv2.extractChannel(rgb, 0))
+        neutral = cv2.threshold(blue_excess, config.max_blue_excess, 255, cv2.THRESH_BINARY_INV)[1]
         core = cv2.bitwise_and(mask, neutral)
     if config.max_texture > 0:
-        smooth = smooth_pixels(original, config.texture_px, config.max_texture)
+        smooth = _within_mask_box(mask, config.texture_px + 2,
+                                  lambda y0, y1, x0, x1: smooth_pixels(original[y0:y1, x0:x1], config.texture_px,
+                                                                       config.max_texture))
         core = cv2.bitwise_and(mask if core is None else core, smooth)
     return clean(mask, config, core)
+
+
+def _within_mask_box(mask: np.ndarray, margin: int, local) -> np.ndarray:
+    """A filter's result (uint8, 0 outside) computed only on the mask's bounding box grown by `margin`.
+
+    The texture test looks at a few pixels around each one, so on the box grown by more than that it
+    gives what it gives on the whole image, and outside the mask its result is never used; the sky
+    around a turbine is most of the image.
+    """
+    points = cv2.findNonZero(mask)
+    out = np.zeros(mask.shape[:2], np.uint8)
+    if points is None:
+        return out
+    x, y, w, h = cv2.boundingRect(points)
+    height, width = mask.shape[:2]
+    x0, y0, x1, y1 = max(0, x - margin), max(0, y - margin), min(width, x + w + margin), min(height, y + h + margin)
+    out[y0:y1, x0:x1] = local(y0, y1, x0, x1)
+    return out
 
 
 def smooth_pixels(rgb: np.ndarray, size: int, max_step: float) -> np.ndarray:
@@ -140,7 +161,7 @@ def smooth_pixels(rgb: np.ndarray, size: int, max_step: float) -> np.ndarray:
         else:
             mean = cv2.filter2D(step, -1, diagonal if dx == 1 else np.ascontiguousarray(diagonal[::-1]))
         best = mean if best is None else cv2.min(best, mean)
-    return np.where(best <= max_step, 255, 0).astype(np.uint8)
+    return cv2.threshold(best, max_step, 255, cv2.THRESH_BINARY_INV)[1]  # 255 where best <= max_step
 
 
 def clean(mask: np.ndarray, config: SegmentationConfig, core: Optional[np.ndarray] = None) -> np.ndarray:
@@ -206,16 +227,36 @@ def remove_speckle(mask: np.ndarray, size: int, fraction: float, core: Optional[
     are isolated.
     """
     density = cv2.blur(mask if core is None else core, (size, size))
-    solid = np.where(density >= int(round(255 * fraction)), 255, 0).astype(np.uint8)
+    solid = cv2.threshold(density, int(round(255 * fraction)) - 1, 255, cv2.THRESH_BINARY)[1]  # density >= limit
     if core is not None and grow:
         count, labels = cv2.connectedComponents(core, connectivity=8)
         if count > 1:
-            seeded = np.zeros(count, np.uint8)
-            seeded[np.unique(labels[(solid > 0) & (core > 0)])] = 255
-            seeded[0] = 0
-            solid = cv2.bitwise_or(solid, seeded[labels])
+            seeds = cv2.findNonZero(cv2.bitwise_and(solid, core))
+            if seeds is not None:
+                solid = cv2.bitwise_or(solid, _labels_in(labels, count, labels[seeds[:, 0, 1], seeds[:, 0, 0]]))
     keep = cv2.dilate(solid, np.ones((size, size), np.uint8))
     return cv2.bitwise_and(mask, keep)
+
+
+def _labels_in(labels: np.ndarray, count: int, chosen: np.ndarray) -> np.ndarray:
+    """255 where `labels` (int32, 0 = background) is one of `chosen`, else 0.
+
+    Few labels are chosen as a rule (the turbine, a cloud): one comparison each is cheaper than a
+    lookup through the whole label image (numpy converts its indices to 64 bits first).
+    """
+    chosen = np.unique(chosen)
+    chosen = chosen[chosen > 0]
+    if len(chosen) > _MAX_COMPARED_LABELS:
+        lookup = np.zeros(count, np.uint8)
+        lookup[chosen] = 255
+        return np.take(lookup, labels)
+    out = np.zeros(labels.shape, np.uint8)
+    for label in chosen:
+        out = cv2.bitwise_or(out, cv2.compare(labels, float(label), cv2.CMP_EQ))
+    return out
+
+
+_MAX_COMPARED_LABELS = 6
 
 
 def _disk(diameter: int) -> np.ndarray:
