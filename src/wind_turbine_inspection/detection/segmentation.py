@@ -32,6 +32,7 @@ import cv2
 import numpy as np
 
 from wind_turbine_inspection.detection.config import SegmentationConfig
+from wind_turbine_inspection.detection.lines import mask_roi
 
 _CONVERSIONS = {"hsv": cv2.COLOR_RGB2HSV, "lab": cv2.COLOR_RGB2LAB}
 
@@ -124,14 +125,10 @@ def _within_mask_box(mask: np.ndarray, margin: int, local) -> np.ndarray:
     gives what it gives on the whole image, and outside the mask its result is never used; the sky
     around a turbine is most of the image.
     """
-    points = cv2.findNonZero(mask)
     out = np.zeros(mask.shape[:2], np.uint8)
-    if points is None:
-        return out
-    x, y, w, h = cv2.boundingRect(points)
-    height, width = mask.shape[:2]
-    x0, y0, x1, y1 = max(0, x - margin), max(0, y - margin), min(width, x + w + margin), min(height, y + h + margin)
-    out[y0:y1, x0:x1] = local(y0, y1, x0, x1)
+    x0, y0, x1, y1 = mask_roi(mask, margin)
+    if x1 > x0 and y1 > y0:
+        out[y0:y1, x0:x1] = local(y0, y1, x0, x1)
     return out
 
 
