@@ -13,7 +13,7 @@ horizontal:                   # TRANSLATION: PI on the horizontal position -> sp
   kp: 0.6                     # 1.0 swung +-0.7 m with the command 0.3 s late and a 10 Hz pose (test_control)
   ki: 0.15
   proportional_limit: 0.5     # cruise speed between waypoints
-  limit: 2.0                  # with the integral: holds against the wind up to the tilt limit (3.5 m/s, Bebop 2 at 10 deg)
+  limit: 2.0                  # with the integral: holds against the wind up to the tilt limit (7.1 m/s, Bebop 2 at 20 deg)
   integral_limit: 1.5
 thresholds:
   altitude: 0.1               # m

@@ -34,10 +34,15 @@ command:
   # linear.x -> pitch (forward +), linear.y -> roll (left +), linear.z -> vertical speed (up +),
   # angular.z -> yaw rate (counter-clockwise +). It has no defaults of its own for the maxima and
   # uses what the drone stores, so set the driver's parameters to these values:
-  #   PilotingSettingsMaxTiltCurrent: 10, SpeedSettingsMaxVerticalSpeedCurrent: 1.0,
+  #   PilotingSettingsMaxTiltCurrent: 20, SpeedSettingsMaxVerticalSpeedCurrent: 1.0,
   #   SpeedSettingsMaxRotationSpeedCurrent: 100
   semantics: normalised_tilt
-  max_tilt_deg: 10.0
+  # 20 deg (the drone allows 5-30): at 10 deg it holds 3.5 m/s of wind, and a gust past that near the
+  # rotor carried it 2 m towards a blade (random scenario 12: 2.8 m/s with 0.7 m/s gusts); at 20 deg
+  # 7.1 m/s. The tilt is the force the drone has left against a gust, not its speed: the controller's
+  # cruise is set by control.yaml. The mission lands instead of inspecting when holding takes too
+  # much of it (mission.yaml max_wind_load).
+  max_tilt_deg: 20.0
   max_vertical_speed: 1.0
   max_yaw_rate_deg: 100.0
   # Linear drag (1/s) relating a tilt to the speed it settles at (v = g tan(tilt) / k); the built-in

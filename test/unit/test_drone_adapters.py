@@ -78,16 +78,16 @@ def test_signs_follow_rep103_for_every_driver(adapter):
 
 
 def test_bebop2_normalised_tilt_values():
-    # 10 deg max tilt, 1 m/s max climb, 100 deg/s max yaw, drag 0.5 /s
+    # 20 deg max tilt, 1 m/s max climb, 100 deg/s max yaw, drag 0.5 /s
     twist = bebop2.command(BodyVelocity(vx=1.0, vz=0.4, yaw_rate=math.radians(50)))
-    assert twist.linear_x == pytest.approx(math.degrees(math.atan(0.5 * 1.0 / GRAVITY)) / 10.0)
+    assert twist.linear_x == pytest.approx(math.degrees(math.atan(0.5 * 1.0 / GRAVITY)) / 20.0)
     assert twist.linear_z == pytest.approx(0.4)
     assert twist.angular_z == pytest.approx(0.5)
     setpoint = bebop2.interpret(twist)
     assert isinstance(setpoint, TiltSetpoint)
     # the drone flies the tilt whose steady speed is what we asked for
     assert bebop2.mapping.steady_speed(setpoint.pitch_forward) == pytest.approx(1.0)
-    assert bebop2.max_horizontal_speed == pytest.approx(GRAVITY * math.tan(math.radians(10)) / 0.5)
+    assert bebop2.max_horizontal_speed == pytest.approx(GRAVITY * math.tan(math.radians(20)) / 0.5)
 
 
 def test_ardrone2_fractions_of_its_sdk_maxima():
@@ -279,5 +279,5 @@ def test_the_hold_command_flies_the_tilt_the_hover_holds():
                                  math.sin(1.0) * hold.vx + math.cos(1.0) * hold.vy))
     assert bebop.hold_command_from_pose(attitude, yaw=0.0) == pytest.approx((hold.vx, hold.vy))
     assert bebop.hold_command(math.nan, math.radians(80.0)).vy == pytest.approx(
-        bebop.hold_command(0.0, math.radians(10.0)).vy)  # NaN is no tilt; the tilt is the drone's limit at most
+        bebop.hold_command(0.0, math.radians(bebop.config.command.max_tilt_deg)).vy)  # NaN: no tilt; at most the limit
     assert load_adapter("tum_sim").hold_command(pitch, roll_left) == BodyVelocity(vx=0.0, vy=0.0)

@@ -65,8 +65,8 @@ def test_takeoff_and_landing_state_sequence():
 def test_constant_tilt_gives_g_tan_tilt_and_the_drag_limited_speed():
     quad, t = airborne("bebop2")
     adapter = quad.adapter
-    twist = TwistCommand(linear_x=0.5)  # half of the 10 deg maximum tilt
-    tilt = math.radians(5.0)
+    twist = TwistCommand(linear_x=0.5)  # half of the maximum tilt
+    tilt = 0.5 * math.radians(adapter.config.command.max_tilt_deg)
     t = fly(quad, t, twist, 2.0)  # attitude settled (tau 0.15 s)
     assert quad.state.pitch_forward == pytest.approx(tilt, rel=1e-3)
     v0 = quad.state.velocity[0]

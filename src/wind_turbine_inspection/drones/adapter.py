@@ -81,6 +81,17 @@ class DroneAdapter:
         hold = self.hold_command(pitch, -roll)  # rolling right (positive roll) accelerates to the right
         return rotate_xy(hold.vx, hold.vy, own_yaw if yaw is None else yaw)
 
+    def tilt_load(self, attitude: Transform) -> Optional[float]:
+        """How much of its tilt limit the drone, tilted as `attitude` says (base_link in a
+        gravity-aligned frame), flies now (`NormalisedTilt.tilt_load`); None for a drone commanded by
+        velocity, whose tilt limit is its own autopilot's business, or a non-finite attitude."""
+        if not isinstance(self.mapping, NormalisedTilt):
+            return None
+        roll, pitch, _ = attitude.rpy
+        if not (math.isfinite(roll) and math.isfinite(pitch)):
+            return None
+        return self.mapping.tilt_load(pitch, -roll)
+
     def hover(self) -> TwistCommand:
         """The Twist that holds the drone where it is: all zero for every driver we know."""
         return TwistCommand()

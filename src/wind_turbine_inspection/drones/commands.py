@@ -120,6 +120,12 @@ class NormalisedTilt:
             return self.velocity_time_constant * GRAVITY * math.tan(limited)
         return one(pitch_forward), one(roll_left)
 
+    def tilt_load(self, pitch_forward: float, roll_left: float) -> float:
+        """The share of the tilt limit flown, axis by axis (the drivers clamp each fraction on its own):
+        max |tan(tilt)| / tan(max tilt), so 1 is the most horizontal force the drone may use. Hovering
+        in a steady wind it is the wind's load; at 1 a stronger gust carries the drone off."""
+        return max(abs(math.tan(pitch_forward)), abs(math.tan(roll_left))) / math.tan(self.max_tilt)
+
     def interpret(self, twist: TwistCommand) -> TiltSetpoint:
         """The drone's side: out-of-range or non-finite fractions are clamped, as the drivers do."""
         return TiltSetpoint(pitch_forward=_clamp(twist.linear_x, 1.0) * self.max_tilt,
