@@ -1,5 +1,7 @@
 # The mission executive (src/wind_turbine_inspection/control/executive.py, docs/mission.md).
 detection_altitude: 6.0            # m above the takeoff spot where the turbine is detected (paper_sim's hub height)
+view_tolerance: 2.0                # the detection view settles within 2x the waypoints' thresholds (the plan takes
+                                   # the pose at the image's stamp; gusts swing the drone +-0.4-0.7 m)
 detections_needed: 3               # consistent detections before planning
 consistency_px: 10.0               # their hubs within this of the median ...
 consistency_deg: 4.0               # ... and their blade angles within this
@@ -14,8 +16,16 @@ hold_recover_time: 1.0
 land_resend_period: 3.0
 min_battery_percent: 15.0          # below: return home and land
 max_drift_m: 1.5                   # m off the straight leg being flown (a wind the drone cannot beat): abort, land
-back_off_speed: 0.5                # m/s: an abort near the turbine backs away (BACK_OFF) ...
-back_off_time: 4.0                 # s ... for this long, on the drone's own velocity control, then lands
+# An abort near the turbine backs away (BACK_OFF), facing the rotor, then lands: with a good pose
+back_off_distance: 2.5             # m to this far behind the waypoint it was flying (timeouts.BACK_OFF caps it);
+back_off_speed: 0.5                # m/s without a pose: backwards on the drone's own velocity control ...
+back_off_time: 4.0                 # s ... for this long (0: no BACK_OFF, land where the drone is)
+# The wind's load: the share of the drone's tilt limit it flies (drones with a tilt command only)
+wind_window: 20.0                  # s of load samples looked at
+max_wind_load: 0.9                 # before INSPECT: mean + 2 sd of the load over this, land instead
+min_wind_span: 5.0                 # s of samples needed for that check
+saturation_load: 0.97              # while inspecting: at this load ...
+saturation_time: 1.5               # s ... for this long, the wind wins: abort, backing away
 timeouts:                          # s per state; running out aborts (HOLD too)
   TAKEOFF: 20.0
   CLIMB: 60.0
@@ -26,3 +36,4 @@ timeouts:                          # s per state; running out aborts (HOLD too)
   RETURN_HOME: 120.0
   LAND: 40.0
   HOLD: 15.0
+  BACK_OFF: 20.0                   # with a pose; without one back_off_time ends it

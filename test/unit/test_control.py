@@ -2,6 +2,7 @@
 in a stated time with bounded overshoot, saturation and anti-windup behave, gains are validated."""
 
 import collections
+import dataclasses
 import math
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 from wind_turbine_inspection.control.controllers import PIState, VectorPIState, p_control, pi_control, pi_control_2d
 from wind_turbine_inspection.control.gains import ControlConfig, PGains, PIGains, load_control_config
 from wind_turbine_inspection.control.waypoint_controller import Phase, PoseEstimate, Target, WaypointController
+from wind_turbine_inspection.control.wind_load import WindLoad
 from wind_turbine_inspection.drones import BodyVelocity, FlyingState, load_adapter
 from wind_turbine_inspection.geometry import Transform
 from wind_turbine_inspection.paths import config_path
@@ -192,6 +194,69 @@ def test_wind_is_rejected_by_the_integrator():
     wind = np.array([0.0, 1.5, 0.0])
     settled, trace, _ = fly_to(quad, t, target, 40.0, wind=wind)
     assert abs(trace[-1, 2] - p[1]) < CONFIG.thresholds.horizontal  # held its place against 1.5 m/s
+
+
+@pytest.mark.parametrize("name", ["bebop2", "ardrone2"])
+def test_the_tilt_load_of_a_hovering_drone_is_the_wind_over_its_top_speed(name):
+    """DroneAdapter.tilt_load: the share of the tilt limit flown; hovering in a steady wind (the
+    autopilot's hold, no speed over the ground) that is the wind over the speed the tilt limit flies."""
+    quad, t = hovering(name, yaw=0.7)
+    wind = np.array([2.0, -1.0, 0.0])  # 2 m/s along x, 1 m/s across
+    for _ in range(int(10.0 / DT)):
+        t += DT
+        quad.step(DT, t, wind)
+    load = quad.adapter.tilt_load(quad.state.pose())
+    c, s = math.cos(0.7), math.sin(0.7)
+    along, across = c * wind[0] + s * wind[1], -s * wind[0] + c * wind[1]
+    assert load == pytest.approx(max(abs(along), abs(across)) / quad.adapter.max_horizontal_speed, rel=0.02)
+    assert quad.adapter.tilt_load(Transform.from_xyz_rpy([0, 0, 0], [0.0, -math.radians(30), 0.0])) > 1.0
+    assert load_adapter("tum_sim").tilt_load(quad.state.pose()) is None  # its own autopilot's limit
+
+
+def test_the_wind_load_tells_a_gusty_wind_near_the_limit_and_a_saturation():
+    load = WindLoad(window=10.0)
+    assert load.verdict(0.9, 5.0) is None  # nothing known: no verdict
+    for k in range(200):  # 20 s at 10 Hz, mean 0.7 +-0.15: mean + 2 sd = 1.0
+        load.add(0.1 * k, 0.7 + 0.15 * math.copysign(1.0, math.sin(k)), saturation=0.97)
+    mean, sd, span = load.statistics()
+    assert mean == pytest.approx(0.7, abs=0.02) and sd == pytest.approx(0.15, abs=0.01)
+    assert span == pytest.approx(10.0, abs=0.15)
+    assert "holding took 70 %" in load.verdict(0.9, 5.0) and load.verdict(1.05, 5.0) is None
+    assert load.verdict(0.9, 15.0) is None  # a window shorter than asked for cannot tell
+    assert load.saturated_for(20.0) == 0.0
+    for k in range(11):
+        load.add(20.0 + 0.1 * k, 1.0, saturation=0.97)
+    assert load.saturated_for(21.0) == pytest.approx(1.0)
+    load.add(21.1, None, saturation=0.97)  # the tilt unknown: the run ends
+    assert load.saturated_for(21.1) == 0.0
+
+
+def test_a_view_target_settles_within_its_looser_tolerance():
+    """The detection view (Target.tolerance 2): a drone held 0.25 m off it settles there in a few
+    seconds; a photo waypoint (tolerance 1) does not, until its patience widens the thresholds."""
+    for tolerance, settles in ((2.0, True), (1.0, False)):
+        controller = WaypointController(CONFIG)
+        target = Target((0.0, 0.0, 5.0), 0.0, tolerance=tolerance)
+        pose = PoseEstimate((0.25, 0.0, 5.0 - 0.15), 0.0, 0.0)  # 0.25 m across, 0.15 m low
+        phases = [controller.step(dataclasses.replace(pose, stamp=0.05 * k), target, 0.05 * k, 0.05)[1]
+                  for k in range(200)]
+        assert (Phase.SETTLED in phases) is settles, tolerance
+
+
+def test_flying_direct_uses_the_full_limit_and_keeps_the_wind_estimate():
+    """BACK_OFF's controller: 3 m from the goal it asks for 1.8 m/s (the waypoint FSM cruises at 0.5),
+    and far from the goal it does not wind the wind estimate up."""
+    controller = WaypointController(CONFIG)
+    controller.preload_wind((0.6, 0.0))
+    pose, goal = PoseEstimate((0.0, 0.0, 5.0), 0.0, 0.0), Target((-3.0, 0.0, 5.0), 0.0)
+    command, errors = controller.fly_direct(pose, goal, 0.05)
+    assert errors.horizontal == pytest.approx(3.0)
+    assert command.vx == pytest.approx(-CONFIG.horizontal.kp * 3.0 + 0.6) and abs(command.vy) < 1e-9
+    for _ in range(100):
+        controller.fly_direct(pose, goal, 0.05)
+    assert controller.wind_command == pytest.approx([0.6, 0.0])
+    cruise, _, _ = WaypointController(CONFIG).step(pose, goal, 0.0, 0.05)
+    assert math.hypot(cruise.vx, cruise.vy) <= CONFIG.horizontal.p_limit + 1e-9
 
 
 @pytest.mark.parametrize("name", ["bebop2", "ardrone2"])

@@ -340,6 +340,111 @@ def test_an_abort_near_the_turbine_backs_away_before_landing():
     world.run_until(State.DONE)
 
 
+def fly_commands(world, seconds, stop_at=State.BACK_OFF, **extra):
+    """Tick with the drone flying each command exactly (world frame), while the state is `stop_at`."""
+    out = world.outputs[-1]
+    end = world.now + seconds
+    while out.state is stop_at and world.now < end:
+        if out.command is not None:
+            c, s = math.cos(world.yaw), math.sin(world.yaw)
+            vx, vy = out.command.vx, out.command.vy
+            x, y, z = world.position
+            world.position = (x + (c * vx - s * vy) * DT, y + (s * vx + c * vy) * DT, z + out.command.vz * DT)
+        out = world.tick(**extra)
+    return out
+
+
+def at_the_first_waypoint(world):
+    """Inspecting, the first waypoint reached: the next leg starts there."""
+    inspecting(world)
+    while world.tick().reached != 0:
+        assert world.now < 200.0
+    assert world.outputs[-1].state is State.INSPECT
+
+
+def test_with_a_pose_the_back_off_flies_until_the_distance_is_regained():
+    """Random scenario 12: the wind carried the drone 2 m past its waypoint towards the rotor; 4 s
+    backwards at 0.5 m/s did not bring it back, and it passed 1.28 m from a blade. With a good pose
+    BACK_OFF flies (at the controller's full limit) to back_off_distance behind the waypoint."""
+    mission = load_mission_config()
+    world = World(executive())
+    at_the_first_waypoint(world)
+    waypoint = PLAN[1]
+    world.blown = -2.0  # towards what the camera faces (the waypoint's yaw is pi: -x is ahead)
+    world.tick()
+    out = world.tick()
+    assert out.state is State.BACK_OFF and "blown 2.0 m" in world.ex.abort_reason
+    world.blown = 0.0
+    first = out.command
+    assert first.vx < -1.0  # backwards, and faster than the blind back-off's 0.5 m/s
+    began = world.now
+    out = fly_commands(world, 30.0)
+    assert out.state is State.LAND and "backed away" in out.message, out.message
+    assert world.now - began < mission.timeout("BACK_OFF")
+    behind = (world.position[0] - waypoint.position[0]) * -math.cos(waypoint.yaw)  # along -heading
+    assert behind >= mission.back_off_distance - load_control_config().thresholds.horizontal - 1e-6
+    assert abs(world.position[2] - waypoint.position[2]) < 0.2
+
+
+@pytest.mark.parametrize("case", ["stuck", "map restarted"])
+def test_a_back_off_that_cannot_regain_its_distance_still_ends_in_a_landing(case):
+    world = World(executive())
+    at_the_first_waypoint(world)
+    world.blown = -2.0
+    world.tick()
+    assert world.tick().state is State.BACK_OFF
+    world.blown = 0.0
+    if case == "stuck":  # the wind wins: the drone does not move whatever it is told
+        for _ in range(int(25.0 / DT)):
+            out = world.tick()
+            if out.state is not State.BACK_OFF:
+                break
+        assert out.state is State.LAND and "BACK_OFF timed out after 20 s" in out.transition, out.transition
+        assert "landing not confirmed" not in out.message  # the BACK_OFF timeout is not the landing's
+    else:  # the goal was in the old map: backwards blind for back_off_time, as without a pose
+        out = world.tick(map_epoch=1)
+        assert out.state is State.BACK_OFF and out.command.vx == pytest.approx(-0.5, abs=0.3)
+        out = fly_commands(world, 10.0, map_epoch=1)
+        assert out.state is State.LAND and "without a pose" in out.message, out.message
+
+
+def test_a_wind_too_strong_for_the_drone_lands_instead_of_inspecting():
+    """Holding at the detection view took 85 % of the tilt limit with gusts of +-10 %: the gusts
+    would reach the limit near the rotor. The plan is not flown; the drone lands where it is, far from
+    the turbine. A moderate wind flies."""
+    for load, inspects in ((0.85, False), (0.4, True)):
+        world = World(executive())
+        world.tick(start=True)
+        world.run_until(State.CLIMB)
+        gusty = iter(load + 0.1 * math.sin(0.3 * k) for k in range(100000)).__next__
+        while world.outputs[-1].state is not State.DETECT:
+            world.tick(tilt_load=gusty())
+        for _ in range(int(6.0 / DT)):  # hold the view a while before the detections come
+            world.tick(tilt_load=gusty())
+        for _ in range(3):
+            world.tick(detection=DETECTED, tilt_load=gusty())
+        out = world.tick(plan=PLAN, tilt_load=gusty())
+        if inspects:
+            assert out.state is State.INSPECT
+        else:
+            assert out.state is State.LAND and State.BACK_OFF not in [o.state for o in world.outputs]
+            assert "the wind is too strong to inspect safely: holding took 85 %" in world.ex.abort_reason
+
+
+def test_at_the_tilt_limit_while_inspecting_the_drone_backs_away():
+    mission = load_mission_config()
+    world = World(executive())
+    inspecting(world)
+    world.tick(tilt_load=0.99)
+    for _ in range(int(mission.saturation_time / DT) - 2):
+        assert world.tick(tilt_load=1.0).state is State.INSPECT
+    world.tick(tilt_load=0.5)  # a moment off the limit starts the count again
+    for _ in range(int(mission.saturation_time / DT) - 2):
+        assert world.tick(tilt_load=1.0).state is State.INSPECT
+    world.run_until(State.BACK_OFF, 1.0, tilt_load=1.0)
+    assert "at the tilt limit for 1.5 s" in world.ex.abort_reason
+
+
 @pytest.mark.parametrize("where", ["climbing", "operator during back-off", "back_off_time 0"])
 def test_far_from_the_turbine_or_told_to_an_abort_lands_at_once(where):
     world = World(executive(timeouts={"HOLD": 2.0}, back_off_time=0.0 if where == "back_off_time 0" else 4.0))

@@ -52,13 +52,14 @@ class VectorPIState:
 
 
 def pi_control_2d(error: np.ndarray, state: VectorPIState, gains: PIGains, dt: float, stalled: bool = False,
-                  across: Optional[np.ndarray] = None):
+                  across: Optional[np.ndarray] = None, learn: bool = True):
     """The horizontal PI on a 2-vector error: saturates the vector's norm, so the direction is kept.
 
     While the proportional part cruises (saturated) the integral is frozen, so a long leg does not
     wind it up, unless `stalled`: the drone makes no headway (a wind stronger than the cruise
     command), and only the integral can give it more. `across`, the part of the error across the
-    leg flown, is integrated while cruising too: a cross wind is no step to wind up on."""
+    leg flown, is integrated while cruising too: a cross wind is no step to wind up on. `learn`
+    False: the integral is used as it is and not changed."""
     error = np.asarray(error, dtype=float)
     if not (np.all(np.isfinite(error)) and math.isfinite(dt)) or dt < 0:
         return np.zeros(2), state
@@ -69,7 +70,7 @@ def pi_control_2d(error: np.ndarray, state: VectorPIState, gains: PIGains, dt: f
         proportional *= gains.p_limit / np.linalg.norm(proportional)
     unsaturated = proportional + gains.ki * integral
     free = error if (stalled or not cruising) else (None if across is None else np.asarray(across, dtype=float))
-    if free is not None and np.all(np.isfinite(free)) and (
+    if learn and free is not None and np.all(np.isfinite(free)) and (
             np.linalg.norm(unsaturated) < gains.limit or float(unsaturated @ free) < 0):
         integral += free * dt
     if gains.ki > 0:

@@ -4,9 +4,11 @@ IDLE -> TAKEOFF -> CLIMB -> DETECT (N consistent detections; SEARCH within limit
 not found) -> PLAN -> INSPECT (the waypoint state machine over the plan, a photo at every capture
 waypoint once settled) -> RETURN_HOME -> LAND -> DONE. HOLD (hover, zero command) while the pose is
 stale or the localisation lost or the drone's state silent, and back once they recover; ABORT ->
-LAND on a timeout, a failed plan, a lost search, low battery or an operator's abort (ABORT ->
-BACK_OFF -> LAND near the turbine: backwards for a few seconds first); EMERGENCY on request (motors
-cut). Every waiting state has a timeout.
+LAND on a timeout, a failed plan, a lost search, low battery, an operator's abort, or a wind too
+strong for the drone (its load before INSPECT, or the tilt limit reached while inspecting; ABORT ->
+BACK_OFF -> LAND near the turbine: away from the rotor first, to a distance behind the waypoint with
+a pose, backwards for a few seconds without one); EMERGENCY on request (motors cut). Every waiting
+state has a timeout.
 
 `Executive.step(inputs)` is pure in its inputs and the executive's own memory: the node feeds it the
 clock, the drone's flying state, the pose, and the answers to the requests it made; it returns the
@@ -26,6 +28,7 @@ import numpy as np
 from wind_turbine_inspection.control.gains import ControlConfig
 from wind_turbine_inspection.control.mission_config import MissionConfig
 from wind_turbine_inspection.control.waypoint_controller import Errors, Phase, PoseEstimate, Target, WaypointController
+from wind_turbine_inspection.control.wind_load import WindLoad
 from wind_turbine_inspection.drones.commands import BodyVelocity
 from wind_turbine_inspection.drones.flying_state import FlyingState
 from wind_turbine_inspection.geometry import distance_to_segment, rotate_xy
@@ -89,6 +92,8 @@ class Inputs:
     # the command (world frame, m/s) that holds the drone as the autopilot's hover holds it now
     # (DroneAdapter.hold_command from its tilt), None when the drone is not in the autopilot's hover
     hover_hold: Optional[Tuple[float, float]] = None
+    # the share of its tilt limit the drone flies now (DroneAdapter.tilt_load), None when unknown
+    tilt_load: Optional[float] = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -151,6 +156,9 @@ class Executive:
         self.leg: Optional[Tuple[np.ndarray, np.ndarray]] = None  # (where the drone began, the target)
         self.wind_preloaded = False  # the controller's wind estimate started from the hover's tilt
         self.last_yaw: Optional[float] = None  # the heading of the last pose flown with (BACK_OFF without one)
+        self.wind_load = WindLoad(mission.wind_window)
+        self.back_off_goal: Optional[Target] = None  # where BACK_OFF flies with a pose (None: backwards blind)
+        self.back_off_blind = 0.0  # s BACK_OFF has flown without a pose
 
     # --- the tick -------------------------------------------------------------------------------
 
@@ -189,6 +197,9 @@ class Executive:
         elif self.state in FLYING_STATES or self.state is State.HOLD:
             self._supervise(i, pose_ok, go)
 
+        if self.state in (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN, State.INSPECT):
+            self.wind_load.add(i.now, i.tilt_load, self.mission.saturation_load)
+
         # --- the state's own work -----------------------------------------------------------------
         command: Optional[BodyVelocity] = None
         errors: Optional[Errors] = None
@@ -207,7 +218,7 @@ class Executive:
                 # again and has no plan it can trust, so it flies home (the map origin is the takeoff
                 # spot) at its present altitude and lands.
                 self.abort_reason = "the mission restarted while the drone was flying"
-                self.home = Target((0.0, 0.0, i.pose.position[2]), i.pose.yaw)
+                self.home = Target((0.0, 0.0, i.pose.position[2]), i.pose.yaw, tolerance=self.mission.view_tolerance)
                 go(State.RETURN_HOME, "the drone is already flying (mission restarted): returning home to land")
             elif (i.start or self.auto_start) and i.flying_state is FlyingState.LANDED:
                 go(State.TAKEOFF, "start")
@@ -222,11 +233,7 @@ class Executive:
         elif state in FLYING_STATES:
             command, errors, substate = self._fly(i, dt, go, actions)
         if self.state is State.BACK_OFF:
-            if i.flying_state is FlyingState.LANDED or i.now - self.entered >= self.mission.back_off_time:
-                go(State.LAND, f"abort: {self.abort_reason}; backed away")
-            else:  # the camera faces the rotor: backwards, holding against the wind as the controller did
-                command = back_off_command(self.mission.back_off_speed, self.controller.wind_command,
-                                           i.pose.yaw if i.pose is not None and i.pose.is_finite() else self.last_yaw)
+            command = self._back_off(i, pose_ok, dt, go)
         if self.state is State.LAND:
             if i.flying_state is FlyingState.LANDED:
                 suffix = f" ({self.abort_reason})" if self.abort_reason else ""
@@ -234,24 +241,61 @@ class Executive:
             elif i.now - self.last_land_sent >= self.mission.land_resend_period or self.last_land_sent < self.entered:
                 actions.append((Action.LAND, None))  # at once, then again until the drone reports landed
                 self.last_land_sent = i.now
-                if timed_out:
-                    self.message = f"landing not confirmed after {timeout:g} s: still sending land"
+                land_timeout = self.mission.timeout("LAND")
+                if i.now - self.entered > land_timeout:  # (not another state's timeout that led here)
+                    self.message = f"landing not confirmed after {land_timeout:g} s: still sending land"
         return Outputs(state=self.state, substate=substate, command=command, actions=tuple(actions),
                        waypoint_index=self.index, waypoint_count=len(self.plan), errors=errors,
                        message=self.message, transition="; ".join(transitions) or None, reached=self.reached)
 
     # --- supervision --------------------------------------------------------------------------------
 
-    def _abort(self, go, reason: str) -> None:
+    def _abort(self, go, reason: str, map_kept: bool = True) -> None:
         """ABORT, then LAND; near the turbine (inspecting, or holding from it) BACK_OFF first, since the
-        pose that put the drone there may be what failed, and straight down passes the lower blades."""
+        pose that put the drone there may be what failed, and straight down passes the lower blades.
+        map_kept: the map the targets are in still holds (False: BACK_OFF flies blind)."""
         self.abort_reason = self.abort_reason or reason
         near = self.state is State.INSPECT or (self.state is State.HOLD and self.resume_state is State.INSPECT)
         go(State.ABORT, reason)
         if near and self.mission.back_off_time > 0:
+            self.back_off_goal, self.back_off_blind = None, 0.0
+            if map_kept and self.target is not None:
+                # behind the waypoint being flown, facing the rotor as it did: a drone carried past
+                # its waypoint towards the rotor gets back that much more
+                yaw = self.target.yaw
+                x, y, z = self.target.position
+                d = self.mission.back_off_distance
+                self.back_off_goal = Target((x - d * math.cos(yaw), y - d * math.sin(yaw), z), yaw)
             go(State.BACK_OFF, f"abort: {reason}; backing away from the turbine before landing")
         else:
             go(State.LAND, f"abort: {reason}")
+
+    def _back_off(self, i: Inputs, pose_ok: bool, dt: float, go) -> Optional[BodyVelocity]:
+        """BACK_OFF's tick: to the goal behind the waypoint while the pose is good (the BACK_OFF timeout
+        caps it), else backwards blind, holding against the wind as the controller did, for
+        `back_off_time` in all; then LAND."""
+        if i.flying_state is FlyingState.LANDED:
+            go(State.LAND, f"abort: {self.abort_reason}; on the ground")
+            return None
+        if self.map_epoch is not None and i.map_epoch != self.map_epoch:
+            self.map_epoch, self.back_off_goal = i.map_epoch, None  # a new map: the goal is gone
+        goal = self.back_off_goal
+        if goal is not None and pose_ok:
+            command, errors = self.controller.fly_direct(i.pose, goal, dt)
+            # how far past the goal, away from the rotor, the drone is (the goal - drone along the heading)
+            beyond = errors.horizontal_world[0] * math.cos(goal.yaw) + errors.horizontal_world[1] * math.sin(goal.yaw)
+            if beyond >= -self.control.thresholds.horizontal:
+                go(State.LAND, f"abort: {self.abort_reason}; backed away "
+                               f"{self.mission.back_off_distance + beyond:.1f} m behind the waypoint")
+                return None
+            self.message = f"backing away: {-beyond:.1f} m to go"
+            return command
+        self.back_off_blind += dt
+        if self.back_off_blind >= self.mission.back_off_time:
+            go(State.LAND, f"abort: {self.abort_reason}; backed away {self.back_off_blind:.0f} s without a pose")
+            return None
+        return back_off_command(self.mission.back_off_speed, self.controller.wind_command,
+                                i.pose.yaw if i.pose is not None and i.pose.is_finite() else self.last_yaw)
 
     def _supervise(self, i: Inputs, pose_ok: bool, go) -> None:
         if self.map_epoch is None:
@@ -260,7 +304,7 @@ class Executive:
             # The SLAM started a new map (reset, or the node restarted): home and the plan were in the
             # old one, so nothing can be flown to; land (backing away first when inspecting).
             self.map_epoch = i.map_epoch
-            self._abort(go, "the SLAM map started over: the plan's frame is gone")
+            self._abort(go, "the SLAM map started over: the plan's frame is gone", map_kept=False)
             return
         if i.flying_state in (FlyingState.LANDED,) and self.state in FLYING_STATES:
             self.abort_reason = self.abort_reason or "the drone landed by itself"
@@ -314,7 +358,8 @@ class Executive:
             ground = self.ground or PoseEstimate((pose.position[0], pose.position[1], pose.position[2] - 1.0),
                                                  pose.yaw, pose.stamp)
             self.home = Target((ground.position[0], ground.position[1],
-                                ground.position[2] + self.mission.detection_altitude), ground.yaw)
+                                ground.position[2] + self.mission.detection_altitude), ground.yaw,
+                               tolerance=self.mission.view_tolerance)
         if state is State.CLIMB:
             self.target = self.home
         if state is State.INSPECT:
@@ -333,6 +378,10 @@ class Executive:
         if drift > self.mission.max_drift_m:
             self._abort(go, f"blown {drift:.1f} m off its course (more wind than the drone can fly against?)")
             return None, None, ""
+        saturated = self.wind_load.saturated_for(i.now)
+        if state is State.INSPECT and saturated >= self.mission.saturation_time:
+            self._abort(go, f"at the tilt limit for {saturated:.1f} s: the wind is stronger than the drone")
+            return None, None, ""
         command, phase, errors = self.controller.step(pose, self.target, i.now, dt)
         settled = phase is Phase.SETTLED
 
@@ -348,8 +397,11 @@ class Executive:
         elif state is State.PLAN:
             if i.plan is not None:
                 self.plan, self.index, self.captured = tuple(i.plan), 0, set()
+                too_windy = self.wind_load.verdict(self.mission.max_wind_load, self.mission.min_wind_span)
                 if not self.plan:
                     self._abort(go, "the planner returned an empty plan")
+                elif too_windy:
+                    self._abort(go, too_windy)
                 else:
                     go(State.INSPECT, f"plan of {len(self.plan)} waypoints")
             elif i.plan_error is not None:
@@ -433,10 +485,11 @@ class Executive:
         m, home = self.mission, self.home
         yaw = math.radians(m.search_yaw_deg)
         ground_z = home.position[2] - m.detection_altitude
-        targets = [Target(home.position, home.yaw + yaw), Target(home.position, home.yaw - yaw)]
+        view = m.view_tolerance
+        targets = [Target(home.position, home.yaw + yaw, view), Target(home.position, home.yaw - yaw, view)]
         for dz in (m.search_altitude_step, -m.search_altitude_step, 2 * m.search_altitude_step):
             z = home.position[2] + dz
             if m.search_min_altitude <= z - ground_z <= m.search_max_altitude:
-                targets.append(Target((home.position[0], home.position[1], z), home.yaw))
+                targets.append(Target((home.position[0], home.position[1], z), home.yaw, view))
         self.search_targets = targets
 

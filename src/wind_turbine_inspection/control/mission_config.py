@@ -12,12 +12,15 @@ from wind_turbine_inspection.schema import load_yaml, require
 
 # Every state that waits on something has a timeout (s); the executive aborts when it runs out.
 DEFAULT_TIMEOUTS = {"TAKEOFF": 20.0, "CLIMB": 60.0, "SEARCH": 120.0, "DETECT": 20.0, "PLAN": 10.0,
-                    "INSPECT": 900.0, "RETURN_HOME": 120.0, "LAND": 40.0, "HOLD": 15.0}
+                    "INSPECT": 900.0, "RETURN_HOME": 120.0, "LAND": 40.0, "HOLD": 15.0, "BACK_OFF": 20.0}
 
 
 @dataclasses.dataclass(frozen=True)
 class MissionConfig:
     detection_altitude: float = 6.0  # m above the takeoff spot where the turbine is detected
+    # the detection view (CLIMB, SEARCH) settles within this multiple of the waypoints' thresholds:
+    # the planner takes the pose at the image's stamp, so the view need not be precise
+    view_tolerance: float = 2.0
     detections_needed: int = 3  # consistent detections before planning
     consistency_px: float = 10.0  # hub pixels of the consistent detections within this of their median
     consistency_deg: float = 4.0  # and blade angles within this
@@ -32,15 +35,25 @@ class MissionConfig:
     land_resend_period: float = 3.0  # s between land commands until the drone reports landed
     min_battery_percent: float = 15.0  # below: return home and land
     max_drift_m: float = 1.5  # farther than this off the leg flown (the wind wins): abort and land
-    # an abort near the turbine (INSPECT, or HOLD from it) first backs away, facing the rotor, on the
-    # drone's own velocity control (no pose needed), then lands: not straight down past the blades
-    back_off_speed: float = 0.5  # m/s backwards
-    back_off_time: float = 4.0  # s; 0: land where the drone is
+    # an abort near the turbine (INSPECT, or HOLD from it) first backs away, facing the rotor, then
+    # lands: not straight down past the blades. With a good pose it flies to `back_off_distance`
+    # behind the waypoint it was flying (the BACK_OFF timeout caps it); without one it flies
+    # backwards on the drone's own velocity control for `back_off_time`
+    back_off_speed: float = 0.5  # m/s backwards, without a pose
+    back_off_time: float = 4.0  # s, without a pose; 0: no BACK_OFF, land where the drone is
+    back_off_distance: float = 2.5  # m behind the waypoint (farther from the rotor), with a pose
+    # the wind's load (control/wind_load.py: the share of the tilt limit flown)
+    wind_window: float = 20.0  # s of load samples the checks look at
+    max_wind_load: float = 0.9  # before INSPECT: mean + 2 sd of the load above this: land instead
+    min_wind_span: float = 5.0  # s of samples that check needs (fewer: it cannot tell, and passes)
+    saturation_load: float = 0.97  # while inspecting, a load at or above this ...
+    saturation_time: float = 1.5  # ... for this long: the wind wins, abort (backing away)
     timeouts: Dict[str, float] = dataclasses.field(default_factory=lambda: dict(DEFAULT_TIMEOUTS))
 
     def validate(self) -> None:
         require(self.detection_altitude > 0.5, "detection_altitude", "must be > 0.5 m")
         require(self.detections_needed >= 1, "detections_needed", "must be >= 1")
+        require(1.0 <= self.view_tolerance <= 10.0, "view_tolerance", "must be within 1..10")
         require(self.consistency_px > 0 and self.consistency_deg > 0, "consistency_px", "must be > 0")
         require(self.failed_detections_before_search >= 1, "failed_detections_before_search", "must be >= 1")
         require(self.search_min_altitude < self.search_max_altitude, "search_max_altitude",
@@ -50,6 +63,12 @@ class MissionConfig:
         require(self.max_drift_m > 0, "max_drift_m", "must be > 0")
         require(0.0 < self.back_off_speed <= 2.0, "back_off_speed", "must be within (0, 2] m/s")
         require(0.0 <= self.back_off_time <= 30.0, "back_off_time", "must be within 0..30 s")
+        require(0.0 < self.back_off_distance <= 20.0, "back_off_distance", "must be within (0, 20] m")
+        require(self.wind_window > 0 and self.min_wind_span >= 0, "wind_window", "must be > 0 (min_wind_span >= 0)")
+        require(self.min_wind_span <= self.wind_window, "min_wind_span", "must be within the wind_window")
+        require(0.0 < self.max_wind_load <= 2.0, "max_wind_load", "must be within (0, 2]")
+        require(0.0 < self.saturation_load <= 1.0, "saturation_load", "must be within (0, 1]")
+        require(self.saturation_time > 0, "saturation_time", "must be > 0 s")
         require(0.0 <= self.min_battery_percent < 100.0, "min_battery_percent", "must be within 0..100")
         for state, seconds in self.timeouts.items():
             require(state in DEFAULT_TIMEOUTS, f"timeouts.{state}",

@@ -6,7 +6,9 @@ threshold), with the drone having moved less than a threshold over that time (it
 through): a gust that lifts a single sample past 15 cm does not restart the wait, which in gusty
 wind never ended. A waypoint
 not settled after `patience` s of TRANSLATION has its thresholds widened, linearly up to twice
-themselves at twice that time (`tolerance`, logged with each waypoint reached).
+themselves at twice that time (`tolerance`, logged with each waypoint reached). A target may
+settle within a multiple of the altitude and horizontal thresholds (`Target.tolerance`: the
+detection view, which needs no photo's precision).
 
 On a leg the horizontal PI sees the along-track error limited to what saturates the cruise and the
 cross-track error whole, so a cross wind is corrected as the drone cruises (`_track_error`).
@@ -65,6 +67,11 @@ class PoseEstimate:
 class Target:
     position: Tuple[float, float, float]
     yaw: float
+    # the multiple of the altitude and horizontal thresholds this target settles within: 1 for the
+    # photos; a view (the detection's) may be looser, since the planner takes the camera's pose at
+    # the image's stamp, and in gusts of 0.7 m/s the drone swings +-0.4-0.7 m (random scenario 14's
+    # climb never settled within 0.3 m)
+    tolerance: float = 1.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -150,7 +157,7 @@ class WaypointController:
             self._progress = (distance, now)
         return now - self._progress[1] > _STALL_S
 
-    def _inside_on_average(self, e: Errors, now: float, yaw_threshold: float) -> bool:
+    def _inside_on_average(self, e: Errors, now: float, yaw_threshold: float, scale: float) -> bool:
         """The three errors inside their thresholds on average over the last settle time and now, and
         the drone not moving on (it moved less than a threshold)."""
         t = self.config.thresholds
@@ -160,7 +167,8 @@ class WaypointController:
             self._translation_since = now
         waited = now - self._translation_since
         self.tolerance = 1.0 if t.patience <= 0 else 1.0 + min(1.0, max(0.0, waited / t.patience - 1.0))
-        altitude, yaw, horizontal = (self.tolerance * x for x in (t.altitude, yaw_threshold, t.horizontal))
+        yaw = self.tolerance * yaw_threshold
+        altitude, horizontal = (scale * self.tolerance * x for x in (t.altitude, t.horizontal))
         self._window.append((now, abs(e.z), abs(e.yaw), e.horizontal, e.z, *e.horizontal_world))
         while now - self._window[0][0] > t.settle_time:
             self._window.popleft()
@@ -175,6 +183,20 @@ class WaypointController:
         still = abs(moved[0]) < altitude and math.hypot(moved[1], moved[2]) < horizontal
         return bool(still and mean[0] < altitude and mean[1] < yaw and mean[2] < horizontal)
 
+    def fly_direct(self, pose: PoseEstimate, target: Target, dt: float) -> Tuple[BodyVelocity, Errors]:
+        """Straight at the target with no phases and no cruise limit: the horizontal PI up to its full
+        limit (the wind estimate kept), the altitude P and the yaw PI together. For BACK_OFF, where
+        getting away from the rotor in a gust beats a smooth cruise; not for the inspection itself."""
+        e = Errors.between(pose, target)
+        cruise = self.config.horizontal
+        gains = dataclasses.replace(cruise, proportional_limit=0.0)  # 0: the full limit
+        near = cruise.kp * e.horizontal < cruise.p_limit  # the wind is learnt near the target only, as in step
+        world, self._xy_state = pi_control_2d(np.array(e.horizontal_world), self._xy_state, gains, dt, learn=near)
+        yaw_rate, self._yaw_state = pi_control(e.yaw, self._yaw_state, self.config.yaw, dt)
+        vx, vy = rotate_xy(float(world[0]), float(world[1]), -pose.yaw)
+        return BodyVelocity(vx=float(vx), vy=float(vy), vz=float(p_control(e.z, self.config.altitude)),
+                            yaw_rate=float(yaw_rate)), e
+
     def step(self, pose: PoseEstimate, target: Target, now: float, dt: float) -> Tuple[BodyVelocity, Phase, Errors]:
         t = self.config.thresholds
         e = Errors.between(pose, target)
@@ -182,13 +204,14 @@ class WaypointController:
             self._station = np.asarray(pose.position[:2], dtype=float)
         yaw_threshold = math.radians(t.yaw_deg)
         fall = self.config.fallback_factor
-        z_ok, yaw_ok = abs(e.z) < t.altitude, abs(e.yaw) < yaw_threshold
+        altitude, horizontal = target.tolerance * t.altitude, target.tolerance * t.horizontal
+        z_ok, yaw_ok = abs(e.z) < altitude, abs(e.yaw) < yaw_threshold
 
         # transitions (at most one step back, or forward one phase per tick)
         if self.phase is Phase.ALTITUDE:
             if z_ok:
                 self._enter(Phase.ROTATION)
-        elif abs(e.z) > fall * t.altitude:
+        elif abs(e.z) > fall * altitude:
             self._enter(Phase.ALTITUDE)
         elif self.phase is Phase.ROTATION:
             if yaw_ok:
@@ -196,9 +219,9 @@ class WaypointController:
         elif abs(e.yaw) > fall * yaw_threshold:
             self._enter(Phase.ROTATION)
         elif self.phase in (Phase.TRANSLATION, Phase.SETTLED):
-            if self._inside_on_average(e, now, yaw_threshold):
+            if self._inside_on_average(e, now, yaw_threshold, target.tolerance):
                 self.phase = Phase.SETTLED
-            elif self.phase is Phase.SETTLED and e.horizontal > fall * t.horizontal:
+            elif self.phase is Phase.SETTLED and e.horizontal > fall * horizontal:
                 self.phase = Phase.TRANSLATION
 
         # outputs
