@@ -204,15 +204,18 @@ def test_low_battery_returns_home():
 
 
 def test_a_drone_blown_off_its_course_aborts_and_lands():
+    """At the detection view, far from the turbine, gusts may swing the drone up to max_drift_far_m
+    (3 m); near it (inspecting) max_drift_m (1.5 m): test_with_a_pose_the_back_off_flies_..."""
     world = World(executive())
     fly_to_detect(world)
-    world.blown = 1.0
-    assert world.tick().state is State.DETECT  # within max_drift_m (1.5 m)
-    world.blown = 2.0
+    world.blown = 2.5
+    assert world.tick().state is State.DETECT
+    assert world.tick().state is State.DETECT  # 2.5 m: within the far limit
+    world.blown = 3.5
     assert world.tick().state is State.DETECT  # (the drone moves after the tick)
     out = world.tick()
     assert out.state is State.LAND and out.command is None
-    assert "blown 2.0 m off its course" in world.ex.abort_reason
+    assert "blown 3.5 m off its course" in world.ex.abort_reason
 
 
 def test_the_l_shaped_leg_of_the_waypoint_fsm_is_not_drift():
@@ -234,11 +237,11 @@ def test_a_hover_drifting_in_hold_aborts_and_lands():
     fly_to_detect(world)
     world.state_silent = True
     assert world.tick().state is State.HOLD
-    world.position = (world.position[0] - 1.0, world.position[1], world.position[2])
-    assert world.tick().state is State.HOLD
-    world.position = (world.position[0] - 1.0, world.position[1], world.position[2])
+    world.position = (world.position[0] - 2.0, world.position[1], world.position[2])
+    assert world.tick().state is State.HOLD  # 2 m: within the far limit (held from DETECT)
+    world.position = (world.position[0] - 1.5, world.position[1], world.position[2])
     out = world.tick()
-    assert out.state is State.LAND and "drifted 2.0 m while holding" in world.ex.abort_reason
+    assert out.state is State.LAND and "drifted 3.5 m while holding" in world.ex.abort_reason
 
 
 def test_the_drone_landing_by_itself_ends_the_mission():

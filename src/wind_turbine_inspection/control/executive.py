@@ -197,8 +197,9 @@ class Executive:
         elif self.state in FLYING_STATES or self.state is State.HOLD:
             self._supervise(i, pose_ok, go)
 
-        if self.state in (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN, State.INSPECT):
-            self.wind_load.add(i.now, i.tilt_load, self.mission.saturation_load)
+        # the load while our command holds the drone (another state's ends a run at the tilt limit)
+        flown = self.state in (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN, State.INSPECT)
+        self.wind_load.add(i.now, i.tilt_load if flown else None, self.mission.saturation_load)
 
         # --- the state's own work -----------------------------------------------------------------
         command: Optional[BodyVelocity] = None
@@ -333,7 +334,7 @@ class Executive:
                 self.good_since = None
                 self.message = f"holding: {problem}"
                 drift = self._drift(i.pose) if pose_ok and self.target is not None else 0.0
-                if drift > self.mission.max_drift_m:
+                if drift > self._drift_limit(self.resume_state):
                     self._abort(go, f"drifted {drift:.1f} m while holding ({problem})")
                     return
                 if i.now - self.entered > self.mission.timeout("HOLD"):
@@ -375,7 +376,7 @@ class Executive:
             self.controller.preload_wind(i.hover_hold)
             self.wind_preloaded = True
         drift = self._drift(pose)
-        if drift > self.mission.max_drift_m:
+        if drift > self._drift_limit(state):
             self._abort(go, f"blown {drift:.1f} m off its course (more wind than the drone can fly against?)")
             return None, None, ""
         saturated = self.wind_load.saturated_for(i.now)
@@ -426,6 +427,13 @@ class Executive:
             self.reached = homes[-1] if homes else None
             go(State.LAND, "home")
         return command, errors, phase.value
+
+    def _drift_limit(self, state: Optional[State]) -> float:
+        """How far off its leg the drone may be: `max_drift_m` near the turbine, `max_drift_far_m` at
+        the detection view and on the way up to it (8-14 m from the hub), where gusts of 0.7 m/s
+        swing the drone by 1-1.5 m (random scenario 14 aborted its climb at 1.5 m) and harm nothing."""
+        far = state in (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN)
+        return self.mission.max_drift_far_m if far else self.mission.max_drift_m
 
     def _drift(self, pose: PoseEstimate) -> float:
         """How far the drone is from the leg it flies (the wind blowing it off, a gust, a hover that

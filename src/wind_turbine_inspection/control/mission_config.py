@@ -35,6 +35,7 @@ class MissionConfig:
     land_resend_period: float = 3.0  # s between land commands until the drone reports landed
     min_battery_percent: float = 15.0  # below: return home and land
     max_drift_m: float = 1.5  # farther than this off the leg flown (the wind wins): abort and land
+    max_drift_far_m: float = 3.0  # the same at the detection view and on the climb to it, far from the turbine
     # an abort near the turbine (INSPECT, or HOLD from it) first backs away, facing the rotor, then
     # lands: not straight down past the blades. With a good pose it flies to `back_off_distance`
     # behind the waypoint it was flying (the BACK_OFF timeout caps it); without one it flies
@@ -61,6 +62,7 @@ class MissionConfig:
         for name in ("pose_timeout", "state_timeout", "hold_recover_time", "land_resend_period"):
             require(getattr(self, name) > 0, name, "must be > 0")
         require(self.max_drift_m > 0, "max_drift_m", "must be > 0")
+        require(self.max_drift_far_m >= self.max_drift_m, "max_drift_far_m", "must be >= max_drift_m")
         require(0.0 < self.back_off_speed <= 2.0, "back_off_speed", "must be within (0, 2] m/s")
         require(0.0 <= self.back_off_time <= 30.0, "back_off_time", "must be within 0..30 s")
         require(0.0 < self.back_off_distance <= 20.0, "back_off_distance", "must be within (0, 20] m")
