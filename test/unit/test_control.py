@@ -10,6 +10,7 @@ import pytest
 
 from wind_turbine_inspection.control.controllers import PIState, VectorPIState, p_control, pi_control, pi_control_2d
 from wind_turbine_inspection.control.gains import ControlConfig, PGains, PIGains, load_control_config
+from wind_turbine_inspection.control.odometry_agreement import OdometryAgreement
 from wind_turbine_inspection.control.waypoint_controller import Phase, PoseEstimate, Target, WaypointController
 from wind_turbine_inspection.control.wind_load import WindLoad
 from wind_turbine_inspection.drones import BodyVelocity, FlyingState, load_adapter
@@ -430,3 +431,28 @@ def test_a_late_command_and_a_lagging_pose_do_not_set_the_drone_swinging():
     late = trace[trace[:, 0] > trace[-1, 0] - 20.0]
     swing = np.hypot(late[:, 1] - target.position[0], late[:, 2] - target.position[1]).max()
     assert swing < 0.4, f"swinging {swing:.2f} m about the target"
+
+
+def test_the_odometry_agreement_tells_a_frozen_slam_from_a_drifting_odometry():
+    """The SLAM's map -> odom moves as fast as the drone when the SLAM's pose freezes; the odometry's
+    own drift (a few cm/s, a slow yaw error) moves it slowly."""
+    check = OdometryAgreement(window=3.0, max_disagreement=1.0)
+    # healthy: the correction creeps (2 cm/s and 1 deg/min) while the drone flies 0.5 m/s for 20 s
+    for k in range(200):
+        t = 0.1 * k
+        correction = Transform.from_xyz_yaw([0.02 * t, 0.0, 0.0], math.radians(t / 60.0))
+        assert check.update(t, correction, (0.5 * t, 2.0, 6.0)) is None, t
+    # frozen: the SLAM's pose stands still at p while the odometry sees the drone climb at 0.5 m/s, so
+    # the correction map -> odom = p - odom moves down as fast as the drone rises
+    check.reset()
+    verdicts = []
+    for k in range(60):
+        t = 20.0 + 0.1 * k
+        odom = np.array([10.0, 2.0, 6.0 + 0.5 * (t - 20.0)])
+        correction = Transform.from_xyz_yaw(np.array([10.0, 2.0, 6.0]) - odom, 0.0)
+        verdicts.append(check.update(t, correction, odom))
+    assert all(v is None for v in verdicts[:30])  # under a window known: it cannot tell yet
+    assert verdicts[-1] is not None and "disagree by 1.5 m over 3.0 s" in verdicts[-1]
+    assert check.update(math.nan, Transform.identity(), (0.0, 0.0, 0.0)) is None  # bad input: no verdict
+    assert check.update(1.0, Transform.identity(), (0.0, 0.0, 0.0)) is None  # the clock went back: start over
+    assert check.largest == pytest.approx(1.5, abs=0.06)

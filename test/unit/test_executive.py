@@ -478,3 +478,18 @@ def test_the_first_take_over_from_the_hover_starts_the_wind_estimate_from_it():
     assert ex.controller.wind_command == pytest.approx([0.6, -0.3], abs=0.05)
     world.tick(hover_hold=(-1.0, 1.0))
     assert ex.controller.wind_command == pytest.approx([0.6, -0.3], abs=0.05)
+
+
+def test_a_pose_that_disagrees_with_the_odometry_lands_backing_away_blind():
+    """Random scenario 14: the SLAM's pose froze (reporting OK) while the drone climbed away; the
+    node's OdometryAgreement says so, and the executive lands, backing off without the pose."""
+    mission = load_mission_config()
+    world = World(executive())
+    at_the_first_waypoint(world)
+    fault = "the SLAM and the driver's odometry disagree by 1.6 m over 3.0 s"
+    out = world.tick(localisation_fault=fault)
+    assert out.state is State.BACK_OFF and world.ex.abort_reason == fault
+    assert world.ex.back_off_goal is None  # blind: the pose is not to be flown by
+    assert out.command.vx == pytest.approx(-mission.back_off_speed, abs=0.3)
+    out = fly_commands(world, 10.0, localisation_fault=fault)
+    assert out.state is State.LAND and "without a pose" in out.message

@@ -4,11 +4,11 @@ IDLE -> TAKEOFF -> CLIMB -> DETECT (N consistent detections; SEARCH within limit
 not found) -> PLAN -> INSPECT (the waypoint state machine over the plan, a photo at every capture
 waypoint once settled) -> RETURN_HOME -> LAND -> DONE. HOLD (hover, zero command) while the pose is
 stale or the localisation lost or the drone's state silent, and back once they recover; ABORT ->
-LAND on a timeout, a failed plan, a lost search, low battery, an operator's abort, or a wind too
-strong for the drone (its load before INSPECT, or the tilt limit reached while inspecting; ABORT ->
-BACK_OFF -> LAND near the turbine: away from the rotor first, to a distance behind the waypoint with
-a pose, backwards for a few seconds without one); EMERGENCY on request (motors cut). Every waiting
-state has a timeout.
+LAND on a timeout, a failed plan, a lost search, low battery, an operator's abort, a pose that
+disagrees with the driver's odometry, or a wind too strong for the drone (its load before INSPECT,
+or the tilt limit reached while inspecting); ABORT -> BACK_OFF -> LAND near the turbine: away from
+the rotor first, to a distance behind the waypoint with a pose, backwards for a few seconds without
+one. EMERGENCY on request (motors cut). Every waiting state has a timeout.
 
 `Executive.step(inputs)` is pure in its inputs and the executive's own memory: the node feeds it the
 clock, the drone's flying state, the pose, and the answers to the requests it made; it returns the
@@ -94,6 +94,8 @@ class Inputs:
     hover_hold: Optional[Tuple[float, float]] = None
     # the share of its tilt limit the drone flies now (DroneAdapter.tilt_load), None when unknown
     tilt_load: Optional[float] = None
+    # why the pose cannot be trusted though the localisation says OK (OdometryAgreement), else None
+    localisation_fault: Optional[str] = None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -280,6 +282,8 @@ class Executive:
             return None
         if self.map_epoch is not None and i.map_epoch != self.map_epoch:
             self.map_epoch, self.back_off_goal = i.map_epoch, None  # a new map: the goal is gone
+        if i.localisation_fault:
+            self.back_off_goal = None  # the pose is not to be flown by
         goal = self.back_off_goal
         if goal is not None and pose_ok:
             command, errors = self.controller.fly_direct(i.pose, goal, dt)
@@ -306,6 +310,11 @@ class Executive:
             # old one, so nothing can be flown to; land (backing away first when inspecting).
             self.map_epoch = i.map_epoch
             self._abort(go, "the SLAM map started over: the plan's frame is gone", map_kept=False)
+            return
+        if i.localisation_fault:
+            # the pose the targets are flown by is wrong, and nothing tells by how much: land, backing
+            # away blind when inspecting (the drone's own velocity control needs no pose)
+            self._abort(go, i.localisation_fault, map_kept=False)
             return
         if i.flying_state in (FlyingState.LANDED,) and self.state in FLYING_STATES:
             self.abort_reason = self.abort_reason or "the drone landed by itself"

@@ -1,0 +1,54 @@
+"""Does the SLAM still agree with the driver's odometry? A check on the pose the mission flies by.
+
+Where the driver has odometry (bebop_autonomy, ardrone_autonomy), the SLAM publishes map -> odom, the
+correction that puts the driver's dead reckoning into its map. The odometry drifts slowly (a few cm/s),
+so that correction changes slowly too; when the SLAM's estimate freezes or jumps while the drone moves
+(random scenario 14: the SLAM's pose stood still, still reporting OK, while the drone climbed to 94 m
+and wandered 90 m off, the controller winding its wind estimate up against a target that came no
+nearer), the correction moves as fast as the drone. The check: where would the drone be now with
+the correction of `window` s ago? Farther than `max_disagreement` from where the present one puts it
+means one of the two is wrong, and the mission cannot tell which.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+from typing import Deque, Optional, Sequence, Tuple
+
+import numpy as np
+
+from wind_turbine_inspection.geometry import Transform
+
+
+class OdometryAgreement:
+    def __init__(self, window: float, max_disagreement: float):
+        self.window = window  # s
+        self.max_disagreement = max_disagreement  # m
+        self._corrections: Deque[Tuple[float, Transform]] = collections.deque()
+        self.largest = 0.0  # m, the largest disagreement seen (how close healthy flights come to the limit)
+
+    def reset(self) -> None:
+        self._corrections.clear()
+
+    def update(self, now: float, map_from_odom: Transform, odom_position: Sequence[float]) -> Optional[str]:
+        """Add the present correction; why the SLAM and the odometry disagree, None while they agree
+        (or while under `window` s of corrections are known)."""
+        position = np.asarray(odom_position, dtype=float)
+        finite = np.all(np.isfinite(position)) and np.all(np.isfinite(map_from_odom.translation))
+        if not (math.isfinite(now) and finite):
+            return None
+        if self._corrections and now < self._corrections[-1][0]:
+            self.reset()  # the clock went back (a bag replayed, the simulation restarted)
+        self._corrections.append((now, map_from_odom))
+        while len(self._corrections) > 1 and now - self._corrections[1][0] >= self.window:
+            self._corrections.popleft()
+        then, old = self._corrections[0]
+        if now - then < self.window:
+            return None
+        moved = float(np.linalg.norm(map_from_odom.apply(position) - old.apply(position)))
+        self.largest = max(self.largest, moved)
+        if moved <= self.max_disagreement:
+            return None
+        return (f"the SLAM and the driver's odometry disagree by {moved:.1f} m over {now - then:.1f} s "
+                "(the SLAM's pose frozen or jumping): the pose cannot be trusted")
