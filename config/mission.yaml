@@ -11,7 +11,8 @@ search_altitude_step: 2.0          # ... and higher and lower
 search_max_altitude: 20.0
 search_min_altitude: 2.0
 pose_timeout: 0.5                  # s without a fresh pose, or SLAM lost: HOLD
-max_odometry_disagreement: 1.0     # m: the SLAM's map -> odom moving the drone this much ...
+max_odometry_disagreement: 2.0     # m: the SLAM's map -> odom moving the drone this much across ...
+max_odometry_disagreement_z: 0.6   # m ... or this much in height ...
 odometry_window: 3.0               # s ... within this (its pose frozen or jumping): abort, land
 state_timeout: 2.0                 # s without the drone's flying state while airborne: HOLD
 hold_recover_time: 1.0

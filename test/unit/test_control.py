@@ -436,11 +436,12 @@ def test_a_late_command_and_a_lagging_pose_do_not_set_the_drone_swinging():
 def test_the_odometry_agreement_tells_a_frozen_slam_from_a_drifting_odometry():
     """The SLAM's map -> odom moves as fast as the drone when the SLAM's pose freezes; the odometry's
     own drift (a few cm/s, a slow yaw error) moves it slowly."""
-    check = OdometryAgreement(window=3.0, max_disagreement=1.0)
-    # healthy: the correction creeps (2 cm/s and 1 deg/min) while the drone flies 0.5 m/s for 20 s
+    check = OdometryAgreement(window=3.0, max_disagreement=2.0, max_vertical=0.6)
+    # healthy: the correction creeps (2 cm/s and 1 deg/min) while the drone flies 0.5 m/s for 20 s,
+    # and swings by +-0.5 m across (the yaw's corrections, 10 m from the odometry's origin)
     for k in range(200):
         t = 0.1 * k
-        correction = Transform.from_xyz_yaw([0.02 * t, 0.0, 0.0], math.radians(t / 60.0))
+        correction = Transform.from_xyz_yaw([0.02 * t, 0.5 * math.sin(t), 0.0], math.radians(t / 60.0))
         assert check.update(t, correction, (0.5 * t, 2.0, 6.0)) is None, t
     # frozen: the SLAM's pose stands still at p while the odometry sees the drone climb at 0.5 m/s, so
     # the correction map -> odom = p - odom moves down as fast as the drone rises
@@ -452,7 +453,13 @@ def test_the_odometry_agreement_tells_a_frozen_slam_from_a_drifting_odometry():
         correction = Transform.from_xyz_yaw(np.array([10.0, 2.0, 6.0]) - odom, 0.0)
         verdicts.append(check.update(t, correction, odom))
     assert all(v is None for v in verdicts[:30])  # under a window known: it cannot tell yet
-    assert verdicts[-1] is not None and "disagree by 1.5 m over 3.0 s" in verdicts[-1]
+    assert verdicts[-1] is not None and "0.0 m across and 1.5 m in height over 3.0 s" in verdicts[-1]
     assert check.update(math.nan, Transform.identity(), (0.0, 0.0, 0.0)) is None  # bad input: no verdict
     assert check.update(1.0, Transform.identity(), (0.0, 0.0, 0.0)) is None  # the clock went back: start over
-    assert check.largest == pytest.approx(1.5, abs=0.06)
+    assert check.largest[1] == pytest.approx(1.5, abs=0.06) and check.largest[0] < 1.1
+    check.reset()  # frozen while the drone is carried across at 1 m/s: 3 m in 3 s
+    for k in range(40):
+        t = 30.0 + 0.1 * k
+        odom = np.array([10.0 + (t - 30.0), 2.0, 6.0])
+        verdict = check.update(t, Transform.from_xyz_yaw(np.array([10.0, 2.0, 6.0]) - odom, 0.0), odom)
+    assert verdict is not None and "3.0 m across and 0.0 m in height" in verdict

@@ -486,7 +486,7 @@ def test_a_pose_that_disagrees_with_the_odometry_lands_backing_away_blind():
     mission = load_mission_config()
     world = World(executive())
     at_the_first_waypoint(world)
-    fault = "the SLAM and the driver's odometry disagree by 1.6 m over 3.0 s"
+    fault = "the SLAM and the driver's odometry disagree by 0.1 m across and 1.6 m in height over 3.0 s"
     out = world.tick(localisation_fault=fault)
     assert out.state is State.BACK_OFF and world.ex.abort_reason == fault
     assert world.ex.back_off_goal is None  # blind: the pose is not to be flown by

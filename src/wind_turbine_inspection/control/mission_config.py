@@ -32,7 +32,8 @@ class MissionConfig:
     pose_timeout: float = 0.5  # s without a fresh pose (or with SLAM lost): HOLD
     # where the driver has odometry: the SLAM's correction to it (map -> odom) moving the drone's
     # position more than this over this window means the pose cannot be trusted: abort and land
-    max_odometry_disagreement: float = 1.0  # m
+    max_odometry_disagreement: float = 2.0  # m, horizontal
+    max_odometry_disagreement_z: float = 0.6  # m, vertical
     odometry_window: float = 3.0  # s
     state_timeout: float = 2.0  # s without the drone's flying state while airborne: HOLD
     hold_recover_time: float = 1.0  # s of good pose before leaving HOLD
@@ -66,8 +67,8 @@ class MissionConfig:
         for name in ("pose_timeout", "state_timeout", "hold_recover_time", "land_resend_period"):
             require(getattr(self, name) > 0, name, "must be > 0")
         require(self.max_drift_m > 0, "max_drift_m", "must be > 0")
-        require(self.max_odometry_disagreement > 0 and self.odometry_window > 0, "max_odometry_disagreement",
-                "must be > 0 (odometry_window too)")
+        require(min(self.max_odometry_disagreement, self.max_odometry_disagreement_z, self.odometry_window) > 0,
+                "max_odometry_disagreement", "must be > 0 (max_odometry_disagreement_z and odometry_window too)")
         require(self.max_drift_far_m >= self.max_drift_m, "max_drift_far_m", "must be >= max_drift_m")
         require(0.0 < self.back_off_speed <= 2.0, "back_off_speed", "must be within (0, 2] m/s")
         require(0.0 <= self.back_off_time <= 30.0, "back_off_time", "must be within 0..30 s")

@@ -6,8 +6,13 @@ so that correction changes slowly too; when the SLAM's estimate freezes or jumps
 (random scenario 14: the SLAM's pose stood still, still reporting OK, while the drone climbed to 94 m
 and wandered 90 m off, the controller winding its wind estimate up against a target that came no
 nearer), the correction moves as fast as the drone. The check: where would the drone be now with
-the correction of `window` s ago? Farther than `max_disagreement` from where the present one puts it
-means one of the two is wrong, and the mission cannot tell which.
+the correction of `window` s ago? Farther than `max_disagreement` across or `max_vertical` up or
+down from where the present one puts it means one of the two is wrong, and the mission cannot tell
+which. The vertical is the sharper test: both frames are gravity-aligned and the driver's height
+comes from its barometer and sonar, while across the yaw's small corrections move a drone 10 m
+from the odometry's origin by decimetres (a healthy gusty flight reached 1.0 m across in 3 s);
+and the SLAM's failure seen is vertical (climbing along a blade, whose edges tell nothing of
+height, it lost 1.2 m of the climb).
 """
 
 from __future__ import annotations
@@ -22,11 +27,12 @@ from wind_turbine_inspection.geometry import Transform
 
 
 class OdometryAgreement:
-    def __init__(self, window: float, max_disagreement: float):
+    def __init__(self, window: float, max_disagreement: float, max_vertical: float):
         self.window = window  # s
-        self.max_disagreement = max_disagreement  # m
+        self.max_disagreement = max_disagreement  # m, horizontal
+        self.max_vertical = max_vertical  # m
         self._corrections: Deque[Tuple[float, Transform]] = collections.deque()
-        self.largest = 0.0  # m, the largest disagreement seen (how close healthy flights come to the limit)
+        self.largest = (0.0, 0.0)  # m, the largest (horizontal, vertical) disagreements seen
 
     def reset(self) -> None:
         self._corrections.clear()
@@ -46,9 +52,10 @@ class OdometryAgreement:
         then, old = self._corrections[0]
         if now - then < self.window:
             return None
-        moved = float(np.linalg.norm(map_from_odom.apply(position) - old.apply(position)))
-        self.largest = max(self.largest, moved)
-        if moved <= self.max_disagreement:
+        moved = map_from_odom.apply(position) - old.apply(position)
+        across, vertical = float(np.hypot(moved[0], moved[1])), abs(float(moved[2]))
+        self.largest = (max(self.largest[0], across), max(self.largest[1], vertical))
+        if across <= self.max_disagreement and vertical <= self.max_vertical:
             return None
-        return (f"the SLAM and the driver's odometry disagree by {moved:.1f} m over {now - then:.1f} s "
-                "(the SLAM's pose frozen or jumping): the pose cannot be trusted")
+        return (f"the SLAM and the driver's odometry disagree by {across:.1f} m across and {vertical:.1f} m "
+                f"in height over {now - then:.1f} s (the SLAM's pose frozen or jumping): the pose cannot be trusted")
