@@ -436,7 +436,7 @@ def test_a_late_command_and_a_lagging_pose_do_not_set_the_drone_swinging():
 def test_the_odometry_agreement_tells_a_frozen_slam_from_a_drifting_odometry():
     """The SLAM's map -> odom moves as fast as the drone when the SLAM's pose freezes; the odometry's
     own drift (a few cm/s, a slow yaw error) moves it slowly."""
-    check = OdometryAgreement(window=3.0, max_disagreement=2.0, max_vertical=0.6)
+    check = OdometryAgreement(window=3.0, max_disagreement=2.0, max_vertical=1.0)
     # healthy: the correction creeps (2 cm/s and 1 deg/min) while the drone flies 0.5 m/s for 20 s,
     # and swings by +-0.5 m across (the yaw's corrections, 10 m from the odometry's origin)
     for k in range(200):

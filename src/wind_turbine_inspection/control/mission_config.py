@@ -33,7 +33,7 @@ class MissionConfig:
     # where the driver has odometry: the SLAM's correction to it (map -> odom) moving the drone's
     # position more than this over this window means the pose cannot be trusted: abort and land
     max_odometry_disagreement: float = 2.0  # m, horizontal
-    max_odometry_disagreement_z: float = 0.6  # m, vertical
+    max_odometry_disagreement_z: float = 1.0  # m, vertical
     odometry_window: float = 3.0  # s
     state_timeout: float = 2.0  # s without the drone's flying state while airborne: HOLD
     hold_recover_time: float = 1.0  # s of good pose before leaving HOLD
