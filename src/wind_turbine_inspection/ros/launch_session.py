@@ -12,6 +12,7 @@ import socket
 import subprocess
 import threading
 import time
+import xmlrpc.client
 from pathlib import Path
 from typing import Dict, Iterable, Optional
 
@@ -89,6 +90,11 @@ class LaunchSession:
             try:
                 missing = wanted - set(self.node_names())
             except OSError:  # master not up yet
+                missing = wanted
+            except xmlrpc.client.Fault:
+                # another XML-RPC server answers on the port (roslaunch's own server can be given the
+                # port free_port released, before the master binds it): not up yet either; if the
+                # master cannot start, roslaunch exits and that is reported above
                 missing = wanted
             if not missing:
                 return
