@@ -215,10 +215,10 @@ def test_the_tilt_load_of_a_hovering_drone_is_the_wind_over_its_top_speed(name):
 
 
 def test_the_wind_load_tells_a_gusty_wind_near_the_limit_and_a_saturation():
-    load = WindLoad(window=10.0)
+    load = WindLoad(window=10.0, saturation=0.97)
     assert load.verdict(0.9, 5.0) is None  # nothing known: no verdict
     for k in range(200):  # 20 s at 10 Hz, mean 0.7 +-0.15: mean + 2 sd = 1.0
-        load.add(0.1 * k, 0.7 + 0.15 * math.copysign(1.0, math.sin(k)), saturation=0.97)
+        load.add(0.1 * k, 0.7 + 0.15 * math.copysign(1.0, math.sin(k)))
     mean, sd, span = load.statistics()
     assert mean == pytest.approx(0.7, abs=0.02) and sd == pytest.approx(0.15, abs=0.01)
     assert span == pytest.approx(10.0, abs=0.15)
@@ -226,9 +226,9 @@ def test_the_wind_load_tells_a_gusty_wind_near_the_limit_and_a_saturation():
     assert load.verdict(0.9, 15.0) is None  # a window shorter than asked for cannot tell
     assert load.saturated_for(20.0) == 0.0
     for k in range(11):
-        load.add(20.0 + 0.1 * k, 1.0, saturation=0.97)
+        load.add(20.0 + 0.1 * k, 1.0)
     assert load.saturated_for(21.0) == pytest.approx(1.0)
-    load.add(21.1, None, saturation=0.97)  # the tilt unknown: the run ends
+    load.add(21.1, None)  # the tilt unknown: the run ends
     assert load.saturated_for(21.1) == 0.0
 
 

@@ -158,7 +158,7 @@ class Executive:
         self.leg: Optional[Tuple[np.ndarray, np.ndarray]] = None  # (where the drone began, the target)
         self.wind_preloaded = False  # the controller's wind estimate started from the hover's tilt
         self.last_yaw: Optional[float] = None  # the heading of the last pose flown with (BACK_OFF without one)
-        self.wind_load = WindLoad(mission.wind_window)
+        self.wind_load = WindLoad(mission.wind_window, mission.saturation_load)
         self.back_off_goal: Optional[Target] = None  # where BACK_OFF flies with a pose (None: backwards blind)
         self.back_off_blind = 0.0  # s BACK_OFF has flown without a pose
 
@@ -201,7 +201,7 @@ class Executive:
 
         # the load while our command holds the drone (another state's ends a run at the tilt limit)
         flown = self.state in (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN, State.INSPECT)
-        self.wind_load.add(i.now, i.tilt_load if flown else None, self.mission.saturation_load)
+        self.wind_load.add(i.now, i.tilt_load if flown else None)
 
         # --- the state's own work -----------------------------------------------------------------
         command: Optional[BodyVelocity] = None

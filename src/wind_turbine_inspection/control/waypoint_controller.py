@@ -157,9 +157,10 @@ class WaypointController:
             self._progress = (distance, now)
         return now - self._progress[1] > _STALL_S
 
-    def _inside_on_average(self, e: Errors, now: float, yaw_threshold: float, scale: float) -> bool:
-        """The three errors inside their thresholds on average over the last settle time and now, and
-        the drone not moving on (it moved less than a threshold)."""
+    def _inside_on_average(self, e: Errors, now: float, thresholds: Tuple[float, float, float]) -> bool:
+        """The three errors inside their thresholds (altitude m, yaw rad, horizontal m, before the
+        patience's widening) on average over the last settle time and now, and the drone not moving
+        on (it moved less than a threshold)."""
         t = self.config.thresholds
         if self._window_start is None:
             self._window_start = now
@@ -167,8 +168,7 @@ class WaypointController:
             self._translation_since = now
         waited = now - self._translation_since
         self.tolerance = 1.0 if t.patience <= 0 else 1.0 + min(1.0, max(0.0, waited / t.patience - 1.0))
-        yaw = self.tolerance * yaw_threshold
-        altitude, horizontal = (scale * self.tolerance * x for x in (t.altitude, t.horizontal))
+        altitude, yaw, horizontal = (self.tolerance * x for x in thresholds)
         self._window.append((now, abs(e.z), abs(e.yaw), e.horizontal, e.z, *e.horizontal_world))
         while now - self._window[0][0] > t.settle_time:
             self._window.popleft()
@@ -219,7 +219,7 @@ class WaypointController:
         elif abs(e.yaw) > fall * yaw_threshold:
             self._enter(Phase.ROTATION)
         elif self.phase in (Phase.TRANSLATION, Phase.SETTLED):
-            if self._inside_on_average(e, now, yaw_threshold, target.tolerance):
+            if self._inside_on_average(e, now, (altitude, yaw_threshold, horizontal)):
                 self.phase = Phase.SETTLED
             elif self.phase is Phase.SETTLED and e.horizontal > fall * horizontal:
                 self.phase = Phase.TRANSLATION

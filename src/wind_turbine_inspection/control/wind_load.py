@@ -16,12 +16,13 @@ from typing import Deque, Optional, Tuple
 
 
 class WindLoad:
-    def __init__(self, window: float):
+    def __init__(self, window: float, saturation: float):
         self.window = window  # s of samples kept
+        self.saturation = saturation  # the load that counts as at the limit
         self._samples: Deque[Tuple[float, float]] = collections.deque()
         self._saturated_since: Optional[float] = None
 
-    def add(self, now: float, load: Optional[float], saturation: float) -> None:
+    def add(self, now: float, load: Optional[float]) -> None:
         """A sample (None or non-finite: the drone's tilt is unknown, which ends a saturation run)."""
         if load is None or not math.isfinite(load) or not math.isfinite(now):
             self._saturated_since = None
@@ -29,7 +30,7 @@ class WindLoad:
         self._samples.append((now, load))
         while self._samples and now - self._samples[0][0] > self.window:
             self._samples.popleft()
-        if load < saturation:
+        if load < self.saturation:
             self._saturated_since = None
         elif self._saturated_since is None:
             self._saturated_since = now

@@ -89,11 +89,9 @@ class LaunchSession:
                                   f"before {', '.join(sorted(missing))} came up (log: {self.log_path})")
             try:
                 missing = wanted - set(self.node_names())
-            except OSError:  # master not up yet
-                missing = wanted
-            except xmlrpc.client.Fault:
-                # another XML-RPC server answers on the port (roslaunch's own server can be given the
-                # port free_port released, before the master binds it): not up yet either; if the
+            except (OSError, xmlrpc.client.Fault):
+                # the master is not up yet, or another XML-RPC server answers on its port (roslaunch's
+                # own can be given the port free_port released before the master binds it); if the
                 # master cannot start, roslaunch exits and that is reported above
                 missing = wanted
             if not missing:
