@@ -74,3 +74,20 @@ optimizer:
   pose_iterations: 10     # ... of up to this many Levenberg-Marquardt iterations (Huber in the first two)
   chi2_mono: 5.991        # outlier thresholds: chi-square 95 % with 2 dof ...
   chi2_stereo: 7.815      # ... and with 3 dof (keypoints with depth)
+
+odometry:
+  # The driver's odometry, when the caller gives it with a frame (slam_node: odom -> base_link where
+  # the driver publishes it; slam_offline: --odometry-topic). Climbing along one blade the camera
+  # sees its straight edges and far scenery, which fix the height poorly: without this the pose
+  # stalled there while reporting OK (docs/slam.md, "Odometry prior").
+  motion_model: true      # the odometry's motion since the last frame predicts the pose
+  prior: true             # and the pose optimisation holds the camera centre near that prediction ...
+  prior_sigma_m: 0.01     # ... with this standard deviation per frame (m) ...
+  prior_sigma_fraction: 0.1  # ... plus this share of the predicted motion
+  max_gap_s: 0.5          # s: frames farther apart are not predicted from the odometry
+  prior_huber: 3.0        # the prior's Huber threshold in standard deviations (0 = none: worse, it
+                          # then fights the view and oscillated by +-0.6 m on the replay below)
+  height_prior: true      # the odometry's height (the altimeter) is absolute: the map height is held
+  height_sigma_m: 0.02    # to it plus an offset learnt while tracking, this firmly (m; the altimeter's
+                          # short-term noise: check it on a real drone, the simulator's is exact) ...
+  height_offset_time_s: 20.0  # ... the offset learnt with this time constant (s)

@@ -111,6 +111,17 @@ BundleAdjustmentStats localBundleAdjustment(const std::shared_ptr<KeyFrame>& kf,
   }
   const CameraRig& rig = *kf->features->rig;
   const Intrinsics intrinsics{rig.fx, rig.fy, rig.cx, rig.cy, rig.bf};
+  // the altimeter's hold on the free keyframes' heights
+  std::vector<std::unique_ptr<ceres::CostFunction>> height_priors(n_local);
+  std::vector<std::unique_ptr<ceres::LossFunction>> height_huber(n_local);
+  for (size_t k = 0; k < n_local; ++k) {
+    if (const auto& prior = keyframes[k]->height_prior) {
+      height_priors[k] = std::make_unique<CameraCentrePrior>(prior->centre, prior->sqrt_information);
+      if (prior->huber > 0.0) {
+        height_huber[k] = std::make_unique<ceres::HuberLoss>(prior->huber);
+      }
+    }
+  }
 
   // --- solve, without the lock ---
   lock.unlock();
@@ -159,6 +170,11 @@ BundleAdjustmentStats localBundleAdjustment(const std::shared_ptr<KeyFrame>& kf,
       if (right_costs[i]) {
         problem.AddResidualBlock(right_costs[i].get(), robust ? &huber_right : nullptr, poses[o.kf].data(),
                                  positions[o.point].data());
+      }
+    }
+    for (size_t k = 0; k < n_local; ++k) {
+      if (pose_added[k] && !constant[k] && height_priors[k]) {
+        problem.AddResidualBlock(height_priors[k].get(), height_huber[k].get(), poses[k].data());
       }
     }
     if (problem.NumResidualBlocks() == 0 || iterations <= 0) {

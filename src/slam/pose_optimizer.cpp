@@ -28,7 +28,7 @@ double chi2(const Intrinsics& k, const double* pose, const PoseObservation& obs)
 }  // namespace
 
 PoseOptimizationResult optimizePose(const Eigen::Isometry3d& initial_Tcw, const std::vector<PoseObservation>& observations,
-                                    const Intrinsics& k, const OptimizerConfig& config) {
+                                    const Intrinsics& k, const OptimizerConfig& config, const CentrePrior* prior) {
   PoseOptimizationResult result;
   result.Tcw = initial_Tcw;
   const size_t n = observations.size();
@@ -50,6 +50,14 @@ PoseOptimizationResult optimizePose(const Eigen::Isometry3d& initial_Tcw, const 
   }
   ceres::HuberLoss huber_mono(std::sqrt(config.chi2_mono));
   ceres::HuberLoss huber_stereo(std::sqrt(config.chi2_stereo));
+  std::unique_ptr<CameraCentrePrior> prior_cost;
+  std::unique_ptr<ceres::HuberLoss> huber_prior;
+  if (prior != nullptr && prior->centre.allFinite() && prior->sqrt_information.allFinite()) {
+    prior_cost = std::make_unique<CameraCentrePrior>(prior->centre, prior->sqrt_information);
+    if (prior->huber > 0.0) {
+      huber_prior = std::make_unique<ceres::HuberLoss>(prior->huber);
+    }
+  }
   PoseManifold manifold;
   PoseBlock pose = toPoseBlock(initial_Tcw);
   const PoseBlock initial = pose;
@@ -85,6 +93,9 @@ PoseOptimizationResult optimizePose(const Eigen::Isometry3d& initial_Tcw, const 
     }
     if (used < 3) {
       break;
+    }
+    if (prior_cost) {
+      problem.AddResidualBlock(prior_cost.get(), huber_prior.get(), pose.data());
     }
     ceres::Solver::Summary summary;
     ceres::Solve(options, &problem, &summary);
@@ -128,7 +139,8 @@ int optimizeFramePose(Frame& frame, const OptimizerConfig& config) {
     index.push_back(i);
   }
   const Intrinsics k{rig.fx, rig.fy, rig.cx, rig.cy, rig.bf};
-  const auto result = optimizePose(frame.pose(), observations, k, config);
+  const auto result = optimizePose(frame.pose(), observations, k, config,
+                                   frame.centre_prior ? &*frame.centre_prior : nullptr);
   frame.setPose(result.Tcw);
   for (size_t j = 0; j < index.size(); ++j) {
     frame.outliers[index[j]] = !result.inlier[j];

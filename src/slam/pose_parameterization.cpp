@@ -177,4 +177,23 @@ bool StereoPoseOnly::Evaluate(double const* const* parameters, double* residuals
   return true;
 }
 
+bool CameraCentrePrior::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const Eigen::Map<const Eigen::Quaterniond> q(parameters[0]);
+  const Eigen::Map<const Eigen::Vector3d> t(parameters[0] + 4);
+  const Eigen::Matrix3d Rt = q.toRotationMatrix().transpose();
+  const Eigen::Vector3d centre = -Rt * t;
+  Eigen::Map<Eigen::Vector3d> r(residuals);
+  r = w_ * (centre - centre_);
+  if (jacobians != nullptr && jacobians[0] != nullptr) {
+    // left perturbation R <- Exp(d) R, t <- t + dt: C <- C + R^T [d]x t - R^T dt
+    Eigen::Map<Eigen::Matrix<double, 3, 7, Eigen::RowMajor>> J(jacobians[0]);
+    Eigen::Matrix3d t_hat;
+    t_hat << 0.0, -t.z(), t.y(), t.z(), 0.0, -t.x(), -t.y(), t.x(), 0.0;
+    J.block<3, 3>(0, 0) = -w_ * Rt * t_hat;
+    J.block<3, 3>(0, 3) = -w_ * Rt;
+    J.col(6).setZero();
+  }
+  return true;
+}
+
 }  // namespace wti::slam

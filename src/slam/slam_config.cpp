@@ -82,6 +82,16 @@ std::vector<Section> sectionsOf(SlamConfig& c) {
         {"pose_iterations", &c.optimizer.pose_iterations},
         {"chi2_mono", &c.optimizer.chi2_mono},
         {"chi2_stereo", &c.optimizer.chi2_stereo}}},
+      {"odometry",
+       {{"motion_model", &c.odometry.motion_model},
+        {"prior", &c.odometry.prior},
+        {"prior_sigma_m", &c.odometry.prior_sigma_m},
+        {"prior_sigma_fraction", &c.odometry.prior_sigma_fraction},
+        {"max_gap_s", &c.odometry.max_gap_s},
+        {"prior_huber", &c.odometry.prior_huber},
+        {"height_prior", &c.odometry.height_prior},
+        {"height_sigma_m", &c.odometry.height_sigma_m},
+        {"height_offset_time_s", &c.odometry.height_offset_time_s}}},
   };
 }
 
@@ -214,6 +224,12 @@ void validate(const SlamConfig& c) {
   require(c.optimizer.pose_iterations >= 1, "optimizer.pose_iterations", "must be >= 1");
   require(c.optimizer.chi2_mono > 0.0, "optimizer.chi2_mono", "must be > 0");
   require(c.optimizer.chi2_stereo > 0.0, "optimizer.chi2_stereo", "must be > 0");
+  require(c.odometry.prior_sigma_m > 0.0, "odometry.prior_sigma_m", "must be > 0");
+  require(c.odometry.prior_sigma_fraction >= 0.0, "odometry.prior_sigma_fraction", "must be >= 0");
+  require(c.odometry.max_gap_s > 0.0, "odometry.max_gap_s", "must be > 0");
+  require(c.odometry.prior_huber >= 0.0, "odometry.prior_huber", "must be >= 0 (0 = no Huber cost)");
+  require(c.odometry.height_sigma_m > 0.0, "odometry.height_sigma_m", "must be > 0");
+  require(c.odometry.height_offset_time_s > 0.0, "odometry.height_offset_time_s", "must be > 0");
 }
 
 SlamConfig parseSlamConfig(const std::string& yaml_text, const std::string& source_name) {

@@ -39,7 +39,8 @@ System::~System() {
   mapper_.reset();  // joins the mapping thread before the map goes
 }
 
-TrackingResult System::track(const cv::Mat& image, const cv::Mat& depth_m, double timestamp) {
+TrackingResult System::track(const cv::Mat& image, const cv::Mat& depth_m, double timestamp,
+                             const std::optional<Eigen::Isometry3d>& T_odom_camera) {
   const auto start = std::chrono::steady_clock::now();
   if (!std::isfinite(timestamp)) {
     throw std::invalid_argument("timestamp must be finite");
@@ -69,6 +70,9 @@ TrackingResult System::track(const cv::Mat& image, const cv::Mat& depth_m, doubl
   {
     std::lock_guard<std::mutex> lock(map_->mutex());
     Frame frame(next_frame_id_++, timestamp, std::move(features));
+    if (T_odom_camera && T_odom_camera->matrix().allFinite()) {
+      frame.T_odom_camera = T_odom_camera;
+    }
     const TrackOutcome outcome = tracker_->track(std::move(frame));
     result.state = outcome.state;
     result.initialised = outcome.initialised;

@@ -1,6 +1,7 @@
 #include "wind_turbine_inspection/slam/tracker.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <utility>
 
@@ -20,6 +21,7 @@ void Tracker::reset() {
   last_frame_.reset();
   last_frame_ok_ = false;
   velocity_.reset();
+  height_offset_.reset();
   reference_keyframe_.reset();
   last_keyframe_frame_id_ = 0;
   last_relocalisation_frame_id_ = 0;
@@ -55,11 +57,14 @@ TrackOutcome Tracker::track(Frame frame) {
       }
       updateLastFramePose();
       const bool just_relocalised = frame.id < last_relocalisation_frame_id_ + 2;
-      if (velocity_ && !just_relocalised) {
-        ok = trackWithMotionModel(frame);
+      const auto from_odometry = predictFromOdometry(frame);
+      if (from_odometry && config_.odometry.motion_model) {
+        ok = trackWithMotionModel(frame, *from_odometry);
+      } else if (velocity_ && !just_relocalised) {
+        ok = trackWithMotionModel(frame, *velocity_ * last_frame_->pose());
       }
       if (!ok) {
-        ok = trackReferenceKeyFrame(frame);
+        ok = trackReferenceKeyFrame(frame, from_odometry ? *from_odometry : last_frame_->pose());
       }
     } else {
       if (auto kf = relocaliser_.relocalise(frame, map_)) {
@@ -75,6 +80,7 @@ TrackOutcome Tracker::track(Frame frame) {
     }
     state_ = ok ? TrackingState::OK : TrackingState::LOST;
     if (ok) {
+      learnHeightOffset(frame);
       if (last_frame_ && last_frame_ok_) {
         velocity_ = frame.pose() * last_frame_->pose().inverse();
       } else {
@@ -169,7 +175,7 @@ int Tracker::discardOutliers(Frame& frame) const {
   return in_map;
 }
 
-bool Tracker::trackReferenceKeyFrame(Frame& frame) {
+bool Tracker::trackReferenceKeyFrame(Frame& frame, const Eigen::Isometry3d& initial_Tcw) {
   const auto reference = goodReference();
   if (!reference || !last_frame_) {
     return false;
@@ -181,15 +187,68 @@ bool Tracker::trackReferenceKeyFrame(Frame& frame) {
   }
   frame.map_points = std::move(matches);
   std::fill(frame.outliers.begin(), frame.outliers.end(), false);
-  frame.setPose(last_frame_->pose());
+  frame.setPose(initial_Tcw);
   optimizeFramePose(frame, config_.optimizer);
   return discardOutliers(frame) >= config_.tracking.min_pose_inliers;
 }
 
-bool Tracker::trackWithMotionModel(Frame& frame) {
+std::optional<Eigen::Isometry3d> Tracker::predictFromOdometry(Frame& frame) const {
+  const auto& c = config_.odometry;
+  if (!(c.motion_model || c.prior) || !frame.T_odom_camera || !last_frame_ || !last_frame_ok_ ||
+      !last_frame_->T_odom_camera || !(frame.timestamp - last_frame_->timestamp <= c.max_gap_s)) {
+    return std::nullopt;
+  }
+  // T_current_last from the odometry, applied to the last frame's (tracked) pose
+  const Eigen::Isometry3d motion = frame.T_odom_camera->inverse() * *last_frame_->T_odom_camera;
+  const Eigen::Isometry3d predicted = motion * last_frame_->pose();
+  if (c.prior) {
+    CentrePrior prior;
+    const double sigma = c.prior_sigma_m + c.prior_sigma_fraction * motion.translation().norm();
+    prior.centre = predicted.inverse().translation();
+    prior.sqrt_information = Eigen::Matrix3d::Identity() / sigma;
+    prior.huber = c.prior_huber;
+    if (c.height_prior && height_offset_) {
+      // the height the odometry gives along its (learnt) up in the map, fused with the prediction
+      const Eigen::Vector3d& up = up_;
+      const double target = frame.T_odom_camera->translation().z() + *height_offset_;
+      const double w_rel = 1.0 / (sigma * sigma);
+      const double w_height = 1.0 / (c.height_sigma_m * c.height_sigma_m);
+      prior.centre += up * (target - up.dot(prior.centre)) * (w_height / (w_rel + w_height));
+      const Eigen::Matrix3d along = up * up.transpose();
+      prior.sqrt_information = (Eigen::Matrix3d::Identity() - along) / sigma + std::sqrt(w_rel + w_height) * along;
+    }
+    frame.centre_prior = prior;
+  }
+  return predicted;
+}
+
+void Tracker::learnHeightOffset(const Frame& frame) {
+  if (!frame.T_odom_camera || !config_.odometry.height_prior) {
+    return;
+  }
+  // the odometry's up in the map (constant but for the two attitudes' noise, hence averaged like
+  // the offset: 0.1 deg off at 20 m from the map's origin is 3 cm of height)
+  const Eigen::Vector3d up = frame.pose().linear().transpose() * frame.T_odom_camera->linear().transpose().col(2);
+  if (!up.allFinite()) {
+    return;
+  }
+  double gain = 1.0;
+  if (height_offset_) {
+    gain = std::min(1.0, std::max(0.0, frame.timestamp - height_offset_stamp_) / config_.odometry.height_offset_time_s);
+  }
+  up_ = (height_offset_ ? (up_ + gain * (up - up_)) : up).normalized();
+  const double offset = up_.dot(frame.cameraCenter()) - frame.T_odom_camera->translation().z();
+  if (!std::isfinite(offset)) {
+    return;
+  }
+  height_offset_ = height_offset_ ? *height_offset_ + gain * (offset - *height_offset_) : offset;
+  height_offset_stamp_ = frame.timestamp;
+}
+
+bool Tracker::trackWithMotionModel(Frame& frame, const Eigen::Isometry3d& predicted_Tcw) {
   const Matcher matcher(0.9f, true);
   const bool depth = frame.features->depth_count > 0;
-  frame.setPose(*velocity_ * last_frame_->pose());
+  frame.setPose(predicted_Tcw);
   frame.clearMatches();
   const float th = static_cast<float>(config_.tracking.motion_model_radius * (depth ? 1 : 2));
   int matches = matcher.searchByProjection(frame, *last_frame_, th, depth);
@@ -394,6 +453,15 @@ bool Tracker::needNewKeyFrame(const Frame& frame) const {
 
 void Tracker::createNewKeyFrame(Frame& frame) {
   auto kf = std::make_shared<KeyFrame>(map_.nextKeyFrameId(), frame);
+  if (config_.odometry.height_prior && height_offset_ && frame.T_odom_camera) {
+    const Eigen::Vector3d centre = frame.cameraCenter();
+    const double target = frame.T_odom_camera->translation().z() + *height_offset_;
+    CentrePrior prior;
+    prior.centre = centre + up_ * (target - up_.dot(centre));
+    prior.sqrt_information = up_ * up_.transpose() / config_.odometry.height_sigma_m;
+    prior.huber = config_.odometry.prior_huber;
+    kf->height_prior = prior;
+  }
   reference_keyframe_ = kf;
   frame.reference_keyframe = kf;
   if (frame.features->depth_count > 0) {

@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include "wind_turbine_inspection/slam/frame.h"
+#include "wind_turbine_inspection/slam/odometry_buffer.h"
 #include "wind_turbine_inspection/slam/pose_optimizer.h"
 #include "wind_turbine_inspection/slam/pose_parameterization.h"
 
@@ -162,6 +164,132 @@ TEST(PoseParameterization, PlusAndMinusAreInverse) {
   const Eigen::Isometry3d round_trip = fromPoseBlock(x.data());
   const Eigen::Isometry3d expected = makePose(Eigen::Vector3d(0.3, -0.1, 0.2), Eigen::Vector3d(1.0, 2.0, -3.0));
   EXPECT_LT((round_trip.matrix() - expected.matrix()).norm(), 1e-12);
+}
+
+TEST(PoseParameterization, CameraCentrePriorJacobianMatchesFiniteDifferences) {
+  const PoseBlock pose = toPoseBlock(makePose(Eigen::Vector3d(0.2, -0.4, 0.1), Eigen::Vector3d(1.5, -0.7, 2.0)));
+  Eigen::Matrix3d w;
+  w << 25.0, 1.0, 0.0, 1.0, 10.0, 2.0, 0.0, 2.0, 40.0;
+  const CameraCentrePrior prior(Eigen::Vector3d(0.3, 0.2, -1.0), w);
+  const PoseManifold manifold;
+  const double* params[1] = {pose.data()};
+  double r[3], j[21];
+  double* jacobians[1] = {j};
+  ASSERT_TRUE(prior.Evaluate(params, r, jacobians));
+  const Eigen::Vector3d expected = w * (fromPoseBlock(pose.data()).inverse().translation() - Eigen::Vector3d(0.3, 0.2, -1.0));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(r[i], expected[i], 1e-9);
+  }
+  const double h = 1e-7;
+  for (int d = 0; d < 6; ++d) {
+    double delta[6] = {0, 0, 0, 0, 0, 0};
+    delta[d] = h;
+    PoseBlock moved;
+    manifold.Plus(pose.data(), delta, moved.data());
+    const double* p2[1] = {moved.data()};
+    double r2[3];
+    prior.Evaluate(p2, r2, nullptr);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR((r2[i] - r[i]) / h, j[i * 7 + d], 1e-4 * (1.0 + std::fabs(j[i * 7 + d]))) << i << " " << d;
+    }
+  }
+}
+
+// Only far points (1-2 km: the scenery behind a blade) fix the rotation but hardly the position:
+// without a prior the optimiser keeps the (wrong) initial position; with the odometry's centre it
+// goes there, and the rotation still comes from the points.
+TEST(PoseOptimizer, CentrePriorFixesThePositionFarPointsCannot) {
+  const Eigen::Isometry3d truth = makePose(Eigen::Vector3d(0.0, 0.2, 0.0), Eigen::Vector3d(0.5, -1.0, 0.2));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  std::vector<PoseObservation> observations;
+  for (int i = 0; i < 150; ++i) {
+    const double z = 1000.0 + 1000.0 * u(rng);
+    const double px = 20.0 + 600.0 * u(rng), py = 20.0 + 320.0 * u(rng);
+    PoseObservation o;
+    o.point_world = truth.inverse() * Eigen::Vector3d((px - kCamera.cx) / kCamera.fx * z,
+                                                      (py - kCamera.cy) / kCamera.fy * z, z);
+    o.pixel = Eigen::Vector2d(px + noise(rng), py + noise(rng));
+    observations.push_back(o);
+  }
+  // the initial guess: the true rotation off by 2 deg, the position 0.5 m low (a stalled climb)
+  Eigen::Isometry3d initial = truth;
+  initial.linear() = Eigen::AngleAxisd(0.035, Eigen::Vector3d::UnitX()).toRotationMatrix() * truth.linear();
+  const Eigen::Vector3d true_centre = truth.inverse().translation();
+  initial.translation() = -initial.linear() * (true_centre + Eigen::Vector3d(0.0, 0.5, 0.0));
+  const auto alone = optimizePose(initial, observations, kCamera, OptimizerConfig{});
+  EXPECT_GT((alone.Tcw.inverse().translation() - true_centre).norm(), 0.3) << "far points fix the position";
+  CentrePrior prior;
+  prior.centre = true_centre + Eigen::Vector3d(0.01, 0.0, -0.01);
+  prior.sqrt_information = Eigen::Matrix3d::Identity() / 0.02;
+  const auto held = optimizePose(initial, observations, kCamera, OptimizerConfig{}, &prior);
+  EXPECT_LT((held.Tcw.inverse().translation() - true_centre).norm(), 0.05);
+  EXPECT_LT(rotationErrorDeg(held.Tcw, truth), 0.1);
+  EXPECT_GT(held.inliers, 140);
+}
+
+// Near points fix the position well: a prior 0.3 m off (an odometry glitch) barely moves it.
+TEST(PoseOptimizer, NearPointsOutweighAWrongCentrePrior) {
+  const Eigen::Isometry3d truth = makePose(Eigen::Vector3d(0.1, -0.2, 0.05), Eigen::Vector3d(-0.4, 0.3, 1.0));
+  const Scene scene = makeScene(truth, 200, 0.5, 0.0, false, 11);
+  const Eigen::Vector3d true_centre = truth.inverse().translation();
+  CentrePrior prior;
+  prior.centre = true_centre + Eigen::Vector3d(0.3, 0.0, 0.0);
+  prior.sqrt_information = Eigen::Matrix3d::Identity() / 0.02;
+  const auto result = optimizePose(truth, scene.observations, kCamera, OptimizerConfig{}, &prior);
+  EXPECT_LT((result.Tcw.inverse().translation() - true_centre).norm(), 0.03);
+}
+
+Eigen::Isometry3d atXyzYaw(double x, double y, double z, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+TEST(OdometryBuffer, InterpolatesBetweenSamplesAndCarriesOnPastTheNewest) {
+  OdometryBuffer buffer(0.3);
+  EXPECT_FALSE(buffer.poseAt(1.0));
+  ASSERT_TRUE(buffer.add(1.0, atXyzYaw(0.0, 0.0, 1.0, 0.0)));
+  EXPECT_FALSE(buffer.poseAt(1.1)) << "one sample: no motion to carry on";
+  ASSERT_TRUE(buffer.add(1.2, atXyzYaw(0.2, 0.0, 1.4, 0.2)));
+  const auto mid = buffer.poseAt(1.1);
+  ASSERT_TRUE(mid);
+  EXPECT_NEAR(mid->translation().x(), 0.1, 1e-9);
+  EXPECT_NEAR(mid->translation().z(), 1.2, 1e-9);
+  EXPECT_NEAR(Eigen::AngleAxisd(mid->linear()).angle(), 0.1, 1e-9);
+  const auto ahead = buffer.poseAt(1.4);
+  ASSERT_TRUE(ahead);
+  EXPECT_NEAR(ahead->translation().x(), 0.4, 1e-9);
+  EXPECT_NEAR(ahead->translation().z(), 1.8, 1e-9);
+  EXPECT_NEAR(Eigen::AngleAxisd(ahead->linear()).angle(), 0.4, 1e-9);
+  EXPECT_FALSE(buffer.poseAt(1.51)) << "too far past the newest sample";
+  EXPECT_FALSE(buffer.poseAt(0.9)) << "before the oldest";
+  EXPECT_NEAR(buffer.poseAt(1.2)->translation().z(), 1.4, 1e-12);
+}
+
+TEST(OdometryBuffer, RefusesStaleAndNonFiniteSamples) {
+  OdometryBuffer buffer;
+  ASSERT_TRUE(buffer.add(2.0, atXyzYaw(1.0, 0.0, 1.0, 0.0)));
+  EXPECT_FALSE(buffer.add(2.0, atXyzYaw(5.0, 0.0, 1.0, 0.0)));
+  EXPECT_FALSE(buffer.add(1.5, atXyzYaw(5.0, 0.0, 1.0, 0.0)));
+  EXPECT_FALSE(buffer.add(2.5, atXyzYaw(std::nan(""), 0.0, 1.0, 0.0)));
+  EXPECT_FALSE(buffer.add(std::nan(""), atXyzYaw(1.0, 0.0, 1.0, 0.0)));
+  EXPECT_EQ(buffer.size(), 1u);
+  EXPECT_FALSE(buffer.poseAt(std::nan("")));
+  ASSERT_TRUE(buffer.newestStamp());
+  EXPECT_EQ(*buffer.newestStamp(), 2.0);
+}
+
+TEST(OdometryBuffer, KeepsOnlyTheRecentHistory) {
+  OdometryBuffer buffer(0.3, 1.0);
+  for (int i = 0; i <= 50; ++i) {
+    ASSERT_TRUE(buffer.add(0.1 * i, atXyzYaw(0.1 * i, 0.0, 1.0, 0.0)));
+  }
+  EXPECT_LE(buffer.size(), 12u);
+  EXPECT_FALSE(buffer.poseAt(1.0));
+  EXPECT_NEAR(buffer.poseAt(4.55)->translation().x(), 4.55, 1e-9);
 }
 
 int main(int argc, char** argv) {

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -294,6 +295,61 @@ TEST(Tracking, TheThreadedMapperTracksAsWell) {
   for (const auto& r : run.results) {
     EXPECT_EQ(r.mapping_ms, 0.0);  // no mapping on the caller's thread
   }
+}
+
+// The driver's odometry of the camera: odom x ahead, y left, z up; the map's first camera at
+// (2, -1, 1.5) in it; the motion scaled by `scale` (1 = exact).
+Eigen::Isometry3d odometryOf(int i, double scale) {
+  Eigen::Isometry3d T_odom_first = Eigen::Isometry3d::Identity();
+  T_odom_first.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  T_odom_first.translation() = Eigen::Vector3d(2.0, -1.0, 1.5);
+  Eigen::Isometry3d Twc = Scene::truth(i);
+  Twc.translation() *= scale;
+  return T_odom_first * Twc;
+}
+
+template <typename OdometryFor>
+SceneRun runWithOdometry(System& slam, int n, OdometryFor odometry_for) {
+  SceneRun run;
+  for (int i = 0; i < n; ++i) {
+    cv::Mat image, depth;
+    scene().render(Scene::truth(i), image, depth, static_cast<unsigned>(100 + i));
+    const auto result = slam.track(image, depth, 1.0 + i / kRate, odometry_for(i));
+    if (result.pose_valid) {
+      run.max_position_error =
+          std::max(run.max_position_error, (result.T_world_camera.translation() - Scene::truth(i).translation()).norm());
+    }
+    run.results.push_back(result);
+  }
+  return run;
+}
+
+TEST(Tracking, TracksWithTheOdometrysPrediction) {
+  System slam(camera(), exactDepth());
+  const SceneRun run = runWithOdometry(slam, 60, [](int i) { return std::optional(odometryOf(i, 1.0)); });
+  EXPECT_EQ(count(run, TrackingState::OK), 60);
+  EXPECT_LT(run.max_position_error, 0.02);
+}
+
+// An odometry 15 % long (a wrong speed scale) on a well-textured view: the view decides.
+TEST(Tracking, AWellSeenViewOutweighsAWrongOdometry) {
+  System slam(camera(), exactDepth());
+  const SceneRun run = runWithOdometry(slam, 60, [](int i) { return std::optional(odometryOf(i, 1.15)); });
+  EXPECT_EQ(count(run, TrackingState::OK), 60);
+  EXPECT_LT(run.max_position_error, 0.05);
+}
+
+TEST(Tracking, NonFiniteOdometryIsIgnored) {
+  System slam(camera(), exactDepth());
+  const SceneRun run = runWithOdometry(slam, 30, [](int i) {
+    Eigen::Isometry3d T = odometryOf(i, 1.0);
+    if (i % 2 == 1) {
+      T.translation().x() = std::numeric_limits<double>::quiet_NaN();
+    }
+    return std::optional(T);
+  });
+  EXPECT_EQ(count(run, TrackingState::OK), 30);
+  EXPECT_LT(run.max_position_error, 0.02);
 }
 
 TEST(Tracking, RejectsBadInput) {

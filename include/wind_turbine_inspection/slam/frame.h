@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "wind_turbine_inspection/slam/features.h"
@@ -15,6 +16,14 @@
 namespace wti::slam {
 
 class KeyFrame;
+
+// Where the pose optimisation should keep the camera centre (the odometry's prediction), how
+// firmly: the residual is sqrt_information * (C - centre), Huber beyond `huber` of it.
+struct CentrePrior {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // world
+  Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Zero();  // 1 / m
+  double huber = 3.0;
+};
 
 class Frame {
  public:
@@ -26,6 +35,8 @@ class Frame {
   std::vector<std::shared_ptr<MapPoint>> map_points;  // per keypoint, null = none
   std::vector<bool> outliers;
   std::shared_ptr<KeyFrame> reference_keyframe;
+  std::optional<Eigen::Isometry3d> T_odom_camera;  // the driver's odometry at this frame, if given
+  std::optional<CentrePrior> centre_prior;         // set by the tracker from the odometry
 
   size_t size() const { return features->size(); }
   bool hasPose() const { return has_pose_; }

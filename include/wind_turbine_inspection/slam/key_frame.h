@@ -9,9 +9,11 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "wind_turbine_inspection/slam/features.h"
+#include "wind_turbine_inspection/slam/frame.h"
 #include "wind_turbine_inspection/slam/map_point.h"
 
 namespace wti::slam {
@@ -27,6 +29,9 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   const double timestamp;
   std::shared_ptr<const Features> features;  // emptied when the keyframe is culled (releaseFeatures)
   std::vector<std::shared_ptr<MapPoint>> map_points;  // per keypoint, null = none
+  // the altimeter's height for this keyframe's centre (along the odometry's up), held in the local
+  // bundle adjustment so that the map, not only the frame, keeps to it
+  std::optional<CentrePrior> height_prior;
 
   const Eigen::Isometry3d& pose() const { return Tcw_; }  // world -> camera
   Eigen::Isometry3d inversePose() const { return Tcw_.inverse(); }

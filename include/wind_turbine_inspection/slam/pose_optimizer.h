@@ -1,7 +1,8 @@
 // Pose-only optimisation (ORB-SLAM2's PoseOptimization) with Ceres: the camera pose that best
 // reprojects matched map points, with a Huber cost, in rounds; after each round every match is
 // classified by its chi-square error (5.991 for 2 dof, 7.815 with depth), and the outliers sit
-// out the next round; the last rounds drop the Huber cost.
+// out the next round; the last rounds drop the Huber cost. An optional prior holds the camera
+// centre near a predicted one (the odometry's; in every round).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -14,6 +15,7 @@
 namespace wti::slam {
 
 class Frame;
+struct CentrePrior;
 
 struct PoseObservation {
   Eigen::Vector3d point_world;
@@ -30,10 +32,11 @@ struct PoseOptimizationResult {
 };
 
 PoseOptimizationResult optimizePose(const Eigen::Isometry3d& initial_Tcw, const std::vector<PoseObservation>& observations,
-                                    const Intrinsics& intrinsics, const OptimizerConfig& config);
+                                    const Intrinsics& intrinsics, const OptimizerConfig& config,
+                                    const CentrePrior* prior = nullptr);
 
-// The same on a frame: its matched map points from its current pose; updates the pose and the
-// outlier flags and returns the inliers.
+// The same on a frame: its matched map points from its current pose (and its centre prior, if
+// any); updates the pose and the outlier flags and returns the inliers.
 int optimizeFramePose(Frame& frame, const OptimizerConfig& config);
 
 }  // namespace wti::slam

@@ -83,4 +83,17 @@ class StereoPoseOnly : public ceres::SizedCostFunction<3, 7> {
   double u_, v_, ur_, w_;
 };
 
+// The camera centre C = -R^T t held to a predicted one (the odometry's): residual
+// W (C - C_predicted) with W a square root of the prediction's information; parameter: pose.
+class CameraCentrePrior : public ceres::SizedCostFunction<3, 7> {
+ public:
+  CameraCentrePrior(const Eigen::Vector3d& predicted_centre, const Eigen::Matrix3d& sqrt_information)
+      : centre_(predicted_centre), w_(sqrt_information) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  Eigen::Vector3d centre_;
+  Eigen::Matrix3d w_;
+};
+
 }  // namespace wti::slam

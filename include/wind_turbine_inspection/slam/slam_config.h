@@ -81,6 +81,26 @@ struct OptimizerConfig {
   double chi2_stereo = 7.815;    // 95 % of chi2 with 3 dof
 };
 
+// The driver's odometry (dead reckoning: the Bebop's integrated speed and altimeter), when the
+// caller passes it with a frame: the motion since the last frame predicts the pose (in place of
+// the constant-velocity model) and holds the camera centre to that prediction with a weight, so
+// that a view which fixes the pose poorly in some direction (only far scenery, or the straight
+// edges of one blade) follows the odometry there instead of stalling.
+struct OdometryConfig {
+  bool motion_model = true;       // predict from the odometry's motion when both frames have it
+  bool prior = true;              // and hold the pose optimisation's camera centre to the prediction
+  double prior_sigma_m = 0.01;    // m, the prediction's standard deviation per frame ...
+  double prior_sigma_fraction = 0.1;  // ... plus this share of the predicted motion
+  double max_gap_s = 0.5;         // s: frames farther apart get no prediction from the odometry
+  double prior_huber = 3.0;       // the prior's Huber threshold, in standard deviations
+  // The odometry's height (the drone's altimeter) is absolute: the camera's height in the map
+  // (along the odometry's up) is held to it plus an offset learnt while tracking, so the height
+  // cannot wander with a map that drifts along with the camera.
+  bool height_prior = true;
+  double height_sigma_m = 0.02;   // m, the altimeter's short-term noise
+  double height_offset_time_s = 20.0;  // s, time constant of the offset's learning
+};
+
 struct SlamConfig {
   OrbConfig orb;
   DepthConfig depth;
@@ -88,6 +108,7 @@ struct SlamConfig {
   MappingConfig mapping;
   RelocalisationConfig relocalisation;
   OptimizerConfig optimizer;
+  OdometryConfig odometry;
 };
 
 // Throws std::invalid_argument naming the first bad value.

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "wind_turbine_inspection/slam/local_mapper.h"
@@ -53,8 +54,11 @@ class System {
   // image: CV_8UC1, or CV_8UC3 in BGR order, of the camera's size. depth_m: empty, or CV_32FC1 of
   // the same size in metres (NaN, inf, 0 = no depth); ignored once the map exists when
   // depth.use_depth_after_init is false. Timestamps (s) must increase. Throws
-  // std::invalid_argument for any other input.
-  TrackingResult track(const cv::Mat& image, const cv::Mat& depth_m, double timestamp);
+  // std::invalid_argument for any other input. T_odom_camera: the camera's pose in the driver's
+  // odometry frame at this image (dead reckoning, any origin), when the drone has odometry: the
+  // tracker predicts the motion from it (config odometry); a non-finite one is ignored.
+  TrackingResult track(const cv::Mat& image, const cv::Mat& depth_m, double timestamp,
+                       const std::optional<Eigen::Isometry3d>& T_odom_camera = std::nullopt);
 
   // Drops the map and starts again (the next frame with enough depth initialises).
   void reset();

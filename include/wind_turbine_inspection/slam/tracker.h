@@ -48,8 +48,13 @@ class Tracker {
 
  private:
   bool initialise(Frame& frame);
-  bool trackWithMotionModel(Frame& frame);
-  bool trackReferenceKeyFrame(Frame& frame);
+  bool trackWithMotionModel(Frame& frame, const Eigen::Isometry3d& predicted_Tcw);
+  // The pose the odometry's motion since the last frame predicts (and sets the frame's centre
+  // prior), when both frames have odometry and the last one was tracked.
+  std::optional<Eigen::Isometry3d> predictFromOdometry(Frame& frame) const;
+  // Learns the map height's offset from the odometry's after a tracked frame.
+  void learnHeightOffset(const Frame& frame);
+  bool trackReferenceKeyFrame(Frame& frame, const Eigen::Isometry3d& initial_Tcw);
   bool trackLocalMap(Frame& frame);
   void updateLocalKeyFrames(Frame& frame);
   void updateLocalPoints(const Frame& frame);
@@ -70,6 +75,9 @@ class Tracker {
   bool last_frame_ok_ = false;  // the last frame was tracked (its pose is an estimate)
   Eigen::Isometry3d last_T_frame_reference_ = Eigen::Isometry3d::Identity();
   std::optional<Eigen::Isometry3d> velocity_;  // T_current_last
+  std::optional<double> height_offset_;        // map height - odometry height, along up_
+  Eigen::Vector3d up_ = Eigen::Vector3d::UnitZ();  // the odometry's up in the map, learnt
+  double height_offset_stamp_ = 0.0;
   std::shared_ptr<KeyFrame> reference_keyframe_;
   uint64_t last_keyframe_frame_id_ = 0;
   uint64_t last_relocalisation_frame_id_ = 0;
