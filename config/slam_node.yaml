@@ -70,6 +70,7 @@ slam_node:
   transform_tolerance: 0.1  # s: map -> odom is stamped this far ahead (as amcl does)
   odom_tf_rate: 20.0        # Hz, how often map -> odom follows the driver's odom -> base_link
   base_height_at_init: 0.0  # m: map = base_link at initialisation raised by this (0 = DESIGN.md's map)
+  odometry_motion_prior: true  # the driver's odom -> base_link at each image goes to the core (its odometry section)
   level_with_odometry: true # the map's z is up: levelled by the driver's odom -> base roll and pitch at initialisation (not for a stabilised camera)
   extrinsic_source: auto    # auto | tf | parameters: base -> camera from TF, else (after extrinsic_timeout)
   extrinsic_timeout: 3.0    # s of frames) from camera_mount_xyz / camera_mount_rpy_deg, else /drone/frames/*

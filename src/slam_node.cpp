@@ -58,6 +58,7 @@
 #include <thread>
 #include <vector>
 
+#include "wind_turbine_inspection/slam/odometry_buffer.h"
 #include "wind_turbine_inspection/slam/pinhole_camera.h"
 #include "wind_turbine_inspection/slam/slam_config.h"
 #include "wind_turbine_inspection/slam/system.h"
@@ -258,6 +259,7 @@ class SlamNode {
     cfg_.param<int>("max_path_poses", max_path_poses_, 20000);
     cfg_.param<double>("base_height_at_init", base_height_at_init_, 0.0);
     cfg_.param<bool>("level_with_odometry", level_with_odometry_, true);
+    cfg_.param<bool>("odometry_motion_prior", odometry_motion_prior_, true);
     nh_.param<bool>("/drone/frames/camera_stabilised", camera_stabilised_, false);
     extrinsic_source_ = text("extrinsic_source", "auto");
     cfg_.param<double>("extrinsic_timeout", extrinsic_timeout_, 3.0);
@@ -503,6 +505,30 @@ class SlamNode {
     }
   }
 
+  // The camera in the driver's odometry frame at the image's stamp, for the tracker's motion
+  // prediction: the newest odom -> base_link is kept in a short buffer, and the stamp's pose
+  // interpolated there or carried ahead of the newest sample (the Bebop's comes at 5 Hz, late).
+  std::optional<Eigen::Isometry3d> odometryCamera(const ros::Time& stamp, const Eigen::Isometry3d& T_bc) {
+    if (!odometry_motion_prior_ || !publish_map_to_odom_ || odom_frame_.empty()) {
+      return std::nullopt;
+    }
+    try {
+      const auto odom = tf_buffer_.lookupTransform(odom_frame_, base_frame_, ros::Time(0));
+      const double t = odom.header.stamp.toSec();
+      if (const auto newest = odometry_.newestStamp(); newest && t < *newest - time_jump_reset_) {
+        odometry_.clear();  // time went back (a bag looped): start again
+      }
+      odometry_.add(t, toEigen(odom.transform));
+    } catch (const tf2::TransformException&) {
+      return std::nullopt;  // no odometry yet: the constant-velocity model
+    }
+    const auto T_ob = odometry_.poseAt(stamp.toSec());
+    if (!T_ob) {
+      return std::nullopt;
+    }
+    return *T_ob * T_bc;
+  }
+
   std::optional<Eigen::Isometry3d> extrinsic(const std::string& camera_frame, const ros::Time& stamp) {
     if (T_bc_) {
       return T_bc_;
@@ -577,7 +603,7 @@ class SlamNode {
     }
     wti::slam::TrackingResult r;
     try {
-      r = slam_->track(grey->image, depth, image->header.stamp.toSec());
+      r = slam_->track(grey->image, depth, image->header.stamp.toSec(), odometryCamera(image->header.stamp, *T_bc));
     } catch (const std::invalid_argument& e) {
       ROS_WARN_STREAM_THROTTLE(5.0, "slam_node: frame refused by the core: " << e.what());
       return;
@@ -936,6 +962,8 @@ class SlamNode {
   std::string image_topic_, camera_info_topic_, depth_topic_, depth_mode_;
   std::string map_frame_, odom_frame_, base_frame_, camera_frame_param_;
   std::string extrinsic_source_, trajectory_folder_;
+  bool odometry_motion_prior_ = true;
+  wti::slam::OdometryBuffer odometry_;
   bool publish_map_to_odom_ = false, publish_tf_ = true;
   double transform_tolerance_ = 0.1, odom_tf_rate_ = 20.0, sync_timeout_ = 0.5, map_points_rate_ = 1.0;
   Eigen::Matrix3d R_level_ = Eigen::Matrix3d::Identity();  // map <- base's heading frame at initialisation

@@ -4,9 +4,10 @@
 //
 //   rosrun wind_turbine_inspection slam_offline --bag X.bag [--image-topic T] [--camera-info-topic T]
 //       [--depth-topic T | --depth constant|init_only|none --distance D] [--config slam.yaml]
-//       [--extrinsic-from-tf [--body-frame base_link]] [--threaded] [--max-frames N]
-//       --out-trajectory traj.tum --out-json result.json
+//       [--extrinsic-from-tf [--body-frame base_link]] [--odometry-topic T] [--threaded]
+//       [--max-frames N] --out-trajectory traj.tum --out-json result.json
 #include <cv_bridge/cv_bridge.h>
+#include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -37,6 +38,7 @@
 #include <vector>
 
 #include "wind_turbine_inspection/slam/camera_rig.h"
+#include "wind_turbine_inspection/slam/odometry_buffer.h"
 #include "wind_turbine_inspection/slam/pinhole_camera.h"
 #include "wind_turbine_inspection/slam/slam_config.h"
 #include "wind_turbine_inspection/slam/system.h"
@@ -57,6 +59,7 @@ struct Options {
   std::string out_json;
   bool extrinsic_from_tf = false;
   std::string body_frame = "base_link";
+  std::string odometry_topic;  // nav_msgs/Odometry of the body: the tracker's motion prior
   bool threaded = false;
   long max_frames = 0;
   double start = 0.0;       // s after the first image: skip the images before
@@ -68,7 +71,8 @@ struct Options {
 const char* kUsage =
     "usage: slam_offline --bag X.bag [--image-topic T] [--camera-info-topic T]\n"
     "         [--depth-topic T | --depth constant|init_only|none --distance D] [--config slam.yaml]\n"
-    "         [--extrinsic-from-tf [--body-frame base_link]] [--threaded] [--max-frames N]\n"
+    "         [--extrinsic-from-tf [--body-frame base_link]] [--odometry-topic T] [--threaded]\n"
+    "         [--max-frames N]\n"
     "         [--start S] [--duration S] [--blackout START:DURATION]\n"
     "         --out-trajectory traj.tum --out-json result.json\n"
     "  --image-topic        sensor_msgs/Image (rgb8, bgr8, mono8); default: the bag's only */image_raw\n"
@@ -78,6 +82,8 @@ const char* kUsage =
     "                       (the same images, but the SLAM ignores depth once initialised)\n"
     "  --extrinsic-from-tf  write the body frame's trajectory, with the body -> camera transform from\n"
     "                       /tf_static (the map frame is then the body at initialisation)\n"
+    "  --odometry-topic     the driver's nav_msgs/Odometry (odom -> body): each frame gets the camera's\n"
+    "                       pose in it as read so far (the node's view), body -> camera from /tf_static\n"
     "  --threaded           local mapping in its own thread (default: synchronous, deterministic)\n"
     "  --start, --duration  seconds after the bag's first image to start, and how long to run\n"
     "  --blackout A:B       images from A s after the first processed one, for B s, are made black\n";
@@ -128,6 +134,8 @@ Options parseOptions(int argc, char** argv) {
       o.extrinsic_from_tf = true;
     } else if (arg == "--body-frame") {
       o.body_frame = value();
+    } else if (arg == "--odometry-topic") {
+      o.odometry_topic = value();
     } else if (arg == "--threaded") {
       o.threaded = true;
     } else if (arg == "--max-frames") {
@@ -330,9 +338,15 @@ int main(int argc, char** argv) {
   if (!opt.depth_topic.empty()) {
     topics.push_back(opt.depth_topic);
   }
-  if (opt.extrinsic_from_tf) {
+  if (opt.extrinsic_from_tf || !opt.odometry_topic.empty()) {
     topics.push_back("/tf_static");
   }
+  if (!opt.odometry_topic.empty()) {
+    topics.push_back(opt.odometry_topic);
+  }
+  wti::slam::OdometryBuffer odometry;
+  std::string odometry_body_frame;
+  long odometry_frames = 0;
 
   std::unique_ptr<wti::slam::System> slam;
   std::map<std::string, std::pair<std::string, Eigen::Isometry3d>> static_tree;  // child -> (parent, T_parent_child)
@@ -408,9 +422,18 @@ int main(int argc, char** argv) {
       }
       depth = constant_depth;
     }
+    std::optional<Eigen::Isometry3d> T_odom_camera;
+    if (!odometry_body_frame.empty()) {
+      const auto T_odom_body = odometry.poseAt(stamp);
+      const auto T_body_camera = lookupStatic(static_tree, odometry_body_frame, camera_frame);
+      if (T_odom_body && T_body_camera) {
+        T_odom_camera = *T_odom_body * *T_body_camera;
+        ++odometry_frames;
+      }
+    }
     wti::slam::TrackingResult r;
     try {
-      r = slam->track(grey_image, depth, stamp);
+      r = slam->track(grey_image, depth, stamp, T_odom_camera);
     } catch (const std::invalid_argument& e) {
       ++failed_frames;
       last_error = e.what();
@@ -488,6 +511,18 @@ int main(int argc, char** argv) {
         }
         pending.push_back(image);
         flush(m.getTime(), false);
+      } else if (topic == opt.odometry_topic) {
+        if (const auto odom = m.instantiate<nav_msgs::Odometry>()) {
+          const auto& p = odom->pose.pose;
+          Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+          T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+          T.linear() = Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z)
+                           .normalized()
+                           .toRotationMatrix();
+          if (odometry.add(odom->header.stamp.toSec(), T)) {
+            odometry_body_frame = stripSlash(odom->child_frame_id);
+          }
+        }
       } else if (topic == opt.depth_topic) {
         const auto depth = m.instantiate<sensor_msgs::Image>();
         if (!depth) {
@@ -592,6 +627,7 @@ int main(int argc, char** argv) {
   json << "  \"resets\": " << slam->resets() << ",\n";
   json << "  \"start_s\": " << jsonNumber(opt.start) << ",\n";
   json << "  \"blackout_frames\": " << blacked_out << ",\n";
+  json << "  \"odometry_frames\": " << odometry_frames << ",\n";
   json << "  \"lost_frames_outside_blackout\": " << lost_outside_blackout << ",\n";
   json << "  \"recovered_after_blackout_s\": " << (recovered_after_s ? jsonNumber(*recovered_after_s) : "null") << ",\n";
   json << "  \"trajectory_poses\": " << trajectory.size() << ",\n";
