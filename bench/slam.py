@@ -5,8 +5,9 @@ Parts (all by default; --parts to choose):
             altimeter and rotX / rotY the attitude: true depth, constant, init_only and scene, and
             variants of scene (no altimeter, the ground truth standing in for the altimeter and IMU,
             the turbine at D, bf 40, the core's th_depth 20) and of the others (bf 400)
-  bebop     the same flight as bebop2, 856 x 480 with distortion, its odometry's z the altimeter: true
-            depth, constant, init_only, scene (the best mode), scene without the altimeter, with the
+  bebop     the same flight as bebop2, 856 x 480 with distortion, its odometry's z the altimeter and
+            its odometry the tracker's motion prior: true depth, constant, init_only, scene (the best
+            mode), scene without the odometry prior, without the altimeter (and the prior), with the
             takeoff height 5 % off, threaded mapping
   blackout  the bebop2 flight with 1 s of black frames at 30 s (slam_offline injects them): scene, and
             scene with th_depth 20
@@ -205,7 +206,9 @@ def main():
                 ("bebop_constant", ["--depth", "constant", "--distance", "10"]),
                 ("bebop_init_only", ["--depth", "init_only", "--distance", "10"]),
                 ("bebop_scene", ["--depth", "scene"]),
-                ("bebop_scene_no_altimeter", ["--depth", "scene", "--height-source", "takeoff"]),
+                ("bebop_scene_no_odometry", ["--depth", "scene", "--odometry-prior", "off"]),
+                ("bebop_scene_no_altimeter", ["--depth", "scene", "--height-source", "takeoff",
+                                              "--odometry-prior", "off"]),
                 ("bebop_scene_height_plus5", ["--depth", "scene", "--camera-height", "1.05"]),
                 ("bebop_scene_height_minus5", ["--depth", "scene", "--camera-height", "0.95"]),
                 ("bebop_scene_threaded", ["--depth", "scene", "--threaded"]),

@@ -66,3 +66,30 @@ def test_bad_input_exits_2_with_one_line(tmp_path, hover_bag):
         assert result.returncode == 2, (args, result.stderr)
         assert result.stderr.count("\n") == 1 and words in result.stderr, (args, result.stderr)
     assert not (tmp_path / "r.json").exists()
+
+
+@pytest.fixture(scope="module")
+def bebop_bag(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bags") / "bebop.bag"
+    result = subprocess.run(["rosrun", "wind_turbine_inspection", "record_dataset", "--scenario", "paper_sim",
+                             "--trajectory", "inspection", "--interface", "bebop2", "--out", str(out), "--duration",
+                             "4", "--camera-rate", "10", "--depth-rate", "2"], capture_output=True, text=True,
+                            timeout=180)
+    assert result.returncode == 0, result.stderr
+    return out
+
+
+def test_the_drivers_odometry_goes_to_the_tracker_unless_turned_off(tmp_path, bebop_bag):
+    runs = {}
+    for prior in ("auto", "off"):
+        out = tmp_path / f"{prior}.json"
+        result = evaluate("--bag", str(bebop_bag), "--depth", "scene", "--odometry-prior", prior, "--out", str(out),
+                          "--quiet")
+        assert result.returncode == 0, result.stderr
+        runs[prior] = json.loads(out.read_text())
+    with_odometry, without = runs["auto"], runs["off"]
+    assert with_odometry["odometry_motion_prior"] is True and without["odometry_motion_prior"] is False
+    # every frame but those before the first odometry sample (5 Hz) had it
+    assert with_odometry["slam_offline"]["odometry_frames"] >= with_odometry["frames"] - 3
+    assert without["slam_offline"]["odometry_frames"] == 0
+    assert with_odometry["lost_frames"] == 0 and with_odometry["ate_se3_rmse_m"] < 0.05
