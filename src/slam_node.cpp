@@ -526,6 +526,11 @@ class SlamNode {
     if (!T_ob) {
       return std::nullopt;
     }
+    if (!odometry_announced_) {
+      odometry_announced_ = true;
+      ROS_INFO_STREAM("slam_node: the driver's odometry (" << odom_frame_ << " -> " << base_frame_
+                                                           << ") predicts the tracker's motion and holds its height");
+    }
     return *T_ob * T_bc;
   }
 
@@ -963,6 +968,7 @@ class SlamNode {
   std::string map_frame_, odom_frame_, base_frame_, camera_frame_param_;
   std::string extrinsic_source_, trajectory_folder_;
   bool odometry_motion_prior_ = true;
+  bool odometry_announced_ = false;
   wti::slam::OdometryBuffer odometry_;
   bool publish_map_to_odom_ = false, publish_tf_ = true;
   double transform_tolerance_ = 0.1, odom_tf_rate_ = 20.0, sync_timeout_ = 0.5, map_points_rate_ = 1.0;

@@ -4,13 +4,16 @@
 
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <vector>
 
 #include "wind_turbine_inspection/slam/features.h"
 #include "wind_turbine_inspection/slam/frame.h"
 #include "wind_turbine_inspection/slam/key_frame.h"
+#include "wind_turbine_inspection/slam/local_bundle_adjuster.h"
 #include "wind_turbine_inspection/slam/local_mapper.h"
 #include "wind_turbine_inspection/slam/map.h"
 #include "wind_turbine_inspection/slam/triangulation.h"
@@ -243,6 +246,59 @@ TEST(KeyFrameCulling, AKeyFrameWhosePointsOthersSeeIsRedundant) {
   }
   EXPECT_FALSE(isRedundant(*far_kf, 0.9, close));
   EXPECT_TRUE(isRedundant(*far_kf, 0.9, close * 3.0));  // the same points counted as close
+}
+
+// Two keyframes seeing only far points (150-300 m: the scenery behind a blade) or near ones (4-8
+// m: a blade), the second's view as seen from 0.5 m below where the altimeter puts it (a map that
+// drifted with the camera): the far view fixes that height poorly and the altimeter's prior wins;
+// the near view fixes it well and wins over the prior. Returns the second keyframe's height.
+double heightAfterBundleAdjustment(bool with_prior, double near, double far) {
+  Map map;
+  DepthConfig exact_depth;
+  exact_depth.bf = 400.0;  // as the scene and true depth profiles trust it
+  const auto rig = std::make_shared<const CameraRig>(PinholeCamera(640, 360, 374.67, 374.67, 320.5, 180.5), exact_depth);
+  const Eigen::Vector3d up(0.0, -1.0, 0.0);  // the camera's y points down
+  const Eigen::Vector3d altimeter_centre(0.5, -1.0, 0.0);
+  const Eigen::Isometry3d T0 = cameraAt(Eigen::Vector3d::Zero());
+  const Eigen::Isometry3d T1 = cameraAt(altimeter_centre - 0.5 * up);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Keypoint> kps0, kps1;
+  while (points.size() < 60) {
+    const double z = near + (far - near) * u(rng);
+    const Eigen::Vector3d pw((40.0 + 560.0 * u(rng) - rig->cx) / rig->fx * z,
+                             (40.0 + 280.0 * u(rng) - rig->cy) / rig->fy * z, z);
+    points.push_back(pw);
+    kps0.push_back(project(*rig, T0, pw, 0, true));  // the first keyframe's depth fixes the scale
+    kps1.push_back(project(*rig, T1, pw));
+  }
+  auto kf0 = makeKeyFrame(map, makeFeatures(rig, kps0, 1), T0);
+  auto kf1 = makeKeyFrame(map, makeFeatures(rig, kps1, 2), T1);
+  for (size_t i = 0; i < points.size(); ++i) {
+    auto point = map.createMapPoint(points[i], *kf0);
+    map.addObservation(point, kf0, i);
+    map.addObservation(point, kf1, i);
+    point->computeDistinctiveDescriptor();
+    point->updateNormalAndDepth();
+  }
+  map.updateConnections(kf0, 15);
+  map.updateConnections(kf1, 15);
+  if (with_prior) {
+    CentrePrior prior;
+    prior.centre = altimeter_centre;
+    prior.sqrt_information = up * up.transpose() / 0.02;
+    kf1->height_prior = prior;
+  }
+  std::unique_lock<std::mutex> lock(map.mutex());
+  localBundleAdjustment(kf1, map, lock, MappingConfig{}, OptimizerConfig{});
+  return up.dot(kf1->cameraCenter());
+}
+
+TEST(LocalBundleAdjustment, TheAltimetersHeightPriorOutweighsFarSceneryNotANearView) {
+  EXPECT_NEAR(heightAfterBundleAdjustment(false, 150.0, 300.0), 0.5, 0.05) << "without the prior: the view's height";
+  EXPECT_NEAR(heightAfterBundleAdjustment(true, 150.0, 300.0), 1.0, 0.1) << "far scenery: the altimeter's height";
+  EXPECT_NEAR(heightAfterBundleAdjustment(true, 4.0, 8.0), 0.5, 0.1) << "a near view: its own height";
 }
 
 TEST(KeyFrameCulling, CullingAKeyFrameHandsItsChildrenOnAndKeepsItsPose) {
