@@ -60,8 +60,8 @@ add_library(${PROJECT_NAME}_slam
   src/slam/local_mapper.cpp
   src/slam/map.cpp
   src/slam/map_point.cpp
-  src/slam/odometry_buffer.cpp
   src/slam/matcher.cpp
+  src/slam/odometry_buffer.cpp
   src/slam/orb_extractor.cpp
   src/slam/pinhole_camera.cpp
   src/slam/pose_optimizer.cpp

@@ -539,6 +539,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (!opt.odometry_topic.empty() && odometry_frames == 0) {
+    std::cerr << "slam_offline: warning: no frame had odometry from " << opt.odometry_topic
+              << (odometry_body_frame.empty() ? " (no nav_msgs/Odometry there)" : " (no /tf_static chain to the camera)")
+              << ": tracked with the constant-velocity model\n";
+  }
   if (!slam) {
     std::cerr << "slam_offline: no camera_info on " << info_topic << " in " << opt.bag << "\n";
     return 1;
