@@ -526,6 +526,9 @@ class SlamNode {
     if (!T_ob) {
       return std::nullopt;
     }
+    if (camera_stabilised_) {
+      return wti::slam::levelled(*T_ob) * T_bc;  // the crop stays level whatever the body's tilt
+    }
     if (!odometry_announced_) {
       odometry_announced_ = true;
       ROS_INFO_STREAM("slam_node: the driver's odometry (" << odom_frame_ << " -> " << base_frame_

@@ -60,6 +60,7 @@ struct Options {
   bool extrinsic_from_tf = false;
   std::string body_frame = "base_link";
   std::string odometry_topic;  // nav_msgs/Odometry of the body: the tracker's motion prior
+  bool camera_stabilised = false;  // the camera stays level (the Bebop 2's crop): odometry levelled
   bool threaded = false;
   long max_frames = 0;
   double start = 0.0;       // s after the first image: skip the images before
@@ -71,7 +72,8 @@ struct Options {
 const char* kUsage =
     "usage: slam_offline --bag X.bag [--image-topic T] [--camera-info-topic T]\n"
     "         [--depth-topic T | --depth constant|init_only|none --distance D] [--config slam.yaml]\n"
-    "         [--extrinsic-from-tf [--body-frame base_link]] [--odometry-topic T] [--threaded]\n"
+    "         [--extrinsic-from-tf [--body-frame base_link]] [--odometry-topic T [--camera-stabilised]]\n"
+    "         [--threaded]\n"
     "         [--max-frames N]\n"
     "         [--start S] [--duration S] [--blackout START:DURATION]\n"
     "         --out-trajectory traj.tum --out-json result.json\n"
@@ -84,6 +86,8 @@ const char* kUsage =
     "                       /tf_static (the map frame is then the body at initialisation)\n"
     "  --odometry-topic     the driver's nav_msgs/Odometry (odom -> body): each frame gets the camera's\n"
     "                       pose in it as read so far (the node's view), body -> camera from /tf_static\n"
+    "  --camera-stabilised  the camera stays level whatever the body's tilt (the Bebop 2): the\n"
+    "                       odometry's roll and pitch are left out of the camera's pose\n"
     "  --threaded           local mapping in its own thread (default: synchronous, deterministic)\n"
     "  --start, --duration  seconds after the bag's first image to start, and how long to run\n"
     "  --blackout A:B       images from A s after the first processed one, for B s, are made black\n";
@@ -136,6 +140,8 @@ Options parseOptions(int argc, char** argv) {
       o.body_frame = value();
     } else if (arg == "--odometry-topic") {
       o.odometry_topic = value();
+    } else if (arg == "--camera-stabilised") {
+      o.camera_stabilised = true;
     } else if (arg == "--threaded") {
       o.threaded = true;
     } else if (arg == "--max-frames") {
@@ -427,7 +433,7 @@ int main(int argc, char** argv) {
       const auto T_odom_body = odometry.poseAt(stamp);
       const auto T_body_camera = lookupStatic(static_tree, odometry_body_frame, camera_frame);
       if (T_odom_body && T_body_camera) {
-        T_odom_camera = *T_odom_body * *T_body_camera;
+        T_odom_camera = (opt.camera_stabilised ? wti::slam::levelled(*T_odom_body) : *T_odom_body) * *T_body_camera;
         ++odometry_frames;
       }
     }

@@ -60,4 +60,13 @@ std::optional<Eigen::Isometry3d> OdometryBuffer::poseAt(double stamp) const {
   return between(before->second, after->second, (stamp - before->first) / (after->first - before->first));
 }
 
+Eigen::Isometry3d levelled(const Eigen::Isometry3d& T_odom_body) {
+  const Eigen::Vector3d x = T_odom_body.linear().col(0);
+  const double yaw = std::atan2(x.y(), x.x());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  out.translation() = T_odom_body.translation();
+  return out;
+}
+
 }  // namespace wti::slam

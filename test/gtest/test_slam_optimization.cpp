@@ -282,6 +282,15 @@ TEST(OdometryBuffer, RefusesStaleAndNonFiniteSamples) {
   EXPECT_EQ(*buffer.newestStamp(), 2.0);
 }
 
+TEST(OdometryBuffer, LevellingKeepsTheHeadingAndPositionAndDropsTheTilt) {
+  Eigen::Isometry3d T = atXyzYaw(1.0, 2.0, 3.0, 0.7);
+  T.linear() = T.linear() * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+               Eigen::AngleAxisd(-0.05, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Isometry3d level = levelled(T);
+  EXPECT_LT((level.translation() - T.translation()).norm(), 1e-12);
+  EXPECT_LT((level.linear() - atXyzYaw(0.0, 0.0, 0.0, 0.7).linear()).norm(), 1e-9);
+}
+
 TEST(OdometryBuffer, KeepsOnlyTheRecentHistory) {
   OdometryBuffer buffer(0.3, 1.0);
   for (int i = 0; i <= 50; ++i) {

@@ -34,4 +34,8 @@ class OdometryBuffer {
   std::deque<std::pair<double, Eigen::Isometry3d>> samples_;
 };
 
+// The pose with its roll and pitch taken out (the heading about z kept): a stabilised camera (the
+// Bebop 2's horizon-level crop) hangs from this, not from the tilting body.
+Eigen::Isometry3d levelled(const Eigen::Isometry3d& T_odom_body);
+
 }  // namespace wti::slam
