@@ -352,6 +352,7 @@ int main(int argc, char** argv) {
   }
   wti::slam::OdometryBuffer odometry;
   std::string odometry_body_frame;
+  std::optional<Eigen::Isometry3d> odometry_T_body_camera;  // from /tf_static, once found
   long odometry_frames = 0;
 
   std::unique_ptr<wti::slam::System> slam;
@@ -430,10 +431,13 @@ int main(int argc, char** argv) {
     }
     std::optional<Eigen::Isometry3d> T_odom_camera;
     if (!odometry_body_frame.empty()) {
+      if (!odometry_T_body_camera) {
+        odometry_T_body_camera = lookupStatic(static_tree, odometry_body_frame, camera_frame);
+      }
       const auto T_odom_body = odometry.poseAt(stamp);
-      const auto T_body_camera = lookupStatic(static_tree, odometry_body_frame, camera_frame);
-      if (T_odom_body && T_body_camera) {
-        T_odom_camera = (opt.camera_stabilised ? wti::slam::levelled(*T_odom_body) : *T_odom_body) * *T_body_camera;
+      if (T_odom_body && odometry_T_body_camera) {
+        T_odom_camera =
+            (opt.camera_stabilised ? wti::slam::levelled(*T_odom_body) : *T_odom_body) * *odometry_T_body_camera;
         ++odometry_frames;
       }
     }

@@ -207,19 +207,24 @@ std::optional<Eigen::Isometry3d> Tracker::predictFromOdometry(Frame& frame) cons
     prior.centre = predicted.inverse().translation();
     prior.sqrt_information = Eigen::Matrix3d::Identity() / sigma;
     prior.huber = c.prior_huber;
-    if (c.height_prior && height_offset_) {
+    if (const auto target = altimeterHeight(frame)) {
       // the height the odometry gives along its (learnt) up in the map, fused with the prediction
-      const Eigen::Vector3d& up = up_;
-      const double target = frame.T_odom_camera->translation().z() + *height_offset_;
       const double w_rel = 1.0 / (sigma * sigma);
       const double w_height = 1.0 / (c.height_sigma_m * c.height_sigma_m);
-      prior.centre += up * (target - up.dot(prior.centre)) * (w_height / (w_rel + w_height));
-      const Eigen::Matrix3d along = up * up.transpose();
+      prior.centre += up_ * (*target - up_.dot(prior.centre)) * (w_height / (w_rel + w_height));
+      const Eigen::Matrix3d along = up_ * up_.transpose();
       prior.sqrt_information = (Eigen::Matrix3d::Identity() - along) / sigma + std::sqrt(w_rel + w_height) * along;
     }
     frame.centre_prior = prior;
   }
   return predicted;
+}
+
+std::optional<double> Tracker::altimeterHeight(const Frame& frame) const {
+  if (!config_.odometry.height_prior || !height_offset_ || !frame.T_odom_camera) {
+    return std::nullopt;
+  }
+  return frame.T_odom_camera->translation().z() + *height_offset_;
 }
 
 void Tracker::learnHeightOffset(const Frame& frame) {
@@ -453,11 +458,10 @@ bool Tracker::needNewKeyFrame(const Frame& frame) const {
 
 void Tracker::createNewKeyFrame(Frame& frame) {
   auto kf = std::make_shared<KeyFrame>(map_.nextKeyFrameId(), frame);
-  if (config_.odometry.height_prior && height_offset_ && frame.T_odom_camera) {
+  if (const auto target = altimeterHeight(frame)) {
     const Eigen::Vector3d centre = frame.cameraCenter();
-    const double target = frame.T_odom_camera->translation().z() + *height_offset_;
     CentrePrior prior;
-    prior.centre = centre + up_ * (target - up_.dot(centre));
+    prior.centre = centre + up_ * (*target - up_.dot(centre));
     prior.sqrt_information = up_ * up_.transpose() / config_.odometry.height_sigma_m;
     prior.huber = config_.odometry.prior_huber;
     kf->height_prior = prior;

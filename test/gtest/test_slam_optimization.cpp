@@ -109,34 +109,51 @@ TEST(PoseOptimizer, TooFewObservationsLeaveThePoseAlone) {
   EXPECT_LT((result.Tcw.translation() - initial.translation()).norm(), 1e-12);
 }
 
+namespace {
+
+// The cost's analytic Jacobian on the pose's tangent (its first six columns) against finite
+// differences along the manifold; `point` is the second parameter block, if the cost has one.
+void expectPoseJacobianMatches(const ceres::CostFunction& cost, const PoseBlock& pose, const double* point,
+                               double tolerance) {
+  const int rows = cost.num_residuals();
+  const double* params[2] = {pose.data(), point};
+  std::vector<double> r(rows), j_pose(rows * 7), j_point(rows * 3);
+  double* jacobians[2] = {j_pose.data(), j_point.data()};
+  ASSERT_TRUE(cost.Evaluate(params, r.data(), jacobians));
+  const PoseManifold manifold;
+  const double h = 1e-7;
+  for (int d = 0; d < 6; ++d) {
+    double delta[6] = {0, 0, 0, 0, 0, 0};
+    delta[d] = h;
+    PoseBlock moved;
+    manifold.Plus(pose.data(), delta, moved.data());
+    const double* p2[2] = {moved.data(), point};
+    std::vector<double> r2(rows);
+    cost.Evaluate(p2, r2.data(), nullptr);
+    for (int i = 0; i < rows; ++i) {
+      EXPECT_NEAR((r2[i] - r[i]) / h, j_pose[i * 7 + d], tolerance * (1.0 + std::fabs(j_pose[i * 7 + d])))
+          << "residual " << i << " tangent " << d;
+    }
+  }
+}
+
+}  // namespace
+
 TEST(PoseParameterization, AnalyticJacobiansMatchFiniteDifferences) {
   const Eigen::Isometry3d T = makePose(Eigen::Vector3d(0.1, 0.3, -0.2), Eigen::Vector3d(0.2, -0.1, 0.5));
   PoseBlock pose = toPoseBlock(T);
   double point[3] = {1.0, 0.5, 6.0};
   const RightReprojection stereo(kCamera, 290.0, 0.8);
   const MonoReprojection mono(kCamera, 300.0, 200.0, 0.8);
-  const PoseManifold manifold;
   for (const ceres::CostFunction* cost : {static_cast<const ceres::CostFunction*>(&stereo),
                                           static_cast<const ceres::CostFunction*>(&mono)}) {
+    expectPoseJacobianMatches(*cost, pose, point, 1e-3);
     const int rows = cost->num_residuals();
     const double* params[2] = {pose.data(), point};
     std::vector<double> r(rows), j_pose(rows * 7), j_point(rows * 3);
     double* jacobians[2] = {j_pose.data(), j_point.data()};
     ASSERT_TRUE(cost->Evaluate(params, r.data(), jacobians));
     const double h = 1e-7;
-    for (int d = 0; d < 6; ++d) {
-      double delta[6] = {0, 0, 0, 0, 0, 0};
-      delta[d] = h;
-      PoseBlock moved;
-      manifold.Plus(pose.data(), delta, moved.data());
-      const double* p2[2] = {moved.data(), point};
-      std::vector<double> r2(rows);
-      cost->Evaluate(p2, r2.data(), nullptr);
-      for (int i = 0; i < rows; ++i) {
-        EXPECT_NEAR((r2[i] - r[i]) / h, j_pose[i * 7 + d], 1e-3 * (1.0 + std::fabs(j_pose[i * 7 + d])))
-            << "residual " << i << " tangent " << d;
-      }
-    }
     for (int d = 0; d < 3; ++d) {
       double moved[3] = {point[0], point[1], point[2]};
       moved[d] += h;
@@ -171,28 +188,14 @@ TEST(PoseParameterization, CameraCentrePriorJacobianMatchesFiniteDifferences) {
   Eigen::Matrix3d w;
   w << 25.0, 1.0, 0.0, 1.0, 10.0, 2.0, 0.0, 2.0, 40.0;
   const CameraCentrePrior prior(Eigen::Vector3d(0.3, 0.2, -1.0), w);
-  const PoseManifold manifold;
   const double* params[1] = {pose.data()};
-  double r[3], j[21];
-  double* jacobians[1] = {j};
-  ASSERT_TRUE(prior.Evaluate(params, r, jacobians));
+  double r[3];
+  ASSERT_TRUE(prior.Evaluate(params, r, nullptr));
   const Eigen::Vector3d expected = w * (fromPoseBlock(pose.data()).inverse().translation() - Eigen::Vector3d(0.3, 0.2, -1.0));
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(r[i], expected[i], 1e-9);
   }
-  const double h = 1e-7;
-  for (int d = 0; d < 6; ++d) {
-    double delta[6] = {0, 0, 0, 0, 0, 0};
-    delta[d] = h;
-    PoseBlock moved;
-    manifold.Plus(pose.data(), delta, moved.data());
-    const double* p2[1] = {moved.data()};
-    double r2[3];
-    prior.Evaluate(p2, r2, nullptr);
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_NEAR((r2[i] - r[i]) / h, j[i * 7 + d], 1e-4 * (1.0 + std::fabs(j[i * 7 + d]))) << i << " " << d;
-    }
-  }
+  expectPoseJacobianMatches(prior, pose, nullptr, 1e-4);
 }
 
 // Only far points (1-2 km: the scenery behind a blade) fix the rotation but hardly the position:

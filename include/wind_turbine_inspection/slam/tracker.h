@@ -52,6 +52,8 @@ class Tracker {
   // The pose the odometry's motion since the last frame predicts (and sets the frame's centre
   // prior), when both frames have odometry and the last one was tracked.
   std::optional<Eigen::Isometry3d> predictFromOdometry(Frame& frame) const;
+  // The map height (along up_) the altimeter gives for the frame, once the offset is learnt.
+  std::optional<double> altimeterHeight(const Frame& frame) const;
   // Learns the map height's offset from the odometry's after a tracked frame.
   void learnHeightOffset(const Frame& frame);
   bool trackReferenceKeyFrame(Frame& frame, const Eigen::Isometry3d& initial_Tcw);
