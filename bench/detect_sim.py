@@ -22,6 +22,7 @@ import math  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Optional  # noqa: E402
 
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
@@ -58,6 +59,19 @@ def views(world, mount: Transform, rng: np.random.Generator, count: int):
     return poses
 
 
+def rendered_view(renderer, pose: Transform, k: int, cached: Optional[Path] = None) -> np.ndarray:
+    """The view rendered, or read from `cached` where an earlier run wrote it (PNG, lossless)."""
+    if cached is not None and cached.exists():
+        image = cv2.imread(str(cached), cv2.IMREAD_COLOR)
+        if image is not None:
+            return cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
+    image = renderer.render(pose, time_s=0.1 * k, frame_index=k)
+    if cached is not None:
+        cached.parent.mkdir(parents=True, exist_ok=True)
+        cv2.imwrite(str(cached), cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+    return image
+
+
 def write_overlay(path: Path, detector, image, detection, hub_uv) -> None:
     """The detector's debug image with the true hub ringed in magenta (misses are what to look at)."""
     overlay = detector.debug_image(image, detection)
@@ -75,6 +89,9 @@ def main(argv=None) -> int:
     parser.add_argument("--drones", default="tum_sim,bebop2")
     parser.add_argument("--out", type=Path)
     parser.add_argument("--overlays", type=Path, help="write the debug overlay of each miss and false detection here")
+    parser.add_argument("--frames", type=Path,
+                        help="a folder of rendered views: read from it where it has them, written to it where not "
+                             "(the same views for every detector under study; rendering is most of a run)")
     args = parser.parse_args(argv)
     if args.scenarios < 0 or args.views < 1:
         print("detect_sim: --scenarios must be >= 0 and --views >= 1", file=sys.stderr)
@@ -99,7 +116,8 @@ def main(argv=None) -> int:
                     continue
                 if not positive and truth.hub_in_view:
                     continue
-                image = renderer.render(pose, time_s=0.1 * k, frame_index=k)
+                cached = args.frames / f"{drone}_{name.replace(':', '')}_{k}.png" if args.frames else None
+                image = rendered_view(renderer, pose, k, cached)
                 detection = detector.detect(image)
                 label = Label(f"{name}#{k}", tuple(truth.hub_uv) if positive else None,
                               tuple(math.degrees(a) for a in truth.blade_angles) if positive else ())
