@@ -16,7 +16,7 @@ segmentation:
 grouping:
   accept_residual_px: 3.0
 lines:
-  scale: 0.5
+  scale: 0.5  # full resolution (1.0) finds more segments in clouds: 10-13 % false detections on unseen views
   min_length_px: 10
   threshold: 12
   refine: false
@@ -26,3 +26,7 @@ angles:
   trace_tip: true
 hub:
   close_factor: 1.0
+  # each blade's axis is the bisector of its two edge lines: the mask's centre line is pulled off
+  # the axis where a wide root merges with the spinner or the tower (simulator bench: hub p95 5.6 ->
+  # 3.9 px tum_sim, 7.5 -> 4.1 px Bebop 2; 6.0 -> 4.8 and 20.9 -> 18.1 px on 30 scenarios it was not tuned on)
+  axis_from: edges

@@ -14,6 +14,7 @@ from wind_turbine_inspection.detection import (
     grouping,
     load_detector_config,
 )
+from wind_turbine_inspection.detection import detector as detector_module
 from wind_turbine_inspection.evaluation.detection_scoring import angle_difference_deg
 from wind_turbine_inspection.schema import ConfigError
 
@@ -365,3 +366,31 @@ def test_the_time_savers_change_nothing():
     assert cut.radius_step == pytest.approx(full.radius_step, rel=1e-9)
     assert np.allclose(cut.reach, full.reach)
     assert full.reach.max() > 100
+
+
+def test_a_hole_at_the_hub_wider_than_the_blade_roots_is_closed():
+    """A shiny spinner that fails the colour test leaves a hole the blades' root width cannot close."""
+    mask = np.zeros((120, 120), np.uint8)
+    cv2.circle(mask, (60, 60), 20, 255, -1)
+    cv2.circle(mask, (60, 60), 9, 0, -1)
+    mask[56:64, 60:] = 0  # the hole opens to the background on one side
+    hub = np.array([60.0, 60.0])
+    assert not detector_module.mask_near(detector_module.close_around(mask, hub, 14.0), hub, 1)
+    closed = detector_module.close_hub(mask, hub, 14.0)
+    assert closed[60, 60] == 255
+    assert closed[60, 110] == 0 and closed[5, 5] == 0  # nothing far from the hub is touched
+
+
+@pytest.mark.parametrize("opening", [False, True])
+def test_a_spinner_the_colour_of_the_sky_does_not_hide_the_turbine(detector, opening):
+    """The spinner (radius 10 px) reflects the sky but for a thin rim: the rays start in a hole (before
+    close_hub: not found)."""
+    image, truth = draw_turbine(20.0)
+    cv2.circle(image, (320, 170), 8, SKY, -1)
+    if opening:
+        cv2.rectangle(image, (320, 167), (335, 173), SKY, -1)  # the rim broken on one side
+    detection = detector.detect(image)
+    assert detection.found
+    assert math.hypot(detection.hub_uv[0] - 320.0, detection.hub_uv[1] - 170.0) < 3.0
+    for angle in (20.0, 140.0):  # the third, 10 deg beside the tower, merges with it (as above)
+        assert min(angle_difference_deg(angle, f) for f in detection.blade_angles_deg) < 2.0, detection.blade_angles_deg

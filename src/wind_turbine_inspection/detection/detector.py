@@ -123,36 +123,19 @@ class TurbineDetector:
             reach = max(b.reach for b in blades)
             root = float(np.median([b.root_width for b in blades]))
             candidates.append((self._support(blades, residuals), refined, reach, root))
-            finite = residuals[np.isfinite(residuals)]
-            accept = grouping_config.accept_residual_px
-            if accept > 0 and len(blades) >= grouping_config.n_blades and len(finite) >= grouping_config.n_blades \
-                    and float(finite.max()) <= accept:
+            if self._all_blades_meet(blades, residuals):
                 break  # every blade found and their axes meet: the other guesses cannot do better
         if not candidates:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
-        _, hub, reach, root_width = max(candidates, key=lambda c: c[0])
-        if config.hub.close_factor > 0:
-            mask = close_around(mask, hub, config.hub.close_factor * root_width)
-        max_radius = 1.3 * reach + 20.0
-        bounds = lines.mask_roi(mask, 1)
-        support, arms, blades, residuals = -1.0, [], [], np.zeros(0)
-        for _ in range(max(1, config.hub.iterations)):
-            new_arms, new_blades = self._blades_around(hub, self._disk_radius(mask, hub), segments, mask, max_radius,
-                                                       bounds)
-            if len(new_blades) < 2:
+        # the best-supported guess first; a guess whose full-resolution passes find too few blades
+        # gives way to the next (its first hub may sit where the blades read worse)
+        for _, hub, reach, root_width in sorted(candidates, key=lambda c: -c[0]):
+            refined = self._refine(mask, hub, reach, root_width, segments)
+            if refined is not None:
                 break
-            new_hub, new_residuals = self._hub_from(new_blades, segments, new_arms)
-            if new_hub is None or not mask_near(mask, new_hub, 6):
-                break
-            new_support = self._support(new_blades, new_residuals)
-            if new_support < support:
-                break
-            moved = float(np.hypot(*(new_hub - hub)))
-            support, hub, arms, blades, residuals = new_support, new_hub, new_arms, new_blades, new_residuals
-            if moved < _CONVERGED_PX:
-                break
-        if len(blades) < grouping_config.min_blades_seen:
+        else:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+        mask, hub, arms, blades, residuals = refined
         if config.angles.trace_tip:
             for blade in blades:
                 grouping.trace_tip(mask, blade, hub)
@@ -173,6 +156,42 @@ class TurbineDetector:
                                   inferred=[b.inferred for b in all_blades])
         except ValueError:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+
+    def _refine(self, mask: np.ndarray, hub: np.ndarray, reach: float, root_width: float, segments: np.ndarray):
+        """Full-resolution passes from one coarse candidate's hub: (mask, hub, arms, blades, residuals),
+        the mask closed around the hub, or None when they find too few blades. (The coarse pass's
+        blades alone are not trusted: on views of clouds alone they made 3 % false detections.)"""
+        config = self.config
+        if config.hub.close_factor > 0:
+            mask = close_hub(mask, hub, config.hub.close_factor * root_width)
+        max_radius = 1.3 * reach + 20.0
+        bounds = lines.mask_roi(mask, 1)
+        support, arms, blades, residuals = -1.0, [], [], np.zeros(0)
+        for _ in range(max(1, config.hub.iterations)):
+            new_arms, new_blades = self._blades_around(hub, self._disk_radius(mask, hub), segments, mask, max_radius,
+                                                       bounds)
+            if len(new_blades) < 2:
+                break
+            new_hub, new_residuals = self._hub_from(new_blades, segments, new_arms)
+            if new_hub is None or not mask_near(mask, new_hub, 6):
+                break
+            new_support = self._support(new_blades, new_residuals)
+            if new_support < support:
+                break
+            moved = float(np.hypot(*(new_hub - hub)))
+            support, hub, arms, blades, residuals = new_support, new_hub, new_arms, new_blades, new_residuals
+            if moved < _CONVERGED_PX:
+                break
+        if len(blades) < config.grouping.min_blades_seen:
+            return None
+        return mask, hub, arms, blades, residuals
+
+    def _all_blades_meet(self, blades: List[Arm], residuals: np.ndarray) -> bool:
+        """Whether every blade is there and their axes meet within `grouping.accept_residual_px`."""
+        n = self.config.grouping.n_blades
+        finite = residuals[np.isfinite(residuals)]
+        accept = self.config.grouping.accept_residual_px
+        return accept > 0 and len(blades) >= n and len(finite) >= n and float(finite.max()) <= accept
 
     def _support(self, blades: List[Arm], residuals: np.ndarray) -> float:
         """How strongly a set of blades supports its hub: their number first, then their size and
@@ -260,6 +279,19 @@ def close_around(mask: np.ndarray, point: np.ndarray, size: float) -> np.ndarray
     out[y0:y1, x0:x1] = cv2.morphologyEx(mask[y0:y1, x0:x1], cv2.MORPH_CLOSE,
                                          cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
     return out
+
+
+def close_hub(mask: np.ndarray, hub: np.ndarray, size: float) -> np.ndarray:
+    """The mask closed around the hub (`close_around`), with a larger disk while the hub is still in a
+    hole: a shiny spinner fails the colour test as a whole and can leave a hole wider than the blades'
+    roots, from inside which the rays see no blade (up to 2.5 x `size`; a larger disk everywhere
+    would fill the gaps between the blades too)."""
+    closed = close_around(mask, hub, size)
+    for factor in (1.5, 2.0, 2.5):
+        if mask_near(closed, hub, 1):
+            break
+        closed = close_around(mask, hub, factor * size)
+    return closed
 
 
 def mask_near(mask: np.ndarray, point: np.ndarray, radius: int) -> bool:
