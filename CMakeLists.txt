@@ -37,6 +37,7 @@ add_message_files(FILES
 )
 add_service_files(FILES
   DetectTurbine.srv
+  PlanInspection.srv
 )
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 

@@ -30,6 +30,15 @@ max_wind_load: 0.9                 # before INSPECT: mean + 2 sd of the load ove
 min_wind_span: 5.0                 # s of samples needed for that check
 saturation_load: 0.97              # while inspecting: at this load ...
 saturation_time: 1.5               # s ... for this long, the wind wins: abort, backing away
+# The gusts (control/gusts.py): the plan stands off farther by gain x the rms swing about the held
+# position in the climb and at the detection view (a 0.5 m rms swing foretold 0.75 m closer than
+# planned while inspecting), less the allowance the standoff's 0.3 m margin covers
+gust_standoff_gain: 2.5
+gust_standoff_allowance: 0.15      # m
+max_gust_standoff: 1.0             # m at most (photos from 4 m still resolve a 0.13 m defect)
+gust_window: 30.0                  # s of the hold looked at
+gust_settle_time: 3.0              # s into CLIMB before its swing counts (the take-over from the hover)
+min_gust_span: 3.0                 # s of samples needed; with fewer the margin is max_gust_standoff
 timeouts:                          # s per state; running out aborts (HOLD too)
   TAKEOFF: 20.0
   CLIMB: 60.0

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The planner node on detections it must refuse: none yet, fewer than three blades, NaN angles, a
-hub outside the image, a stale detection, no TF for the camera; each is answered with a reason and
-no plan is published. A good detection then plans."""
+hub outside the image, a stale detection, no TF for the camera, a NaN or negative standoff margin;
+each is answered with a reason and no plan is published. A good detection then plans, and with a
+standoff margin the plan stands that much farther off."""
 
 import math
 import time
@@ -12,6 +13,7 @@ import rostest
 from std_srvs.srv import Trigger
 
 from wind_turbine_inspection.msg import InspectionPlan, TurbineDetection, Waypoint
+from wind_turbine_inspection.srv import PlanInspection
 
 
 def detection(blades=(math.pi / 2, math.pi / 2 + 2.0944, math.pi / 2 + 4.1888), hub=(428.0, 240.0),
@@ -50,6 +52,13 @@ class TestPlannerBadInput(unittest.TestCase):
             answer = replan()
             self.assertFalse(answer.success, words)
             self.assertIn(words, answer.message)
+        with_margin = rospy.ServiceProxy("/planner/replan_with_margin", PlanInspection)
+        pub.publish(detection())
+        time.sleep(0.3)
+        for margin in (math.nan, -0.5):
+            answer = with_margin(standoff_margin=margin)
+            self.assertFalse(answer.success, margin)
+            self.assertIn("standoff margin", answer.message)
         time.sleep(0.5)
         self.assertEqual(plans, [], "a refused detection published a plan")
 
@@ -64,6 +73,17 @@ class TestPlannerBadInput(unittest.TestCase):
         kinds = [w.kind for w in plans[0].waypoints]
         self.assertEqual(len(kinds) - kinds.count(Waypoint.TRANSIT), 11)  # the paper's pattern (10) and HOME
         self.assertGreaterEqual(kinds.count(Waypoint.TRANSIT), 3)  # backing off, at least after each tip
+
+        pub.publish(detection())
+        time.sleep(0.3)
+        answer = with_margin(standoff_margin=0.8)  # the mission's margin for its gusts
+        self.assertTrue(answer.success, answer.message)
+        self.assertIn("standoff 3.80 m", answer.message)
+        deadline = time.monotonic() + 5
+        while len(plans) < 2 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.assertEqual(len(plans), 2)
+        self.assertAlmostEqual(plans[1].standoff, plans[0].standoff + 0.8, places=3)
 
 
 if __name__ == "__main__":

@@ -493,3 +493,40 @@ def test_a_pose_that_disagrees_with_the_odometry_lands_backing_away_blind():
     assert out.command.vx == pytest.approx(-mission.back_off_speed, abs=0.3)
     out = fly_commands(world, 10.0, localisation_fault=fault)
     assert out.state is State.LAND and "without a pose" in out.message
+
+
+class SwingingWorld(World):
+    """The drone swings on a circle of `radius` m about where it is sent (gusts)."""
+
+    def __init__(self, executive, radius):
+        super().__init__(executive)
+        self.radius = radius
+
+    def tick(self, **extra):
+        out = super().tick(**extra)
+        if out.state in (State.CLIMB, State.DETECT):
+            x, y, z = self.position
+            self.position = (x + self.radius * math.cos(self.now), y + self.radius * math.sin(self.now), z)
+        return out
+
+
+@pytest.mark.parametrize("radius, margin", [(0.0, 0.0), (0.4, 0.85)])
+def test_the_plan_is_asked_to_stand_farther_off_by_the_gusts_swing(radius, margin):
+    world = SwingingWorld(executive(view_tolerance=10.0), radius)
+    fly_to_detect(world)
+    for _ in range(100):  # 5 s at the detection view before the detections come
+        world.tick()
+    for _ in range(3):
+        out = world.tick(detection=DETECTED)
+    assert out.state is State.PLAN
+    payloads = [payload for a, payload in out.actions if a is Action.REQUEST_PLAN]
+    assert payloads == [pytest.approx(margin, abs=0.05)]
+
+
+def test_without_a_measured_swing_the_plan_stands_off_by_the_whole_margin():
+    world = World(executive(min_gust_span=3.0))
+    fly_to_detect(world)
+    for _ in range(3):
+        out = world.tick(detection=DETECTED)
+    assert out.state is State.PLAN
+    assert [p for a, p in out.actions if a is Action.REQUEST_PLAN] == [world.ex.mission.max_gust_standoff]

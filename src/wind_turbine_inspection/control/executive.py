@@ -26,6 +26,7 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 
 from wind_turbine_inspection.control.gains import ControlConfig
+from wind_turbine_inspection.control.gusts import GustMeter, standoff_margin
 from wind_turbine_inspection.control.mission_config import MissionConfig
 from wind_turbine_inspection.control.waypoint_controller import Errors, Phase, PoseEstimate, Target, WaypointController
 from wind_turbine_inspection.control.wind_load import WindLoad
@@ -62,7 +63,7 @@ class Action(enum.Enum):
     LAND = "land"
     EMERGENCY = "emergency"
     REQUEST_DETECTION = "request_detection"
-    REQUEST_PLAN = "request_plan"
+    REQUEST_PLAN = "request_plan"  # payload: the standoff margin for the gusts, m (None: a given plan)
     CAPTURE = "capture"  # payload: the waypoint index
 
 
@@ -159,6 +160,7 @@ class Executive:
         self.wind_preloaded = False  # the controller's wind estimate started from the hover's tilt
         self.last_yaw: Optional[float] = None  # the heading of the last pose flown with (BACK_OFF without one)
         self.wind_load = WindLoad(mission.wind_window, mission.saturation_load)
+        self.gusts = GustMeter(mission.gust_window)  # the swing about the held position before the plan
         self.back_off_goal: Optional[Target] = None  # where BACK_OFF flies with a pose (None: backwards blind)
         self.back_off_blind = 0.0  # s BACK_OFF has flown without a pose
 
@@ -177,7 +179,9 @@ class Executive:
             self.state, self.entered, self.message = state, i.now, why
             self.controller.reset()
             if state is State.PLAN:
-                actions.append((Action.REQUEST_PLAN, None))  # the planner is asked once, on entry
+                # the planner is asked once, on entry, to stand off farther for the gusts measured
+                # (a plan given from a file is flown as it is)
+                actions.append((Action.REQUEST_PLAN, None if self.plan_given else self.standoff_margin()))
 
         pose_ok = i.pose is not None and i.pose.is_finite() and i.localisation_ok \
             and i.now - i.pose.stamp <= self.mission.pose_timeout
@@ -394,6 +398,8 @@ class Executive:
             return None, None, ""
         command, phase, errors = self.controller.step(pose, self.target, i.now, dt)
         settled = phase is Phase.SETTLED
+        if state is State.DETECT or (state is State.CLIMB and i.now - self.entered >= self.mission.gust_settle_time):
+            self.gusts.add(i.now, errors.horizontal_world)
 
         if state is State.CLIMB and settled:
             if self.plan_given:
@@ -436,6 +442,15 @@ class Executive:
             self.reached = homes[-1] if homes else None
             go(State.LAND, "home")
         return command, errors, phase.value
+
+    def standoff_margin(self) -> float:
+        """How much farther off than its standoff the plan should stand (m), from the gusts' swing in the
+        climb and at the detection view; the whole `max_gust_standoff` when too little was measured."""
+        m = self.mission
+        swing = self.gusts.swing()
+        if swing is None or swing[1] < m.min_gust_span:
+            return m.max_gust_standoff
+        return standoff_margin(swing[0], m.gust_standoff_gain, m.gust_standoff_allowance, m.max_gust_standoff)
 
     def _drift_limit(self, state: Optional[State]) -> float:
         """How far off its leg the drone may be: `max_drift_m` near the turbine, `max_drift_far_m` at

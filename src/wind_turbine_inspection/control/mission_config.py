@@ -54,6 +54,14 @@ class MissionConfig:
     min_wind_span: float = 5.0  # s of samples that check needs (fewer: it cannot tell, and passes)
     saturation_load: float = 0.97  # while inspecting, a load at or above this ...
     saturation_time: float = 1.5  # ... for this long: the wind wins, abort (backing away)
+    # the gusts (control/gusts.py): the plan stands farther off by gain x the rms swing about the held
+    # position in the climb and at the detection view, less the allowance, at most max_gust_standoff
+    gust_standoff_gain: float = 2.5
+    gust_standoff_allowance: float = 0.15  # m
+    max_gust_standoff: float = 1.0  # m
+    gust_window: float = 30.0  # s of the hold looked at
+    gust_settle_time: float = 3.0  # s into CLIMB before its swing counts (the take-over from the hover)
+    min_gust_span: float = 3.0  # s of samples needed; with fewer the margin is max_gust_standoff
     timeouts: Dict[str, float] = dataclasses.field(default_factory=lambda: dict(DEFAULT_TIMEOUTS))
 
     def validate(self) -> None:
@@ -79,6 +87,12 @@ class MissionConfig:
         require(0.0 < self.saturation_load <= 1.0, "saturation_load", "must be within (0, 1]")
         require(self.saturation_time > 0, "saturation_time", "must be > 0 s")
         require(0.0 <= self.min_battery_percent < 100.0, "min_battery_percent", "must be within 0..100")
+        require(self.gust_standoff_gain >= 0 and self.gust_standoff_allowance >= 0, "gust_standoff_gain",
+                "must be >= 0 (gust_standoff_allowance too)")
+        require(0.0 <= self.max_gust_standoff <= 5.0, "max_gust_standoff", "must be within 0..5 m")
+        require(self.gust_window > 0 and self.gust_settle_time >= 0, "gust_window",
+                "must be > 0 (gust_settle_time >= 0)")
+        require(0.0 <= self.min_gust_span <= self.gust_window, "min_gust_span", "must be within 0..gust_window")
         for state, seconds in self.timeouts.items():
             require(state in DEFAULT_TIMEOUTS, f"timeouts.{state}",
                     f"not a state with a timeout ({', '.join(DEFAULT_TIMEOUTS)})")

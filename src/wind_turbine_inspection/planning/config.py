@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from typing import Literal, Optional, Union
 
@@ -14,6 +15,7 @@ from wind_turbine_inspection.schema import load_yaml, require
 class PlanningConfig:
     distance_to_hub: float = 10.0  # m, D: the takeoff-to-hub estimate the hub is back-projected at
     standoff: float = 3.0  # m in front of the rotor plane
+    max_standoff_margin: float = 1.5  # m: the most a caller (the mission, for its gusts) may add to it
     points_per_blade: int = 2  # inspection points per blade: 1 = tip, 2 = mid + tip, n = evenly to the tip
     blade_length: float = 0.0  # m; 0 = measure it from the detection
     # perpendicular: the paper's rotor plane, facing the line of sight; fit: the plane's yaw found from
@@ -49,6 +51,7 @@ class PlanningConfig:
     def validate(self) -> None:
         require(1.0 <= self.distance_to_hub <= 500.0, "distance_to_hub", "must be within 1..500 m")
         require(self.standoff > 0.0, "standoff", "must be > 0")
+        require(0.0 <= self.max_standoff_margin <= 10.0, "max_standoff_margin", "must be within 0..10 m")
         require(1 <= self.points_per_blade <= 20, "points_per_blade", "must be within 1..20")
         require(self.blade_length >= 0.0, "blade_length", "must be >= 0 (0 = from the detection)")
         require(0.0 < self.max_rotor_yaw_deg <= 80.0, "max_rotor_yaw_deg", "must be within (0, 80]")
@@ -73,3 +76,15 @@ def load_planning_config(name_or_path: Optional[Union[str, os.PathLike]] = None)
     """config/planning.yaml by default, or the given file."""
     path = resolve_config_file(name_or_path or "planning", "")
     return load_yaml(PlanningConfig, path)
+
+
+def with_standoff_margin(config: PlanningConfig, margin: float) -> PlanningConfig:
+    """The configuration with its standoff `margin` m larger (the mission's margin for its gusts),
+    the margin capped at `max_standoff_margin`; ValueError for a negative or non-finite margin."""
+    margin = float(margin)
+    if not math.isfinite(margin) or margin < 0.0:
+        raise ValueError(f"the standoff margin must be a finite number of metres >= 0, got {margin!r}")
+    margin = min(margin, config.max_standoff_margin)
+    if margin == 0.0:
+        return config
+    return dataclasses.replace(config, standoff=config.standoff + margin)
