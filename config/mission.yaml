@@ -35,7 +35,7 @@ saturation_time: 1.5               # s ... for this long, the wind wins: abort, 
 # planned while inspecting), less the allowance the standoff's 0.3 m margin covers
 gust_standoff_gain: 2.5
 gust_standoff_allowance: 0.15      # m
-max_gust_standoff: 1.0             # m at most (photos from 4 m still resolve a 0.13 m defect)
+max_gust_standoff: 1.0             # m at most (from 4 m a 0.13 m defect spans 17 px on the Bebop 2)
 gust_window: 30.0                  # s of the hold looked at
 gust_settle_time: 3.0              # s into CLIMB before its swing counts (the take-over from the hover)
 min_gust_span: 3.0                 # s of samples needed; with fewer the margin is max_gust_standoff

@@ -394,3 +394,27 @@ def test_a_spinner_the_colour_of_the_sky_does_not_hide_the_turbine(detector, ope
     assert math.hypot(detection.hub_uv[0] - 320.0, detection.hub_uv[1] - 170.0) < 3.0
     for angle in (20.0, 140.0):  # the third, 10 deg beside the tower, merges with it (as above)
         assert min(angle_difference_deg(angle, f) for f in detection.blade_angles_deg) < 2.0, detection.blade_angles_deg
+
+
+def test_a_band_across_the_tower_is_not_taken_for_a_blade(detector):
+    """The smooth distant ground at the horizon crossing the tower reads as two opposite thin arms from
+    a hub guess on it (before: not found in this drawing; 13-50 px off on simulator views)."""
+    image, truth = draw_turbine(80.0)
+    cv2.rectangle(image, (0, 195), (639, 201), WHITE, -1)
+    detection = detector.detect(image)
+    assert detection.found
+    assert math.hypot(detection.hub_uv[0] - 320.0, detection.hub_uv[1] - 170.0) < 3.0
+
+
+def test_only_opposite_arms_of_like_width_make_a_band():
+    def arm(direction_deg, width=8.0, extent=300.0, kind="blade"):
+        return grouping.Arm(index=0, kind=kind, direction=math.radians(direction_deg), root_width=width,
+                            extent=extent)
+
+    band = arm(2.0)
+    assert grouping._band_through_the_hub(band, [band, arm(180.0, kind="clutter")])
+    assert not grouping._band_through_the_hub(band, [band, arm(182.0 + 10.0)])  # not opposite
+    assert not grouping._band_through_the_hub(band, [band, arm(180.0, width=16.0)])  # unlike widths
+    assert not grouping._band_through_the_hub(band, [band, arm(182.0, kind="tower")])  # the tower widens
+    assert not grouping._band_through_the_hub(band, [band, arm(182.0, extent=50.0)])  # a short stub
+    assert not grouping._band_through_the_hub(band, [band, arm(122.0), arm(242.0)])  # a rotor

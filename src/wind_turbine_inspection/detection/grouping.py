@@ -468,12 +468,37 @@ def classify_arms(arms: List[Arm], config: GroupingConfig, tower_config: TowerCo
             arm.kind = "blade"
             if arm.root_width > config.max_width_ratio * arm.extent:
                 end_on.add(id(arm))
+    for arm in arms:
+        if arm.kind == "blade" and _band_through_the_hub(arm, arms):
+            arm.kind, arm.reason = "clutter", "one band with the arm opposite (the horizon through the hub)"
     longest = max((a.length for a in arms if a.kind == "blade"), default=0.0)
     for arm in arms:
         if arm.kind == "blade" and arm.length < config.min_relative_length * longest:
             arm.kind, arm.reason = "clutter", "much shorter than the longest blade"
         elif id(arm) in end_on and arm.length < config.foreshortened_min_relative * longest:
             arm.kind, arm.reason = "clutter", "too wide for its length"
+
+
+def _band_through_the_hub(arm: Arm, arms: List[Arm]) -> bool:
+    """Whether `arm` and an arm opposite it are one straight band of even width across the hub region:
+    the smooth distant ground at the horizon, where it crosses the tower, reads as two long thin arms
+    (random scenarios 20 and 39: the band was taken for a blade and the hub put 13-50 px low on it).
+    A rotor's blades are never opposite (120 deg apart, and far more foreshortened than an inspection
+    view is before two of them line up), and the tower widens away, unlike a band."""
+    for other in arms:
+        if other is arm or other.kind == "tower" or other.extent <= 0 or other.root_width <= 0:
+            continue
+        opposite = abs(float(wrap_pi(other.direction - arm.direction - math.pi))) <= _BAND_OPPOSITE
+        similar = 1.0 / _BAND_WIDTH_RATIO <= arm.root_width / other.root_width <= _BAND_WIDTH_RATIO
+        thin = min(arm.extent, other.extent) >= _BAND_THINNESS * max(arm.root_width, other.root_width)
+        if opposite and similar and thin:
+            return True
+    return False
+
+
+_BAND_OPPOSITE = math.radians(4.0)
+_BAND_WIDTH_RATIO = 1.4
+_BAND_THINNESS = 10.0  # both arms at least this many times as long as they are wide
 
 
 def _foreshortened(arm: Arm, config: GroupingConfig) -> bool:
