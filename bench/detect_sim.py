@@ -17,6 +17,7 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import datetime  # noqa: E402
+import hashlib  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
 import sys  # noqa: E402
@@ -57,6 +58,14 @@ def views(world, mount: Transform, rng: np.random.Generator, count: int):
     away = Transform.from_xyz_rpy(position, [0.0, 0.0, yaw + math.pi + rng.uniform(-0.5, 0.5)])
     poses.append((away @ mount, False))
     return poses
+
+
+def view_file_name(drone: str, scenario: str, k: int, pose: Transform) -> str:
+    """A cached view's file name; it carries a digest of the camera pose, since the views drawn for a
+    scenario depend on the other options (--drones, --views, --scenarios draw from one generator)."""
+    numbers = np.concatenate([pose.translation, pose.quaternion_xyzw])
+    digest = hashlib.sha1(np.round(numbers, 6).tobytes()).hexdigest()[:10]
+    return f"{drone}_{scenario.replace(':', '')}_{k}_{digest}.png"
 
 
 def rendered_view(renderer, pose: Transform, k: int, cached: Optional[Path] = None) -> np.ndarray:
@@ -116,7 +125,7 @@ def main(argv=None) -> int:
                     continue
                 if not positive and truth.hub_in_view:
                     continue
-                cached = args.frames / f"{drone}_{name.replace(':', '')}_{k}.png" if args.frames else None
+                cached = args.frames / view_file_name(drone, name, k, pose) if args.frames else None
                 image = rendered_view(renderer, pose, k, cached)
                 detection = detector.detect(image)
                 label = Label(f"{name}#{k}", tuple(truth.hub_uv) if positive else None,
