@@ -1,7 +1,7 @@
 # The inspection planner (src/wind_turbine_inspection/planning/, docs/planning.md).
 distance_to_hub: 10.0      # m, D: the takeoff-to-hub estimate (paper_sim: 10 m)
 standoff: 3.0              # m in front of the rotor plane
-max_standoff_margin: 1.5   # m the mission may add for its gusts (/planner/plan)
+max_standoff_margin: 1.5   # m the mission may add for its gusts (/planner/replan_with_margin)
 points_per_blade: 2        # mid-blade and tip (the paper's pattern); more spread evenly to the tip
 blade_length: 0.0          # m; 0 = measured from the detection
 # perpendicular: the paper's plane, facing the line of sight, with rotor_yaw_margin_deg of doubt;

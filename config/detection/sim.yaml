@@ -16,7 +16,7 @@ segmentation:
 grouping:
   accept_residual_px: 3.0
 lines:
-  scale: 0.5  # full resolution (1.0) finds more segments in clouds: 10-13 % false detections on unseen views
+  scale: 0.5  # at full resolution (1.0) more segments in clouds: 10-13 % false detections on other scenarios' views
   min_length_px: 10
   threshold: 12
   refine: false
@@ -27,6 +27,6 @@ angles:
 hub:
   close_factor: 1.0
   # each blade's axis is the bisector of its two edge lines: the mask's centre line is pulled off
-  # the axis where a wide root merges with the spinner or the tower (simulator bench: hub p95 5.6 ->
-  # 3.9 px tum_sim, 7.5 -> 4.1 px Bebop 2; 6.0 -> 4.8 and 20.9 -> 18.1 px on 30 scenarios it was not tuned on)
+  # the axis where a wide root merges with the spinner or the tower (with session 10's other changes,
+  # bench/detect_sim.py --scenarios 60: hub p95 7.0 -> 4.1 px tum_sim, 11.1 -> 5.5 px Bebop 2)
   axis_from: edges
