@@ -18,7 +18,8 @@ state_timeout: 2.0                 # s without the drone's flying state while ai
 hold_recover_time: 1.0
 land_resend_period: 3.0
 min_battery_percent: 15.0          # below: return home and land
-max_drift_m: 1.5                   # m off the straight leg being flown (a wind the drone cannot beat): abort, land
+max_drift_m: 1.5                   # m off the straight leg being flown (a wind the drone cannot beat): abort, land;
+                                   # near the turbine the plan's margin for the gusts is allowed on top
 max_drift_far_m: 3.0               # m, the same on the climb and at the detection view, far from the turbine
 # An abort near the turbine backs away (BACK_OFF), facing the rotor, then lands: with a good pose
 back_off_distance: 2.5             # m to this far behind the waypoint it was flying (timeouts.BACK_OFF caps it);

@@ -365,6 +365,37 @@ def at_the_first_waypoint(world):
     assert world.outputs[-1].state is State.INSPECT
 
 
+def beyond_the_drift_limit(world, by=0.5):
+    """m of drift beyond the limit near the turbine (max_drift_m plus the plan's margin for the gusts)."""
+    return world.ex.mission.max_drift_m + world.ex.plan_margin + by
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.8])
+def test_near_the_turbine_the_plans_margin_for_the_gusts_is_allowed_as_drift(margin):
+    """The plan stands `margin` farther off in gusts, so a drift that much larger leaves the clearance
+    the limit keeps without it (random scenario 1 landed on its way home, blown 1.5 m off its leg)."""
+    world = World(executive())
+    at_the_first_waypoint(world)
+    world.ex.plan_margin = margin
+    world.blown = -(world.ex.mission.max_drift_m + margin - 0.2)
+    for _ in range(5):
+        assert world.tick().state is State.INSPECT
+    world.blown = -(world.ex.mission.max_drift_m + margin + 0.2)
+    world.tick()
+    assert world.tick().state is State.BACK_OFF
+
+
+def test_the_margin_asked_of_the_planner_is_the_one_the_drift_limit_allows():
+    world = SwingingWorld(executive(view_tolerance=10.0), 0.4)
+    fly_to_detect(world)
+    for _ in range(100):
+        world.tick()
+    for _ in range(3):
+        out = world.tick(detection=DETECTED)
+    [asked] = [payload for a, payload in out.actions if a is Action.REQUEST_PLAN]
+    assert world.ex.plan_margin == asked > 0.5
+
+
 def test_with_a_pose_the_back_off_flies_until_the_distance_is_regained():
     """Random scenario 12: the wind carried the drone 2 m past its waypoint towards the rotor; 4 s
     backwards at 0.5 m/s did not bring it back, and it passed 1.28 m from a blade. With a good pose
@@ -373,10 +404,10 @@ def test_with_a_pose_the_back_off_flies_until_the_distance_is_regained():
     world = World(executive())
     at_the_first_waypoint(world)
     waypoint = PLAN[1]
-    world.blown = -2.0  # towards what the camera faces (the waypoint's yaw is pi: -x is ahead)
+    world.blown = -beyond_the_drift_limit(world)  # towards what the camera faces (yaw pi: -x is ahead)
     world.tick()
     out = world.tick()
-    assert out.state is State.BACK_OFF and "blown 2.0 m" in world.ex.abort_reason
+    assert out.state is State.BACK_OFF and f"blown {-world.blown:.1f} m" in world.ex.abort_reason
     world.blown = 0.0
     first = out.command
     assert first.vx < -1.0  # backwards, and faster than the blind back-off's 0.5 m/s
@@ -393,7 +424,7 @@ def test_with_a_pose_the_back_off_flies_until_the_distance_is_regained():
 def test_a_back_off_that_cannot_regain_its_distance_still_ends_in_a_landing(case):
     world = World(executive())
     at_the_first_waypoint(world)
-    world.blown = -2.0
+    world.blown = -beyond_the_drift_limit(world)
     world.tick()
     assert world.tick().state is State.BACK_OFF
     world.blown = 0.0

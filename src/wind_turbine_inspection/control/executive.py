@@ -161,6 +161,7 @@ class Executive:
         self.last_yaw: Optional[float] = None  # the heading of the last pose flown with (BACK_OFF without one)
         self.wind_load = WindLoad(mission.wind_window, mission.saturation_load)
         self.gusts = GustMeter(mission.gust_window)  # the swing about the held position before the plan
+        self.plan_margin = 0.0  # m farther off than its standoff the plan was asked to stand (the gusts)
         self.back_off_goal: Optional[Target] = None  # where BACK_OFF flies with a pose (None: backwards blind)
         self.back_off_blind = 0.0  # s BACK_OFF has flown without a pose
 
@@ -181,7 +182,9 @@ class Executive:
             if state is State.PLAN:
                 # the planner is asked once, on entry, to stand off farther for the gusts measured
                 # (a plan given from a file is flown as it is)
-                actions.append((Action.REQUEST_PLAN, None if self.plan_given else self.standoff_margin()))
+                margin = None if self.plan_given else self.standoff_margin()
+                self.plan_margin = margin or 0.0
+                actions.append((Action.REQUEST_PLAN, margin))
 
         pose_ok = i.pose is not None and i.pose.is_finite() and i.localisation_ok \
             and i.now - i.pose.stamp <= self.mission.pose_timeout
@@ -455,9 +458,12 @@ class Executive:
     def _drift_limit(self, state: Optional[State]) -> float:
         """How far off its leg the drone may be: `max_drift_m` near the turbine, `max_drift_far_m` at
         the detection view and on the way up to it (8-14 m from the hub), where gusts of 0.7 m/s
-        swing the drone by 1-1.5 m (random scenario 14 aborted its climb at 1.5 m) and harm nothing."""
+        swing the drone by 1-1.5 m (random scenario 14 aborted its climb at 1.5 m) and harm nothing.
+        Near the turbine the plan's margin for the gusts is allowed on top: the plan stands that much
+        farther off, so the clearance left at the limit is the same (random scenario 1 was blown 1.5 m
+        off its way home from the last hub waypoint with 3.3 m of clearance, and landed there)."""
         far = state in (State.CLIMB, State.SEARCH, State.DETECT, State.PLAN)
-        return self.mission.max_drift_far_m if far else self.mission.max_drift_m
+        return self.mission.max_drift_far_m if far else self.mission.max_drift_m + self.plan_margin
 
     def _drift(self, pose: PoseEstimate) -> float:
         """How far the drone is from the leg it flies (the wind blowing it off, a gust, a hover that
