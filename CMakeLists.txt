@@ -25,6 +25,7 @@ find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
 find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
+find_package(pybind11 REQUIRED)
 
 catkin_python_setup()
 
@@ -78,6 +79,20 @@ target_link_libraries(${PROJECT_NAME}_slam ${OpenCV_LIBS} Ceres::ceres Threads::
 target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 
 # the offline runner: bags through the core (rosbag, cv_bridge; not part of the core)
+# --- Detection: the arm measurement on the polar image (ROS-free C++), and its Python module ---
+# grouping.py imports it as wind_turbine_inspection._arm_measurement: it is built into the devel
+# space's package folder, beside the generated msg and srv modules.
+add_library(${PROJECT_NAME}_detection STATIC src/detection/arm_measurement.cpp)
+set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})
+target_compile_options(${PROJECT_NAME}_detection PRIVATE -Wall -Wextra)
+
+pybind11_add_module(_arm_measurement src/detection/arm_measurement_python.cpp)
+target_link_libraries(_arm_measurement PRIVATE ${PROJECT_NAME}_detection)
+target_compile_options(_arm_measurement PRIVATE -Wall -Wextra)
+set_target_properties(_arm_measurement PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
 add_executable(slam_offline src/slam_offline.cpp)
 target_link_libraries(slam_offline ${PROJECT_NAME}_slam ${catkin_LIBRARIES} ${OpenCV_LIBS})
 target_compile_options(slam_offline PRIVATE -Wall -Wextra)
@@ -109,6 +124,9 @@ install(TARGETS ${PROJECT_NAME}_slam
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS _arm_measurement
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION}
 )
 install(TARGETS slam_node slam_offline
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

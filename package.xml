@@ -19,6 +19,8 @@
   <build_depend>eigen</build_depend>
   <build_depend>libopencv-dev</build_depend>
   <build_depend>libceres-dev</build_depend>
+  <build_depend>pybind11-dev</build_depend>
+  <build_depend>python3-dev</build_depend>
 
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>

@@ -37,13 +37,12 @@ from typing import List, Optional, Tuple
 import cv2
 import numpy as np
 
+from wind_turbine_inspection import _arm_measurement
 from wind_turbine_inspection.detection.config import AnglesConfig, GroupingConfig, HubConfig, TowerConfig
 
 TWO_PI = 2.0 * math.pi
 DOWN = 1.5 * math.pi  # straight down in the image (v grows)
 _MIN_HUB_DISK_PX = 3.0
-_MIN_WIDTH_PX = 0.3  # a circle cutting less coverage than this has left the arm
-_BULGE_RATIO, _BULGE_PX = 1.25, 1.5  # centre points where the width exceeds trend x ratio + px are not used
 
 
 def wrap_pi(angle):
@@ -108,7 +107,7 @@ class PolarView:
     """The mask resampled around one hub guess: rows are our angles (CCW, `step` apart), columns radii.
 
     `samples` is the interpolated mask (0..255), so a blade's edge pixels keep their sub-pixel share
-    (`coverage`); `reach` is, per ray, where it leaves the mask for good (gaps up to `ray_gap_px` crossed).
+    (its coverage); `reach` is, per ray, where it leaves the mask for good (gaps up to `ray_gap_px` crossed).
     """
 
     hub: np.ndarray
@@ -119,15 +118,6 @@ class PolarView:
     binary: np.ndarray  # uint8, samples >= 128
     reach: np.ndarray  # px from the hub, per ray
     image_shape: Tuple[int, int]
-
-    @property
-    def first_column(self) -> int:
-        return min(self.samples.shape[1] - 1, int(math.ceil(self.disk_radius / self.radius_step)))
-
-    def coverage(self, rows: np.ndarray, first: int, last: int) -> np.ndarray:
-        """The mask's share (float32, 0..1) of the samples of `rows` between two columns (only an arm's
-        window is ever needed, so the whole view is not converted)."""
-        return self.samples[rows, first:last].astype(np.float32) * np.float32(1.0 / 255.0)
 
 
 def hub_blob_radius(mask: np.ndarray, hub: np.ndarray, window: int = 48) -> float:
@@ -191,198 +181,22 @@ def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: Gr
                      reach=(start + ends) * radius_step, image_shape=(height, width))
 
 
-def ray_runs(view: PolarView, min_ray: float) -> List[np.ndarray]:
-    """Row indices of each arm: circular runs of rays reaching `min_ray` beyond the disk, split where
-    the reach dips between two arms."""
-    good = view.reach >= view.disk_radius + min_ray
-    n = len(good)
-    if not good.any():
-        return []
-    if good.all():
-        return _split_at_valleys(np.arange(n), view.reach)
-    shift = int(np.argmin(good))  # start the scan at a bad ray
-    order = (np.arange(n) + shift) % n
-    edges = np.diff(np.concatenate([[0], good[order].astype(np.int8), [0]]))
-    starts, stops = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
-    runs = []
-    for a, b in zip(starts, stops):
-        runs.extend(_split_at_valleys(order[a:b], view.reach))
-    return runs
-
-
-def _split_at_valleys(run: np.ndarray, reach: np.ndarray, depth: float = 0.6) -> List[np.ndarray]:
-    """Split a run of rays where their reach dips below `depth` x the lower of the peaks either side
-    (two blades seen through the hub blob, a blade beside the tower)."""
-    if len(run) < 5:
-        return [run]
-    r = reach[run]
-    smooth = np.convolve(np.pad(r, 2, mode="edge"), np.ones(5) / 5.0, mode="valid")
-    interior = np.nonzero((smooth[1:-1] <= smooth[:-2]) & (smooth[1:-1] < smooth[2:]))[0] + 1
-    if not len(interior):
-        return [run]
-    left_peak = np.maximum.accumulate(smooth)
-    right_peak = np.maximum.accumulate(smooth[::-1])[::-1]
-    pieces, start = [], 0
-    for k in interior:
-        if smooth[k] < depth * min(left_peak[k], right_peak[k]) and k + 1 > start:
-            pieces.append(run[start:k + 1])
-            start = k + 1
-            left_peak = np.maximum.accumulate(np.concatenate([np.zeros(start), smooth[start:]]))
-    pieces.append(run[start:])
-    return [p for p in pieces if len(p)]
-
-
 def measure_arms(view: PolarView, config: GroupingConfig, hub_config: HubConfig, angles_config: AnglesConfig,
                  scale: float = 1.0) -> List[Arm]:
-    """The arms around the hub, each measured on its region of the polar image."""
-    min_length = config.min_blade_length_px * scale
-    runs = [run for run in ray_runs(view, config.min_ray_px * scale)
-            if view.reach[run].max() >= min(min_length, view.disk_radius + 3.0 * scale)]
-    n = len(view.reach)
-    margin = int(math.ceil(math.radians(config.arm_margin_deg) / view.step))
-    first = view.first_column
-    claimed = np.full(n, -1)
-    for k, run in enumerate(runs):
-        claimed[run] = k
-    arms = []
-    for k, run in enumerate(runs):
-        before, after = np.arange(run[0] - margin, run[0]), np.arange(run[-1] + 1, run[-1] + 1 + margin)
-        rows = np.concatenate([before, run, after]) % n
-        rows = rows[(claimed[rows] == k) | (claimed[rows] == -1)]  # not into a neighbour's rays
-        last = min(view.binary.shape[1], int(math.ceil(view.reach[run].max() / view.radius_step)) + 2)
-        if last <= first + 2:
-            continue
-        window = view.binary[rows, first:last]
-        count, labels = cv2.connectedComponents(window, connectivity=8)
-        if count > 2:
-            # keep only what is connected to the disk through this run's own rays
-            own = claimed[rows] == k
-            seeds = np.unique(labels[own, :2])
-            seeds = seeds[seeds > 0]
-            if not len(seeds):
-                continue
-            keep = np.zeros(count, np.uint8)
-            keep[seeds] = 1
-            region = keep[labels]
-        else:
-            region = window
-        arm = Arm(index=k, reach=float(view.reach[run].max()))
-        _measure(arm, view, rows, first, region, config, hub_config, angles_config, scale)
-        arms.append(arm)
-    return arms
+    """The arms around the hub, each measured on its region of the polar image: the runs of rays
+    (split where the reach dips between two arms), each run's region (what is connected to the disk
+    through its own rays), then its width profile, centre line, root axis, full axis and tip.
 
-
-def _measure(arm: Arm, view: PolarView, rows: np.ndarray, first: int, region: np.ndarray, config: GroupingConfig,
-             hub_config: HubConfig, angles_config: AnglesConfig, scale: float) -> None:
-    """Width profile, centre line, root axis, full axis and tip of one arm from its polar region."""
-    hub = view.hub
-    # the region grown by one sample keeps the partial coverage of the edges (sub-pixel)
-    grown = cv2.dilate(region, _KERNEL_3x3)
-    cover = view.coverage(rows, first, first + region.shape[1]) * grown
-    rho = (first + np.arange(region.shape[1])) * view.radius_step
-    total = cover.sum(axis=0)
-    widths = total * rho * view.step  # px across, per radius
-    present = np.nonzero(widths > _MIN_WIDTH_PX * scale)[0]
-    if len(present) < 3:
-        arm.reason = "too small"
-        return
-    end = _cut_at_jump(widths[:present[-1] + 1], config.width_jump, 2.0 * scale)
-    widths, cover, rho, total = widths[:end], cover[:, :end], rho[:end], total[:end]
-    extent = float(rho[-1] - view.disk_radius)
-    arm.extent = max(extent, 0.0)
-    on = widths > _MIN_WIDTH_PX * scale
-    arm.fill = float(on.mean())
-    part = max(1, len(widths) // 4)
-    arm.root_width = float(np.mean(widths[:part]))
-    arm.far_width = float(np.mean(widths[-part:]))
-    arm.outer_taper = _mean_width(widths, 0.8, 0.95) / max(_mean_width(widths, 0.45, 0.55), 1e-6)
-    # the centre line: per radius, the coverage-weighted mean angle
-    middle = float(rows[len(rows) // 2]) * view.step
-    offsets = wrap_pi(rows * view.step - middle)
-    safe = np.where(total > 1e-6, total, 1.0)
-    angles = middle + (offsets @ cover) / safe
-    cx = hub[0] + rho * np.cos(angles)
-    cy = hub[1] - rho * np.sin(angles)
-    ok = on.copy()
-    trend = _width_trend(rho[ok], widths[ok])
-    if trend is not None:
-        expected = trend[0] + trend[1] * rho
-        ok &= widths <= _BULGE_RATIO * np.maximum(expected, 0.0) + _BULGE_PX * scale
-        arm.taper = trend[1] * extent / (float(np.mean(np.abs(expected))) + 1e-6)
-    px, py, pw, pr = cx[ok], cy[ok], widths[ok], rho[ok]
-    if len(px) < 3 or extent < 3.0 * scale:
-        arm.reason = "too short"
-        return
+    The measurement is C++ (src/detection/arm_measurement.cpp): in numpy its few hundred small array
+    operations an arm were most of a detection's time."""
     height, width = view.image_shape
-    arm.reaches_border = bool(px.min() <= 1 or py.min() <= 1 or px.max() >= width - 2 or py.max() >= height - 2)
-    arm.centre_line = np.column_stack([px, py])
-    tail = pr >= pr[-1] - max(1.5 * scale, angles_config.tip_fraction * extent)
-    arm.tip = np.array([np.average(px[tail], weights=pw[tail]), np.average(py[tail], weights=pw[tail])])
-    arm.length = float(math.hypot(arm.tip[0] - hub[0], arm.tip[1] - hub[1]))
-    weights = np.sqrt(pw)
-    root = pr <= view.disk_radius + hub_config.root_fraction * extent
-    if root.sum() < 3:
-        root = np.ones(len(pr), bool)
-    fitted = _robust_line(px[root], py[root], weights[root])
-    if fitted is None:
-        arm.reason = "no axis"
-        return
-    point, direction, scatter, used = fitted
-    if direction @ (point - hub) < 0:
-        direction = -direction
-    arm.axis_point, arm.axis_direction = point, direction
-    arm.direction = float(image_angle(direction[0], direction[1]))
-    arm.hub_offset = float(abs((hub[0] - point[0]) * direction[1] - (hub[1] - point[1]) * direction[0]))
-    span = float(pr[root].max() - pr[root].min()) + 1.0
-    # a line's weight: how well its direction is known (points, their scatter, the span they cover)
-    arm.axis_weight = float(math.sqrt(used) * span / (scatter + 0.3 * scale))
-    full = fitted if root.all() else _robust_line(px, py, weights)
-    full_direction = direction if full is None else full[1]
-    arm.full_direction = full_direction if full_direction @ direction >= 0 else -full_direction
-
-
-_KERNEL_3x3 = np.ones((3, 3), np.uint8)
-
-
-def _median(values: np.ndarray) -> float:
-    """np.median of a short 1-D array, without its overhead (it is called thousands of times an image)."""
-    ordered = np.sort(values)
-    n = len(ordered)
-    return float(0.5 * (ordered[(n - 1) // 2] + ordered[n // 2]))
-
-
-def _mean_width(widths: np.ndarray, start: float, stop: float) -> float:
-    """The mean width between two fractions of the profile's length (at least one sample)."""
-    first = int(start * len(widths))
-    return float(np.mean(widths[first:max(int(stop * len(widths)), first + 1)]))
-
-
-def _weighted_line_fit(x: np.ndarray, y: np.ndarray) -> Tuple[float, float]:
-    """(intercept, slope) of y against x by least squares."""
-    mx, my = float(x.sum()) / len(x), float(y.sum()) / len(y)
-    dx = x - mx
-    denominator = float(dx @ dx)
-    slope = float(dx @ (y - my)) / denominator if denominator > 1e-12 else 0.0
-    return my - slope * mx, slope
-
-
-def _width_trend(rho: np.ndarray, widths: np.ndarray, rounds: int = 3) -> Optional[Tuple[float, float]]:
-    """(intercept, slope) of the width along an arm, fitted without the radii where it bulges."""
-    if len(rho) < 3:
-        return None
-    keep = np.ones(len(rho), bool)
-    fit = None
-    for _ in range(rounds):
-        if keep.sum() < 3:
-            break
-        fit = _weighted_line_fit(rho[keep], widths[keep])
-        residual = widths - (fit[0] + fit[1] * rho)
-        spread = 1.4826 * _median(np.abs(residual[keep])) + 0.3
-        new_keep = residual <= 2.5 * spread
-        if np.array_equal(new_keep, keep):
-            break
-        keep = new_keep
-    return fit
+    measured = _arm_measurement.measure_arms(
+        view.samples, view.binary, np.asarray(view.reach, np.float64), float(view.hub[0]), float(view.hub[1]),
+        float(view.disk_radius), float(view.step), float(view.radius_step), int(width), int(height),
+        min_ray_px=config.min_ray_px * scale, min_length_px=config.min_blade_length_px * scale,
+        arm_margin_rad=math.radians(config.arm_margin_deg), width_jump=config.width_jump,
+        root_fraction=hub_config.root_fraction, tip_fraction=angles_config.tip_fraction, scale=scale)
+    return [Arm(**fields) for fields in measured]
 
 
 def _principal_axis(xs: np.ndarray, ys: np.ndarray, w: np.ndarray):
@@ -400,40 +214,6 @@ def _principal_axis(xs: np.ndarray, ys: np.ndarray, w: np.ndarray):
     else:
         axis = np.array([1.0, 0.0]) if sxx >= syy else np.array([0.0, 1.0])
     return np.array([mx, my]), axis / math.hypot(axis[0], axis[1]), major, max(minor, 0.0)
-
-
-def _robust_line(xs: np.ndarray, ys: np.ndarray, w: np.ndarray, rounds: int = 2):
-    """(point, unit direction, rms distance, points used) of a weighted total-least-squares line,
-    re-fitted without the points beyond 3 robust sigmas; None for fewer than 3 points."""
-    keep = np.ones(len(xs), bool)
-    result = None
-    for _ in range(rounds + 1):
-        if keep.sum() < 3:
-            break
-        centre, axis, _, _ = _principal_axis(xs[keep], ys[keep], w[keep])
-        distance = np.abs((xs - centre[0]) * axis[1] - (ys - centre[1]) * axis[0])
-        rms = math.sqrt(float((w[keep] * distance[keep] ** 2).sum() / w[keep].sum()))
-        result = (centre, axis, rms, int(keep.sum()))
-        sigma = 1.4826 * _median(distance[keep]) + 0.2
-        new_keep = distance <= 3.0 * sigma
-        if new_keep.sum() < 3 or np.array_equal(new_keep, keep):
-            break
-        keep = new_keep
-    return result
-
-
-def _cut_at_jump(widths: np.ndarray, jump: float, jump_px: float) -> int:
-    """Where an arm's width suddenly grows beyond `jump` x its narrowest so far (a cloud merged with a
-    blade's tip), the arm ends: the number of radii kept."""
-    n = len(widths)
-    if n < 8 or jump <= 0:
-        return n
-    running = np.minimum.accumulate(np.maximum(widths, _MIN_WIDTH_PX))
-    start = max(4, n // 4)
-    limit = jump * running[start - 1:n - 1] + jump_px
-    above = (widths[start:] > limit) & (np.append(widths[start + 1:], widths[-1]) > limit)
-    hits = np.nonzero(above)[0]
-    return int(start + hits[0]) if len(hits) else n
 
 
 def classify_arms(arms: List[Arm], config: GroupingConfig, tower_config: TowerConfig, slack_px: float = 0.0,
@@ -651,56 +431,15 @@ def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0,
     convention (and the planner) want the hub-to-tip line. From the measured tip the blade is walked
     in steps of `step_px`: each step looks across the current direction (as wide as the blade there
     plus a margin) for mask pixels, re-centres on them, and turns with them; it ends where the slice
-    is empty. No library offers this ridge walk on a binary mask, hence the few lines here.
+    is empty or turns sharply. No library offers this ridge walk on a binary mask; it is C++
+    (src/detection/arm_measurement.cpp) with the arm measurement.
     """
     if arm.tip is None or arm.inferred:
         return
-    height, width = mask.shape[:2]
-    point = np.asarray(arm.tip, np.float64)
-    direction = point - hub
-    norm = math.hypot(direction[0], direction[1])
-    if norm < 1e-6:
-        return
-    direction = direction / norm
-    if arm.full_direction is not None and arm.full_direction @ direction > 0.5:
-        # the outer part of the centre line points the way the blade goes on
-        line = arm.centre_line
-        if line is not None and len(line) >= 6:
-            tail = line[-max(3, len(line) // 5):]
-            d = tail[-1] - tail[0]
-            if math.hypot(d[0], d[1]) > 1.0:
-                direction = d / math.hypot(d[0], d[1])
-    half = max(3.0, 0.5 * arm.far_width + 2.0)
-    offsets = np.arange(-math.ceil(half), math.ceil(half) + 1, 1.0)
-    for _ in range(max_steps):
-        ahead = point + step_px * direction
-        across = np.array([-direction[1], direction[0]])
-        samples = ahead[None, :] + offsets[:, None] * across[None, :]
-        u = np.round(samples[:, 0]).astype(int)
-        v = np.round(samples[:, 1]).astype(int)
-        inside = (u >= 0) & (u < width) & (v >= 0) & (v < height)
-        if not inside.any():
-            break
-        hit = np.zeros(len(offsets), bool)
-        hit[inside] = mask[v[inside], u[inside]] >= 128
-        if not hit.any():
-            break
-        centre = ahead + float(offsets[hit].mean()) * across
-        turn = centre - point
-        length = math.hypot(turn[0], turn[1])
-        if length < 1e-6:
-            break
-        new_direction = turn / length
-        if new_direction @ direction < 0.8:  # a sharp turn is something else touching the blade
-            break
-        direction = 0.5 * (direction + new_direction)
-        direction /= math.hypot(direction[0], direction[1])
-        point = centre
-        # the slice narrows with the blade, so a neighbour beside the tip is not followed
-        half = max(2.0, min(half, 0.5 * float(hit.sum()) + 2.0))
-        offsets = np.arange(-math.ceil(half), math.ceil(half) + 1, 1.0)
-    arm.tip = point
-    arm.length = float(math.hypot(point[0] - hub[0], point[1] - hub[1]))
+    u, v = _arm_measurement.trace_tip(mask, float(arm.tip[0]), float(arm.tip[1]), float(hub[0]), float(hub[1]),
+                                      arm.full_direction, arm.centre_line, float(arm.far_width), step_px, max_steps)
+    arm.tip = np.array([u, v])
+    arm.length = float(math.hypot(u - hub[0], v - hub[1]))
 
 
 def extend_tip_to_edges(arm: Arm, segments: np.ndarray, hub: np.ndarray) -> None:

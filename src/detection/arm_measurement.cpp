@@ -1,0 +1,538 @@
+// Arm measurement on the polar image: a line-for-line port of what grouping.py documents, so that
+// the Python and C++ results agree to rounding (the unit tests hold the method's behaviour).
+#include "wind_turbine_inspection/detection/arm_measurement.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <optional>
+
+namespace wind_turbine_inspection {
+namespace detection {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kMinWidthPx = 0.3;               // a circle cutting less coverage has left the arm
+constexpr double kBulgeRatio = 1.25, kBulgePx = 1.5;  // centre points where the width bulges are not used
+
+// numpy's float remainder (the sign of the divisor), so angles wrap exactly as in Python
+double remainder(double a, double b) {
+  double r = std::fmod(a, b);
+  if (r != 0.0 && ((r < 0.0) != (b < 0.0))) r += b;
+  return r;
+}
+
+double wrapPi(double angle) { return remainder(angle + kPi, kTwoPi) - kPi; }
+
+double imageAngle(double du, double dv) { return remainder(std::atan2(-dv, du), kTwoPi); }
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return 0.5 * (values[(n - 1) / 2] + values[n / 2]);
+}
+
+double mean(const std::vector<double>& values, size_t first, size_t last) {
+  double sum = 0.0;
+  for (size_t i = first; i < last; ++i) sum += values[i];
+  return sum / static_cast<double>(last - first);
+}
+
+double meanWidth(const std::vector<double>& widths, double start, double stop) {
+  const size_t n = widths.size();
+  const size_t first = static_cast<size_t>(start * static_cast<double>(n));
+  const size_t last = std::max(static_cast<size_t>(stop * static_cast<double>(n)), first + 1);
+  return mean(widths, first, std::min(last, n));
+}
+
+std::vector<int> splitPoints(const std::vector<double>& smooth, double depth) {
+  // where the smoothed reach has a valley below `depth` x the lower of the peaks either side
+  const size_t n = smooth.size();
+  std::vector<double> right_peak(n);
+  double peak = -HUGE_VAL;
+  for (size_t i = n; i-- > 0;) right_peak[i] = peak = std::max(peak, smooth[i]);
+  std::vector<int> cuts;
+  size_t start = 0;
+  double left_peak = 0.0;  // the running maximum from `start` (reach is never negative)
+  size_t scanned = 0;
+  for (size_t k = 1; k + 1 < n; ++k) {
+    for (; scanned <= k; ++scanned) left_peak = std::max(left_peak, smooth[scanned]);
+    const bool valley = smooth[k] <= smooth[k - 1] && smooth[k] < smooth[k + 1];
+    if (valley && smooth[k] < depth * std::min(left_peak, right_peak[k]) && k + 1 > start) {
+      cuts.push_back(static_cast<int>(k + 1));
+      start = k + 1;
+      left_peak = 0.0;
+      scanned = start;
+    }
+  }
+  return cuts;
+}
+
+// grouping._split_at_valleys: two blades seen through the hub blob, a blade beside the tower
+void splitAtValleys(const std::vector<int>& run, const std::vector<double>& reach,
+                    std::vector<std::vector<int>>& runs, double depth = 0.6) {
+  const size_t n = run.size();
+  if (n < 5) {
+    runs.push_back(run);
+    return;
+  }
+  std::vector<double> smooth(n);
+  for (size_t i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int m = -2; m <= 2; ++m) {
+      const long j = std::clamp(static_cast<long>(i) + m, 0L, static_cast<long>(n) - 1);
+      sum += reach[run[j]] * 0.2;
+    }
+    smooth[i] = sum;
+  }
+  size_t start = 0;
+  for (int cut : splitPoints(smooth, depth)) {
+    runs.emplace_back(run.begin() + start, run.begin() + cut);
+    start = cut;
+  }
+  if (start < n) runs.emplace_back(run.begin() + start, run.end());
+}
+
+struct Line {
+  cv::Point2d centre, axis;
+  double rms = 0.0;
+  int used = 0;
+};
+
+// (centroid, unit major axis) of a weighted point set
+void principalAxis(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& w,
+                   const std::vector<char>& keep, cv::Point2d& centre, cv::Point2d& axis) {
+  double total = 0.0, sx = 0.0, sy = 0.0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    if (!keep[i]) continue;
+    total += w[i];
+    sx += xs[i] * w[i];
+    sy += ys[i] * w[i];
+  }
+  const double mx = sx / total, my = sy / total;
+  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    if (!keep[i]) continue;
+    const double dx = xs[i] - mx, dy = ys[i] - my;
+    sxx += w[i] * dx * dx;
+    syy += w[i] * dy * dy;
+    sxy += w[i] * dx * dy;
+  }
+  sxx /= total;
+  syy /= total;
+  sxy /= total;
+  const double half_trace = 0.5 * (sxx + syy), det = sxx * syy - sxy * sxy;
+  const double major = half_trace + std::sqrt(std::max(half_trace * half_trace - det, 0.0));
+  cv::Point2d a;
+  if (std::abs(sxy) > 1e-12) {
+    a = {major - syy, sxy};
+  } else {
+    a = sxx >= syy ? cv::Point2d(1.0, 0.0) : cv::Point2d(0.0, 1.0);
+  }
+  centre = {mx, my};
+  axis = a / std::hypot(a.x, a.y);
+}
+
+// a weighted total-least-squares line, re-fitted without the points beyond 3 robust sigmas
+std::optional<Line> robustLine(const std::vector<double>& xs, const std::vector<double>& ys,
+                               const std::vector<double>& w, int rounds = 2) {
+  const size_t n = xs.size();
+  std::vector<char> keep(n, 1);
+  std::optional<Line> result;
+  std::vector<double> distance(n), kept;
+  for (int round = 0; round <= rounds; ++round) {
+    const int count = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
+    if (count < 3) break;
+    Line line;
+    principalAxis(xs, ys, w, keep, line.centre, line.axis);
+    double weighted = 0.0, weight = 0.0;
+    kept.clear();
+    for (size_t i = 0; i < n; ++i) {
+      distance[i] = std::abs((xs[i] - line.centre.x) * line.axis.y - (ys[i] - line.centre.y) * line.axis.x);
+      if (keep[i]) {
+        weighted += w[i] * distance[i] * distance[i];
+        weight += w[i];
+        kept.push_back(distance[i]);
+      }
+    }
+    line.rms = std::sqrt(weighted / weight);
+    line.used = count;
+    result = line;
+    const double sigma = 1.4826 * median(kept) + 0.2;
+    std::vector<char> new_keep(n);
+    for (size_t i = 0; i < n; ++i) new_keep[i] = distance[i] <= 3.0 * sigma;
+    if (std::count(new_keep.begin(), new_keep.end(), 1) < 3 || new_keep == keep) break;
+    keep.swap(new_keep);
+  }
+  return result;
+}
+
+// (intercept, slope) of the width along an arm, fitted without the radii where it bulges
+std::optional<std::pair<double, double>> widthTrend(const std::vector<double>& rho, const std::vector<double>& widths,
+                                                    int rounds = 3) {
+  const size_t n = rho.size();
+  if (n < 3) return std::nullopt;
+  std::vector<char> keep(n, 1);
+  std::optional<std::pair<double, double>> fit;
+  std::vector<double> residual(n), kept;
+  for (int round = 0; round < rounds; ++round) {
+    const long count = std::count(keep.begin(), keep.end(), 1);
+    if (count < 3) break;
+    double sx = 0.0, sy = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      if (keep[i]) {
+        sx += rho[i];
+        sy += widths[i];
+      }
+    }
+    const double mx = sx / static_cast<double>(count), my = sy / static_cast<double>(count);
+    double sxx = 0.0, sxy = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      if (keep[i]) {
+        sxx += (rho[i] - mx) * (rho[i] - mx);
+        sxy += (rho[i] - mx) * (widths[i] - my);
+      }
+    }
+    const double slope = sxx > 1e-12 ? sxy / sxx : 0.0;
+    fit = std::make_pair(my - slope * mx, slope);
+    kept.clear();
+    for (size_t i = 0; i < n; ++i) {
+      residual[i] = widths[i] - (fit->first + fit->second * rho[i]);
+      if (keep[i]) kept.push_back(std::abs(residual[i]));
+    }
+    const double spread = 1.4826 * median(kept) + 0.3;
+    std::vector<char> new_keep(n);
+    for (size_t i = 0; i < n; ++i) new_keep[i] = residual[i] <= 2.5 * spread;
+    if (new_keep == keep) break;
+    keep.swap(new_keep);
+  }
+  return fit;
+}
+
+// where the width suddenly grows beyond `jump` x its narrowest so far (a cloud merged with a tip)
+size_t cutAtJump(const std::vector<double>& widths, size_t n, double jump, double jump_px) {
+  if (n < 8 || jump <= 0.0) return n;
+  std::vector<double> running(n);
+  double lowest = HUGE_VAL;
+  for (size_t i = 0; i < n; ++i) running[i] = lowest = std::min(lowest, std::max(widths[i], kMinWidthPx));
+  const size_t start = std::max<size_t>(4, n / 4);
+  for (size_t i = start; i < n; ++i) {
+    const double limit = jump * running[i - 1] + jump_px;
+    const double next = i + 1 < n ? widths[i + 1] : widths[n - 1];
+    if (widths[i] > limit && next > limit) return i;
+  }
+  return n;
+}
+
+void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>& rows, int first,
+             const cv::Mat& region, const ArmParameters& p) {
+  const double scale = p.scale;
+  const cv::Point2d hub(view.hub_u, view.hub_v);
+  // the region grown by one sample keeps the partial coverage of the edges (sub-pixel)
+  cv::Mat grown;
+  cv::dilate(region, grown, cv::Mat::ones(3, 3, CV_8U));
+  const int columns = region.cols;
+  const size_t nrows = rows.size();
+  const float inv255 = static_cast<float>(1.0 / 255.0);
+  std::vector<float> cover(nrows * columns);
+  std::vector<float> total(columns, 0.0f);
+  for (size_t i = 0; i < nrows; ++i) {
+    const uint8_t* sample = view.samples.ptr<uint8_t>(rows[i]) + first;
+    const uint8_t* g = grown.ptr<uint8_t>(static_cast<int>(i));
+    float* c = &cover[i * columns];
+    for (int j = 0; j < columns; ++j) {
+      c[j] = static_cast<float>(sample[j]) * inv255 * static_cast<float>(g[j]);
+      total[j] += c[j];
+    }
+  }
+  std::vector<double> rho(columns), widths(columns);
+  size_t last_present = 0, present = 0;
+  for (int j = 0; j < columns; ++j) {
+    rho[j] = (first + j) * view.radius_step;
+    widths[j] = static_cast<double>(total[j]) * rho[j] * view.step;  // px across, per radius
+    if (widths[j] > kMinWidthPx * scale) {
+      ++present;
+      last_present = j;
+    }
+  }
+  if (present < 3) {
+    arm.reason = "too small";
+    return;
+  }
+  const size_t end = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale);
+  widths.resize(end);
+  rho.resize(end);
+  const double extent = rho.back() - view.disk_radius;
+  arm.extent = std::max(extent, 0.0);
+  std::vector<char> ok(end);
+  size_t on = 0;
+  for (size_t j = 0; j < end; ++j) on += ok[j] = widths[j] > kMinWidthPx * scale;
+  arm.fill = static_cast<double>(on) / static_cast<double>(end);
+  const size_t part = std::max<size_t>(1, end / 4);
+  arm.root_width = mean(widths, 0, part);
+  arm.far_width = mean(widths, end - part, end);
+  arm.outer_taper = meanWidth(widths, 0.8, 0.95) / std::max(meanWidth(widths, 0.45, 0.55), 1e-6);
+  // the centre line: per radius, the coverage-weighted mean angle
+  const double middle = static_cast<double>(rows[nrows / 2]) * view.step;
+  std::vector<double> offsets(nrows);
+  for (size_t i = 0; i < nrows; ++i) offsets[i] = wrapPi(rows[i] * view.step - middle);
+  std::vector<double> cx(end), cy(end);
+  for (size_t j = 0; j < end; ++j) {
+    double weighted = 0.0;
+    for (size_t i = 0; i < nrows; ++i) weighted += offsets[i] * static_cast<double>(cover[i * columns + j]);
+    const double safe = total[j] > 1e-6f ? static_cast<double>(total[j]) : 1.0;
+    const double angle = middle + weighted / safe;
+    cx[j] = hub.x + rho[j] * std::cos(angle);
+    cy[j] = hub.y - rho[j] * std::sin(angle);
+  }
+  {
+    std::vector<double> r, w;
+    for (size_t j = 0; j < end; ++j) {
+      if (ok[j]) {
+        r.push_back(rho[j]);
+        w.push_back(widths[j]);
+      }
+    }
+    if (const auto trend = widthTrend(r, w)) {
+      double absolute = 0.0;
+      for (size_t j = 0; j < end; ++j) {
+        const double expected = trend->first + trend->second * rho[j];
+        absolute += std::abs(expected);
+        ok[j] = ok[j] && widths[j] <= kBulgeRatio * std::max(expected, 0.0) + kBulgePx * scale;
+      }
+      arm.taper = trend->second * extent / (absolute / static_cast<double>(end) + 1e-6);
+    }
+  }
+  std::vector<double> px, py, pw, pr;
+  for (size_t j = 0; j < end; ++j) {
+    if (ok[j]) {
+      px.push_back(cx[j]);
+      py.push_back(cy[j]);
+      pw.push_back(widths[j]);
+      pr.push_back(rho[j]);
+    }
+  }
+  const size_t points = px.size();
+  if (points < 3 || extent < 3.0 * scale) {
+    arm.reason = "too short";
+    return;
+  }
+  const auto [xmin, xmax] = std::minmax_element(px.begin(), px.end());
+  const auto [ymin, ymax] = std::minmax_element(py.begin(), py.end());
+  arm.reaches_border = *xmin <= 1 || *ymin <= 1 || *xmax >= view.image_width - 2 || *ymax >= view.image_height - 2;
+  arm.centre_line.resize(points);
+  for (size_t i = 0; i < points; ++i) arm.centre_line[i] = {px[i], py[i]};
+  const double tail_from = pr.back() - std::max(1.5 * scale, p.tip_fraction * extent);
+  double tw = 0.0, tx = 0.0, ty = 0.0;
+  for (size_t i = 0; i < points; ++i) {
+    if (pr[i] >= tail_from) {
+      tw += pw[i];
+      tx += px[i] * pw[i];
+      ty += py[i] * pw[i];
+    }
+  }
+  arm.has_tip = true;
+  arm.tip = {tx / tw, ty / tw};
+  arm.length = std::hypot(arm.tip.x - hub.x, arm.tip.y - hub.y);
+  std::vector<double> weights(points);
+  for (size_t i = 0; i < points; ++i) weights[i] = std::sqrt(pw[i]);
+  std::vector<double> rx, ry, rw;
+  double root_min = HUGE_VAL, root_max = -HUGE_VAL;
+  for (size_t i = 0; i < points; ++i) {
+    if (pr[i] <= view.disk_radius + p.root_fraction * extent) {
+      rx.push_back(px[i]);
+      ry.push_back(py[i]);
+      rw.push_back(weights[i]);
+      root_min = std::min(root_min, pr[i]);
+      root_max = std::max(root_max, pr[i]);
+    }
+  }
+  const bool whole = rx.size() < 3 || rx.size() == points;
+  if (rx.size() < 3) {
+    rx = px;
+    ry = py;
+    rw = weights;
+    root_min = *std::min_element(pr.begin(), pr.end());
+    root_max = *std::max_element(pr.begin(), pr.end());
+  }
+  const auto fitted = robustLine(rx, ry, rw);
+  if (!fitted) {
+    arm.reason = "no axis";
+    return;
+  }
+  cv::Point2d direction = fitted->axis;
+  if (direction.dot(fitted->centre - hub) < 0) direction = -direction;
+  arm.has_axis = true;
+  arm.axis_point = fitted->centre;
+  arm.axis_direction = direction;
+  arm.direction = imageAngle(direction.x, direction.y);
+  arm.hub_offset = std::abs((hub.x - fitted->centre.x) * direction.y - (hub.y - fitted->centre.y) * direction.x);
+  const double span = root_max - root_min + 1.0;
+  // a line's weight: how well its direction is known (points, their scatter, the span they cover)
+  arm.axis_weight = std::sqrt(static_cast<double>(fitted->used)) * span / (fitted->rms + 0.3 * scale);
+  cv::Point2d full_direction = fitted->axis;
+  if (!whole) {
+    if (const auto full = robustLine(px, py, weights)) full_direction = full->axis;
+    else full_direction = direction;
+  }
+  arm.full_direction = full_direction.dot(direction) >= 0 ? full_direction : -full_direction;
+}
+
+}  // namespace
+
+int PolarImage::firstColumn() const {
+  return std::min(samples.cols - 1, static_cast<int>(std::ceil(disk_radius / radius_step)));
+}
+
+std::vector<std::vector<int>> rayRuns(const PolarImage& view, double min_ray) {
+  const int n = static_cast<int>(view.reach.size());
+  std::vector<char> good(n);
+  int count = 0;
+  for (int i = 0; i < n; ++i) count += good[i] = view.reach[i] >= view.disk_radius + min_ray;
+  std::vector<std::vector<int>> runs;
+  if (count == 0) return runs;
+  if (count == n) {
+    std::vector<int> all(n);
+    std::iota(all.begin(), all.end(), 0);
+    splitAtValleys(all, view.reach, runs);
+    return runs;
+  }
+  const int shift = static_cast<int>(std::find(good.begin(), good.end(), 0) - good.begin());  // a bad ray
+  std::vector<int> run;
+  for (int k = 0; k <= n; ++k) {
+    const int row = (k + shift) % n;
+    if (k < n && good[row]) {
+      run.push_back(row);
+    } else if (!run.empty()) {
+      splitAtValleys(run, view.reach, runs);
+      run.clear();
+    }
+  }
+  return runs;
+}
+
+std::vector<ArmMeasurement> measureArms(const PolarImage& view, const ArmParameters& p) {
+  CV_Assert(view.samples.type() == CV_8U && view.binary.type() == CV_8U && view.samples.size() == view.binary.size());
+  CV_Assert(static_cast<int>(view.reach.size()) == view.samples.rows);
+  const int n = view.samples.rows;
+  std::vector<std::vector<int>> runs;
+  for (auto& run : rayRuns(view, p.min_ray_px)) {
+    double longest = -HUGE_VAL;
+    for (int row : run) longest = std::max(longest, view.reach[row]);
+    if (longest >= std::min(p.min_length_px, view.disk_radius + 3.0 * p.scale)) runs.push_back(std::move(run));
+  }
+  const int margin = static_cast<int>(std::ceil(p.arm_margin_rad / view.step));
+  const int first = view.firstColumn();
+  std::vector<int> claimed(n, -1);
+  for (size_t k = 0; k < runs.size(); ++k)
+    for (int row : runs[k]) claimed[row] = static_cast<int>(k);
+  std::vector<ArmMeasurement> arms;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const auto& run = runs[k];
+    const int own_id = static_cast<int>(k);
+    std::vector<int> rows;
+    std::vector<char> own;
+    auto take = [&](int row) {
+      row = ((row % n) + n) % n;
+      if (claimed[row] == own_id || claimed[row] == -1) {  // not into a neighbour's rays
+        rows.push_back(row);
+        own.push_back(claimed[row] == own_id);
+      }
+    };
+    for (int row = run.front() - margin; row < run.front(); ++row) take(row);
+    for (int row : run) take(row);
+    for (int row = run.back() + 1; row < run.back() + 1 + margin; ++row) take(row);
+    double longest = -HUGE_VAL;
+    for (int row : run) longest = std::max(longest, view.reach[row]);
+    const int last = std::min(view.binary.cols, static_cast<int>(std::ceil(longest / view.radius_step)) + 2);
+    if (last <= first + 2) continue;
+    cv::Mat window(static_cast<int>(rows.size()), last - first, CV_8U);
+    for (size_t i = 0; i < rows.size(); ++i)
+      std::copy_n(view.binary.ptr<uint8_t>(rows[i]) + first, last - first, window.ptr<uint8_t>(static_cast<int>(i)));
+    cv::Mat labels;
+    const int count = cv::connectedComponents(window, labels, 8, CV_32S);
+    cv::Mat region = window;
+    if (count > 2) {
+      // keep only what is connected to the disk through this run's own rays
+      std::vector<uint8_t> keep(count, 0);
+      bool any = false;
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (!own[i]) continue;
+        const int* label = labels.ptr<int>(static_cast<int>(i));
+        for (int j = 0; j < std::min(2, window.cols); ++j) {
+          if (label[j] > 0) keep[label[j]] = 1, any = true;
+        }
+      }
+      if (!any) continue;
+      region = cv::Mat(window.size(), CV_8U);
+      for (int i = 0; i < window.rows; ++i) {
+        const int* label = labels.ptr<int>(i);
+        uint8_t* out = region.ptr<uint8_t>(i);
+        for (int j = 0; j < window.cols; ++j) out[j] = keep[label[j]];
+      }
+    }
+    ArmMeasurement arm;
+    arm.index = own_id;
+    arm.reach = longest;
+    measure(arm, view, rows, first, region, p);
+    arms.push_back(std::move(arm));
+  }
+  return arms;
+}
+
+cv::Point2d traceTip(const cv::Mat& mask, const cv::Point2d& tip, const cv::Point2d& hub,
+                     const cv::Point2d& full_direction, const std::vector<cv::Point2d>& centre_line,
+                     double far_width, double step_px, int max_steps) {
+  CV_Assert(mask.type() == CV_8U);
+  cv::Point2d point = tip, direction = tip - hub;
+  const double norm = std::hypot(direction.x, direction.y);
+  if (norm < 1e-6) return tip;
+  direction /= norm;
+  if (full_direction.dot(direction) > 0.5 && centre_line.size() >= 6) {
+    // the outer part of the centre line points the way the blade goes on
+    const size_t tail = std::max<size_t>(3, centre_line.size() / 5);
+    const cv::Point2d d = centre_line.back() - centre_line[centre_line.size() - tail];
+    if (std::hypot(d.x, d.y) > 1.0) direction = d / std::hypot(d.x, d.y);
+  }
+  double half = std::max(3.0, 0.5 * far_width + 2.0);
+  for (int step = 0; step < max_steps; ++step) {
+    const cv::Point2d ahead = point + step_px * direction;
+    const cv::Point2d across(-direction.y, direction.x);
+    const int reach = static_cast<int>(std::ceil(half));
+    int inside = 0, hits = 0;
+    double offset_sum = 0.0;
+    for (int offset = -reach; offset <= reach; ++offset) {
+      const cv::Point2d sample = ahead + static_cast<double>(offset) * across;
+      // nearbyint rounds half to even, as numpy's round does
+      const long u = std::lrint(std::nearbyint(sample.x)), v = std::lrint(std::nearbyint(sample.y));
+      if (u < 0 || u >= mask.cols || v < 0 || v >= mask.rows) continue;
+      ++inside;
+      if (mask.at<uint8_t>(static_cast<int>(v), static_cast<int>(u)) >= 128) {
+        ++hits;
+        offset_sum += offset;
+      }
+    }
+    if (!inside || !hits) break;
+    const cv::Point2d centre = ahead + (offset_sum / hits) * across;
+    const cv::Point2d turn = centre - point;
+    const double length = std::hypot(turn.x, turn.y);
+    if (length < 1e-6) break;
+    const cv::Point2d new_direction = turn / length;
+    // a sharp turn is something else touching the blade; the cosine takes lattice values (a shift of
+    // 1.5 px over a 2 px step gives 0.8 exactly), so the threshold sits just below one of them and
+    // rounding does not decide
+    if (new_direction.dot(direction) < 0.8 - 1e-9) break;
+    direction = 0.5 * (direction + new_direction);
+    direction /= std::hypot(direction.x, direction.y);
+    point = centre;
+    // the slice narrows with the blade, so a neighbour beside the tip is not followed
+    half = std::max(2.0, std::min(half, 0.5 * hits + 2.0));
+  }
+  return point;
+}
+
+}  // namespace detection
+}  // namespace wind_turbine_inspection

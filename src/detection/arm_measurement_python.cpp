@@ -1,0 +1,133 @@
+// Python bindings of arm_measurement.h: the module wind_turbine_inspection._arm_measurement, which
+// grouping.py calls with its PolarView's arrays. Arrays are borrowed, never copied in.
+#include "wind_turbine_inspection/detection/arm_measurement.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+
+namespace py = pybind11;
+using wind_turbine_inspection::detection::ArmMeasurement;
+using wind_turbine_inspection::detection::ArmParameters;
+using wind_turbine_inspection::detection::PolarImage;
+
+namespace {
+
+using ByteArray = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+cv::Mat borrow(const ByteArray& array, const char* name) {
+  if (array.ndim() != 2) throw std::invalid_argument(std::string(name) + ": expected a 2-D uint8 array");
+  return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), CV_8U,
+                 const_cast<uint8_t*>(array.data()), static_cast<size_t>(array.strides(0)));
+}
+
+py::array_t<double> points(const std::vector<cv::Point2d>& line) {
+  py::array_t<double> out({static_cast<py::ssize_t>(line.size()), static_cast<py::ssize_t>(2)});
+  auto view = out.mutable_unchecked<2>();
+  for (size_t i = 0; i < line.size(); ++i) {
+    view(i, 0) = line[i].x;
+    view(i, 1) = line[i].y;
+  }
+  return out;
+}
+
+py::object vector(bool present, const cv::Point2d& p) {
+  if (!present) return py::none();
+  py::array_t<double> out(2);
+  out.mutable_at(0) = p.x;
+  out.mutable_at(1) = p.y;
+  return std::move(out);
+}
+
+// the fields grouping.Arm takes, by its names
+py::dict fields(const ArmMeasurement& arm) {
+  py::dict d;
+  d["index"] = arm.index;
+  d["reason"] = arm.reason;
+  d["reach"] = arm.reach;
+  d["extent"] = arm.extent;
+  d["fill"] = arm.fill;
+  d["root_width"] = arm.root_width;
+  d["far_width"] = arm.far_width;
+  d["outer_taper"] = arm.outer_taper;
+  d["taper"] = arm.taper;
+  d["reaches_border"] = arm.reaches_border;
+  d["centre_line"] = arm.centre_line.empty() ? py::object(py::none()) : py::object(points(arm.centre_line));
+  d["tip"] = vector(arm.has_tip, arm.tip);
+  d["length"] = arm.length;
+  d["axis_point"] = vector(arm.has_axis, arm.axis_point);
+  d["axis_direction"] = vector(arm.has_axis, arm.axis_direction);
+  d["full_direction"] = vector(arm.has_axis, arm.full_direction);
+  d["direction"] = arm.direction;
+  d["hub_offset"] = arm.hub_offset;
+  d["axis_weight"] = arm.axis_weight;
+  return d;
+}
+
+py::list measureArms(const ByteArray& samples, const ByteArray& binary, const DoubleArray& reach, double hub_u,
+                     double hub_v, double disk_radius, double step, double radius_step, int image_width,
+                     int image_height, double min_ray_px, double min_length_px, double arm_margin_rad,
+                     double width_jump, double root_fraction, double tip_fraction, double scale) {
+  PolarImage view;
+  view.samples = borrow(samples, "samples");
+  view.binary = borrow(binary, "binary");
+  if (view.samples.size() != view.binary.size()) throw std::invalid_argument("samples and binary differ in shape");
+  if (reach.ndim() != 1 || reach.shape(0) != view.samples.rows)
+    throw std::invalid_argument("reach: expected one value per ray (row)");
+  if (!(step > 0.0) || !(radius_step > 0.0)) throw std::invalid_argument("step and radius_step must be positive");
+  view.reach.assign(reach.data(), reach.data() + reach.shape(0));
+  view.hub_u = hub_u;
+  view.hub_v = hub_v;
+  view.disk_radius = disk_radius;
+  view.step = step;
+  view.radius_step = radius_step;
+  view.image_width = image_width;
+  view.image_height = image_height;
+  ArmParameters p;
+  p.min_ray_px = min_ray_px;
+  p.min_length_px = min_length_px;
+  p.arm_margin_rad = arm_margin_rad;
+  p.width_jump = width_jump;
+  p.root_fraction = root_fraction;
+  p.tip_fraction = tip_fraction;
+  p.scale = scale;
+  py::list out;
+  for (const auto& arm : wind_turbine_inspection::detection::measureArms(view, p)) out.append(fields(arm));
+  return out;
+}
+
+py::tuple traceTip(const ByteArray& mask, double tip_u, double tip_v, double hub_u, double hub_v,
+                   const py::object& full_direction, const py::object& centre_line, double far_width, double step_px,
+                   int max_steps) {
+  cv::Point2d full(0.0, 0.0);
+  if (!full_direction.is_none()) {
+    const auto d = full_direction.cast<DoubleArray>();
+    if (d.size() != 2) throw std::invalid_argument("full_direction: expected 2 values");
+    full = {d.data()[0], d.data()[1]};
+  }
+  std::vector<cv::Point2d> line;
+  if (!centre_line.is_none()) {
+    const auto c = centre_line.cast<DoubleArray>();
+    if (c.ndim() != 2 || c.shape(1) != 2) throw std::invalid_argument("centre_line: expected an N x 2 array");
+    for (py::ssize_t i = 0; i < c.shape(0); ++i) line.emplace_back(c.at(i, 0), c.at(i, 1));
+  }
+  const cv::Point2d tip = wind_turbine_inspection::detection::traceTip(
+      borrow(mask, "mask"), {tip_u, tip_v}, {hub_u, hub_v}, full, line, far_width, step_px, max_steps);
+  return py::make_tuple(tip.x, tip.y);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_arm_measurement, m) {
+  m.doc() = "The detector's arm measurement on the polar image and its tip walk (arm_measurement.h).";
+  m.def("measure_arms", &measureArms, py::arg("samples"), py::arg("binary"), py::arg("reach"), py::arg("hub_u"),
+        py::arg("hub_v"), py::arg("disk_radius"), py::arg("step"), py::arg("radius_step"), py::arg("image_width"),
+        py::arg("image_height"), py::arg("min_ray_px"), py::arg("min_length_px"), py::arg("arm_margin_rad"),
+        py::arg("width_jump"), py::arg("root_fraction"), py::arg("tip_fraction"), py::arg("scale"));
+  m.def("trace_tip", &traceTip, py::arg("mask"), py::arg("tip_u"), py::arg("tip_v"), py::arg("hub_u"),
+        py::arg("hub_v"), py::arg("full_direction"), py::arg("centre_line"), py::arg("far_width"),
+        py::arg("step_px") = 2.0, py::arg("max_steps") = 2000);
+}

@@ -1,0 +1,92 @@
+"""The arm measurement (C++, wind_turbine_inspection._arm_measurement) on drawn arms of known shape:
+what grouping.measure_arms and trace_tip promise, measured directly, and refusals of bad arrays."""
+
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from wind_turbine_inspection import _arm_measurement
+from wind_turbine_inspection.detection import grouping
+from wind_turbine_inspection.detection.config import load_detector_config
+
+HUB = np.array([320.0, 180.0])
+
+
+def draw_blade(mask, angle_deg, length, root_px, tip_px=2.0, hub=HUB):
+    """A straight tapering blade: a quadrilateral from the hub outwards, angle CCW from +u, v down."""
+    d = grouping.direction_vector(math.radians(angle_deg))
+    across = np.array([-d[1], d[0]])
+    tip = hub + length * d
+    corners = np.array([hub + 0.5 * root_px * across, tip + 0.5 * tip_px * across,
+                        tip - 0.5 * tip_px * across, hub - 0.5 * root_px * across])
+    cv2.fillConvexPoly(mask, np.round(corners * 16).astype(np.int32), 255, cv2.LINE_AA, shift=4)
+    return tip
+
+
+def measure(mask, hub=HUB, disk=12.0):
+    config = load_detector_config("sim")
+    view = grouping.polar_view(mask, hub, disk, config.grouping)
+    return grouping.measure_arms(view, config.grouping, config.hub, config.angles)
+
+
+@pytest.mark.parametrize("phase", [0.0, 37.0, 90.0, 151.0, 268.0])
+def test_three_drawn_blades_are_measured_where_they_are(phase):
+    mask = np.zeros((360, 640), np.uint8)
+    cv2.circle(mask, tuple(int(x) for x in HUB), 10, 255, -1)
+    tips = [draw_blade(mask, phase + k * 120.0, 150.0, 16.0) for k in range(3)]
+    arms = [a for a in measure(mask) if not a.reason]
+    assert len(arms) == 3
+    for tip in tips:
+        angle = float(grouping.image_angle(*(tip - HUB)))
+        arm = min(arms, key=lambda a: abs(float(grouping.wrap_pi(a.direction - angle))))
+        assert abs(math.degrees(float(grouping.wrap_pi(arm.direction - angle)))) < 0.5
+        assert arm.hub_offset < 1.0  # the root axis passes through the hub
+        # the measured tip is the mean of the arm's outer centre points (trace_tip walks it out)
+        along = (arm.tip - HUB) @ (tip - HUB) / 150.0
+        assert 0.85 * 150.0 < along <= 150.0 and np.hypot(*(arm.tip - HUB)) - along < 0.5
+        assert arm.taper < -0.5  # narrows outwards, as a blade does
+        assert 12.0 < arm.root_width < 17.0 and arm.far_width < arm.root_width
+        assert arm.fill > 0.9 and arm.axis_weight > 0
+        assert arm.centre_line.shape[1] == 2 and np.isfinite(arm.centre_line).all()
+
+
+def test_an_arm_widening_away_from_the_hub_reads_as_widening():
+    mask = np.zeros((360, 640), np.uint8)
+    draw_blade(mask, 270.0, 150.0, root_px=6.0, tip_px=30.0)  # a tower seen from the side
+    arms = [a for a in measure(mask, disk=4.0) if not a.reason]
+    assert len(arms) == 1 and arms[0].taper > 0.5
+    assert abs(math.degrees(float(grouping.wrap_pi(arms[0].direction - 1.5 * math.pi)))) < 1.0
+
+
+def test_an_empty_mask_has_no_arms():
+    assert measure(np.zeros((360, 640), np.uint8)) == []
+
+
+def test_the_tip_walk_follows_a_curved_blade_to_its_end():
+    mask = np.zeros((360, 640), np.uint8)
+    # an arc bending away from the straight line its root starts along
+    t = np.linspace(0.0, 1.0, 200)
+    points = np.column_stack([HUB[0] + 220.0 * t, HUB[1] - 60.0 * t ** 2]).astype(np.int32)
+    cv2.polylines(mask, [points], False, 255, 7)
+    end = points[-1].astype(np.float64)
+    u, v = _arm_measurement.trace_tip(mask, HUB[0] + 120.0, HUB[1] - 18.0, HUB[0], HUB[1], None, None, 7.0)
+    assert np.hypot(u - end[0], v - end[1]) < 5.0
+
+
+def test_bad_arrays_are_refused_with_a_reason():
+    samples = np.zeros((8, 10), np.uint8)
+    common = dict(hub_u=0.0, hub_v=0.0, disk_radius=1.0, step=0.1, radius_step=1.0, image_width=10,
+                  image_height=10, min_ray_px=1.0, min_length_px=5.0, arm_margin_rad=0.1, width_jump=2.0,
+                  root_fraction=0.5, tip_fraction=0.1, scale=1.0)
+    with pytest.raises(ValueError, match="reach"):
+        _arm_measurement.measure_arms(samples, samples, np.zeros(3), **common)
+    with pytest.raises(ValueError, match="differ in shape"):
+        _arm_measurement.measure_arms(samples, np.zeros((8, 9), np.uint8), np.zeros(8), **common)
+    with pytest.raises(ValueError, match="2-D"):
+        _arm_measurement.measure_arms(np.zeros(8, np.uint8), samples, np.zeros(8), **common)
+    with pytest.raises(ValueError, match="positive"):
+        _arm_measurement.measure_arms(samples, samples, np.zeros(8), **dict(common, step=0.0))
+    with pytest.raises(ValueError, match="centre_line"):
+        _arm_measurement.trace_tip(samples, 1.0, 1.0, 0.0, 0.0, None, np.zeros((4, 3)), 2.0)
