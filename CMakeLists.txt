@@ -25,6 +25,9 @@ find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc features2d calib3d)
 find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
+# pybind11 builds on FindPython3 once catkin has found it; without this call in our own scope its
+# python3_add_library is undefined here
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 REQUIRED)
 
 catkin_python_setup()
