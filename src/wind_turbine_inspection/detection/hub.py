@@ -128,17 +128,22 @@ def _gap_to_segments(points: np.ndarray, segments: np.ndarray, i: np.ndarray, j:
 
 
 def nearest_point(points: np.ndarray, directions: np.ndarray, weights: np.ndarray) -> Optional[np.ndarray]:
-    """The point minimising the weighted squared distances to the lines (point_k, direction_k)."""
-    a = np.zeros((2, 2))
-    b = np.zeros(2)
-    for p, d, w in zip(points, directions, weights):
-        d = d / max(np.linalg.norm(d), 1e-12)
-        projector = np.eye(2) - np.outer(d, d)
-        a += w * projector
-        b += w * projector @ p
-    if np.linalg.cond(a) > 1e6:
+    """The point minimising the weighted squared distances to the lines (point_k, direction_k);
+    None when the lines are (nearly) parallel: the normal matrix's condition number beyond 1e6."""
+    p = np.asarray(points, np.float64).reshape(-1, 2)
+    d = np.asarray(directions, np.float64).reshape(-1, 2)
+    w = np.asarray(weights, np.float64).reshape(-1)
+    d = d / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
+    # sum of w (I - d d^T), and of the same times p
+    a = np.eye(2) * w.sum() - np.einsum("k,ki,kj->ij", w, d, d)
+    b = w @ p - np.einsum("k,ki,k->i", w, d, np.einsum("ki,ki->k", d, p))
+    # the 2 x 2 symmetric matrix's eigenvalues in closed form (np.linalg.cond's SVD cost more than the rest)
+    half_trace, det = 0.5 * (a[0, 0] + a[1, 1]), a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]
+    root = math.sqrt(max(half_trace * half_trace - det, 0.0))
+    largest, smallest = half_trace + root, half_trace - root
+    if not smallest > 0.0 or largest > 1e6 * smallest:
         return None
-    return np.linalg.solve(a, b)
+    return np.array([(a[1, 1] * b[0] - a[0, 1] * b[1]) / det, (a[0, 0] * b[1] - a[1, 0] * b[0]) / det])
 
 
 def centroid_of_intersections(points: np.ndarray, directions: np.ndarray, weights: np.ndarray,

@@ -32,10 +32,9 @@ _EMPTY = np.zeros((0, 4), np.float32)
 
 def mask_roi(mask: np.ndarray, margin: int) -> Tuple[int, int, int, int]:
     """(x0, y0, x1, y1) bounding box of the mask's pixels grown by `margin`, clipped; empty if no pixel."""
-    points = cv2.findNonZero(mask)
-    if points is None:
+    x, y, w, h = cv2.boundingRect(mask)  # of the non-zero pixels (a uint8 image is taken as a mask)
+    if w == 0 or h == 0:
         return 0, 0, 0, 0
-    x, y, w, h = cv2.boundingRect(points)
     height, width = mask.shape[:2]
     return max(0, x - margin), max(0, y - margin), min(width, x + w + margin), min(height, y + h + margin)
 

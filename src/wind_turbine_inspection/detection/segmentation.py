@@ -96,12 +96,14 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
         # where the blue channel is clipped its colour is lost: the glow of the sky around the sun,
         # over-exposed, turns grey in b* though it is bluer than it reads; a clipped white turbine
         # clips red as much as blue
-        clipped = (original[:, :, 2] >= 250) & (cv2.subtract(original[:, :, 2], original[:, :, 0])
-                                                > config.clipped_blue_excess) & (mask > 0)
+        blue, red = cv2.extractChannel(original, 2), cv2.extractChannel(original, 0)
+        clipped = cv2.bitwise_and(cv2.compare(blue, 250, cv2.CMP_GE),
+                                  cv2.compare(cv2.subtract(blue, red), config.clipped_blue_excess, cv2.CMP_GT))
+        clipped = cv2.bitwise_and(clipped, mask)
         # only a glow that took much of the mask: a well exposed frame has a few such pixels along the
         # blades' edges, and they belong there
-        if clipped.sum() > config.clipped_min_fraction * max(1, cv2.countNonZero(mask)):
-            mask[clipped] = 0
+        if cv2.countNonZero(clipped) > config.clipped_min_fraction * max(1, cv2.countNonZero(mask)):
+            mask = cv2.bitwise_and(mask, cv2.bitwise_not(clipped))
     # The two tests below decide which pixels may seed the turbine (the core); the colour mask keeps
     # the outline, so a blade's edge pixels, mixed with the sky, stay where they touch the core.
     core = None
@@ -185,8 +187,7 @@ def clean(mask: np.ndarray, config: SegmentationConfig, core: Optional[np.ndarra
             small = stats[:, cv2.CC_STAT_AREA] < config.min_component_px
             small[0] = True  # the background
             if small[1:].any():
-                keep = np.where(small, 0, 255).astype(np.uint8)
-                mask = keep[labels]
+                mask = _labels_in(labels, count, np.nonzero(~small)[0])
     return mask
 
 
