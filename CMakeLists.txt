@@ -90,10 +90,12 @@ set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_
 target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_detection PRIVATE -Wall -Wextra)
 
-pybind11_add_module(_arm_measurement src/detection/arm_measurement_python.cpp)
-target_link_libraries(_arm_measurement PRIVATE ${PROJECT_NAME}_detection)
+# a plain add_library (not pybind11_add_module) so that catkin_lint sees the target
+add_library(_arm_measurement MODULE src/detection/arm_measurement_python.cpp)
+target_link_libraries(_arm_measurement PRIVATE pybind11::module ${PROJECT_NAME}_detection)
 target_compile_options(_arm_measurement PRIVATE -Wall -Wextra)
-set_target_properties(_arm_measurement PROPERTIES
+pybind11_extension(_arm_measurement)  # the module's file name: no lib prefix, Python's own suffix
+set_target_properties(_arm_measurement PROPERTIES CXX_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
 
 add_executable(slam_offline src/slam_offline.cpp)
