@@ -11,9 +11,10 @@ scenario 3: 0.09 m and 0.25 m). The planner then stands that much farther off (`
 
 from __future__ import annotations
 
-import collections
 import math
-from typing import Deque, Optional, Tuple
+from typing import Optional, Tuple
+
+from wind_turbine_inspection.control.time_window import TimeWindow
 
 
 class GustMeter:
@@ -21,26 +22,24 @@ class GustMeter:
 
     def __init__(self, window: float):
         self.window = window
-        self._samples: Deque[Tuple[float, float, float]] = collections.deque()
+        self._samples = TimeWindow(window)
 
     def add(self, now: float, error_xy: Tuple[float, float]) -> None:
         """One sample of (target - position) in the map's x and y; non-finite samples are ignored."""
         x, y = float(error_xy[0]), float(error_xy[1])
         if not (math.isfinite(now) and math.isfinite(x) and math.isfinite(y)):
             return
-        self._samples.append((now, x, y))
-        while self._samples and now - self._samples[0][0] > self.window:
-            self._samples.popleft()
+        self._samples.add(now, x, y)
 
     def swing(self) -> Optional[Tuple[float, float]]:
         """(rms distance from the mean position in m, seconds covered), None without two samples."""
-        if len(self._samples) < 2:
-            return None
         n = len(self._samples)
-        mx = sum(s[1] for s in self._samples) / n
-        my = sum(s[2] for s in self._samples) / n
-        rms = math.sqrt(sum((s[1] - mx) ** 2 + (s[2] - my) ** 2 for s in self._samples) / n)
-        return rms, self._samples[-1][0] - self._samples[0][0]
+        if n < 2:
+            return None
+        xs, ys = self._samples.column(0), self._samples.column(1)
+        mx, my = sum(xs) / n, sum(ys) / n
+        rms = math.sqrt(sum((x - mx) ** 2 + (y - my) ** 2 for x, y in zip(xs, ys)) / n)
+        return rms, self._samples.span()
 
 
 def standoff_margin(rms: float, gain: float, allowance: float, cap: float) -> float:

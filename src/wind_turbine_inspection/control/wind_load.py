@@ -10,16 +10,17 @@ at the limit for a while (`saturated_for`), so it backs away before the drift li
 
 from __future__ import annotations
 
-import collections
 import math
-from typing import Deque, Optional, Tuple
+from typing import Optional, Tuple
+
+from wind_turbine_inspection.control.time_window import TimeWindow
 
 
 class WindLoad:
     def __init__(self, window: float, saturation: float):
         self.window = window  # s of samples kept
         self.saturation = saturation  # the load that counts as at the limit
-        self._samples: Deque[Tuple[float, float]] = collections.deque()
+        self._samples = TimeWindow(window)
         self._saturated_since: Optional[float] = None
 
     def add(self, now: float, load: Optional[float]) -> None:
@@ -27,9 +28,7 @@ class WindLoad:
         if load is None or not math.isfinite(load) or not math.isfinite(now):
             self._saturated_since = None
             return
-        self._samples.append((now, load))
-        while self._samples and now - self._samples[0][0] > self.window:
-            self._samples.popleft()
+        self._samples.add(now, load)
         if load < self.saturation:
             self._saturated_since = None
         elif self._saturated_since is None:
@@ -37,12 +36,12 @@ class WindLoad:
 
     def statistics(self) -> Optional[Tuple[float, float, float]]:
         """(mean, standard deviation, seconds covered) of the window's samples, None when empty."""
-        if not self._samples:
+        if not len(self._samples):
             return None
-        loads = [load for _, load in self._samples]
+        loads = self._samples.column(0)
         mean = sum(loads) / len(loads)
         sd = math.sqrt(sum((x - mean) ** 2 for x in loads) / len(loads))
-        return mean, sd, self._samples[-1][0] - self._samples[0][0]
+        return mean, sd, self._samples.span()
 
     def verdict(self, limit: float, min_span: float) -> Optional[str]:
         """Why the wind is too strong to fly near the turbine (mean + 2 sd of the load over `limit`),
