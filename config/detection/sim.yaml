@@ -13,6 +13,9 @@ segmentation:
   texture_px: 5
   grow_core: true
   fill_holes_px: 0
+  # the horizon band's removal (segmentation.remove_horizon_band) is off: over the bench's views it
+  # traded the Bebop 2's hub p95 for false detections (docs/benchmarks.md, 2026-12-21); 0.5 turns it on
+  band_min_span: 0.0
 grouping:
   accept_residual_px: 3.0
 lines:

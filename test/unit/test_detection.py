@@ -13,6 +13,7 @@ from wind_turbine_inspection.detection import (
     detector_config_from_mapping,
     grouping,
     load_detector_config,
+    segmentation,
 )
 from wind_turbine_inspection.detection import detector as detector_module
 from wind_turbine_inspection.evaluation.detection_scoring import angle_difference_deg
@@ -418,3 +419,47 @@ def test_only_opposite_arms_of_like_width_make_a_band():
     assert not grouping._band_through_the_hub(band, [band, arm(182.0, kind="tower")])  # the tower widens
     assert not grouping._band_through_the_hub(band, [band, arm(182.0, extent=50.0)])  # a short stub
     assert not grouping._band_through_the_hub(band, [band, arm(122.0), arm(242.0)])  # a rotor
+
+
+def _band_config(min_span=0.5):
+    return dataclasses.replace(load_detector_config("sim").segmentation, band_min_span=min_span, band_max_px=24)
+
+
+def test_the_horizon_band_goes_and_what_crosses_it_stays():
+    mask = np.zeros((360, 640), np.uint8)
+    mask[200:208, :] = 255  # the band, across the image
+    mask[100:360, 310:330] = 255  # a tower crossing it
+    mask[120:126, 340:600] = 255  # a horizontal blade: one run of 0.4 of the width
+    out = segmentation.remove_horizon_band(mask, 0.5, 24)
+    # kept beside the tower as far as the band is thick (a blade crossing at a slant keeps its edges)
+    assert not out[200:208, :290].any() and not out[200:208, 350:].any()
+    assert out[200:208, 310:330].all()  # the tower is whole
+    assert np.array_equal(out[120:126], mask[120:126])  # the blade is no band
+
+
+def test_a_band_broken_by_trees_goes_but_not_a_thick_one():
+    mask = np.zeros((360, 640), np.uint8)
+    for x0 in (0, 200, 420):  # three pieces, 0.52 of the width together
+        mask[200:206, x0:x0 + 112] = 255
+    assert not segmentation.remove_horizon_band(mask, 0.5, 24)[200:206].any()
+    thick = np.zeros((360, 640), np.uint8)
+    thick[200:240, :] = 255  # the ground near the camera, no band
+    assert np.array_equal(segmentation.remove_horizon_band(thick, 0.5, 24), thick)
+
+
+def test_with_the_band_removed_a_blade_along_the_horizon_does_not_pull_the_hub():
+    """Random scenarios of the Bebop 2's bench: the hazy ground at the horizon, a little below the hub,
+    was read as a blade and the hub put on it (p95 hub error 5.5-7.2 px over 60 scenarios)."""
+    image, truth = draw_turbine(100.0)
+    cv2.rectangle(image, (0, 180), (639, 186), WHITE, -1)
+    config = dataclasses.replace(load_detector_config("sim"), segmentation=_band_config())
+    detection = TurbineDetector(config).detect(image)
+    assert detection.found and len(detection.blade_angles_deg) == 3
+    assert math.hypot(detection.hub_uv[0] - 320.0, detection.hub_uv[1] - 170.0) < 2.0
+    for angle in truth:
+        assert min(angle_difference_deg(angle, f) for f in detection.blade_angles_deg) < 1.0
+
+
+def test_the_band_settings_are_checked():
+    with pytest.raises(ConfigError, match="band_min_span"):
+        detector_config_from_mapping({"segmentation": {"band_min_span": 1.5}})

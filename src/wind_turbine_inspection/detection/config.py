@@ -58,6 +58,10 @@ class SegmentationConfig:
     texture_px: int = 3
     grow_core: bool = False  # with max_texture or max_blue_excess: keep the core connected to solid windows
     fill_holes_px: int = 0  # holes in the mask up to this area are filled (a shiny spinner, defects); 0 = off
+    # the hazy ground at the horizon: rows whose long horizontal runs cover this share of the width,
+    # in bands at most band_max_px thick, are cleared where nothing crosses them (0 = off)
+    band_min_span: float = 0.0
+    band_max_px: int = 12
 
     def validate(self) -> None:
         _check_range("low", self.low, self.high)
@@ -74,6 +78,8 @@ class SegmentationConfig:
         require(self.max_texture >= 0, "max_texture", "must be >= 0")
         require(self.fill_holes_px >= 0, "fill_holes_px", "must be >= 0")
         require(self.texture_px >= 2, "texture_px", "must be >= 2")
+        require(0.0 <= self.band_min_span <= 1.0, "band_min_span", "must be within 0..1")
+        require(self.band_max_px >= 1, "band_max_px", "must be >= 1")
         for name in ("median_px", "open_px", "close_px", "min_component_px"):
             require(getattr(self, name) >= 0, name, "must be >= 0")
 

@@ -117,7 +117,53 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
                                   lambda y0, y1, x0, x1: smooth_pixels(original[y0:y1, x0:x1], config.texture_px,
                                                                        config.max_texture))
         core = cv2.bitwise_and(mask if core is None else core, smooth)
-    return clean(mask, config, core)
+    mask = clean(mask, config, core)
+    if config.band_min_span > 0:
+        mask = remove_horizon_band(mask, config.band_min_span, config.band_max_px)
+    return mask
+
+
+_BAND_BROKEN_SPAN = 0.6  # a band of two or more runs covers at least this share of min_span
+_BAND_PAD_PX = 2  # rows either side of the band's covered rows cleared with it
+_BAND_GAP_PX = 3  # rows above and below where a structure crossing the band must have mask
+
+
+def remove_horizon_band(mask: np.ndarray, min_span: float, max_thickness: int) -> np.ndarray:
+    """The mask without the band of hazy ground along the horizon, kept where the turbine crosses it.
+
+    Far off, the ground fades into the haze and takes the turbine's grey: a thin band across the
+    image (random scenarios of the Bebop 2's bench: a blade along it, the hub pulled onto it, the
+    band alone read as two blades). A rotor never covers most of a row with runs of mask (its
+    widest blade meets the image border on one side at most), so rows where runs of at least a
+    tenth of the width cover `min_span` of it, in bands no thicker than `max_thickness`, are
+    the horizon. Their pixels go, but not in the columns where the mask goes on above and below
+    the band: the tower and the blades crossing the horizon.
+    """
+    height, width = mask.shape[:2]
+    run = max(8, width // 10)
+    runs = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((1, run), np.uint8))
+    span = np.count_nonzero(runs, axis=1) / width
+    # several runs make a band too when they cover less (the turbine and trees hide parts of it):
+    # a horizontal blade is one run
+    starts = np.count_nonzero(np.diff((runs > 0).astype(np.int8), axis=1, prepend=0) == 1, axis=1)
+    covered = (span >= min_span) | ((span >= _BAND_BROKEN_SPAN * min_span) & (starts >= 2))
+    if not covered.any():
+        return mask
+    out = mask.copy()
+    edges = np.diff(np.concatenate([[0], covered.astype(np.int8), [0]]))
+    for top, bottom in zip(np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]):
+        if bottom - top > max_thickness:
+            continue  # a thick band is something else (the ground near the camera, a wall)
+        # the band's frayed edges and short pieces go too, or they read as thin arms
+        top, bottom = max(0, top - _BAND_PAD_PX), min(height, bottom + _BAND_PAD_PX)
+        above = mask[max(0, top - _BAND_GAP_PX):top].any(axis=0)
+        below = mask[bottom:bottom + _BAND_GAP_PX].any(axis=0)
+        # widened by the band's thickness: a blade crossing it at a slant has columns where it
+        # reaches only one side, and they would notch its edges
+        reach = 2 * (bottom - top) + 1
+        crossing = cv2.dilate((above & below).astype(np.uint8)[None, :], np.ones((1, reach), np.uint8))[0] > 0
+        out[top:bottom, ~crossing] = 0
+    return out
 
 
 def _within_mask_box(mask: np.ndarray, margin: int, local) -> np.ndarray:
