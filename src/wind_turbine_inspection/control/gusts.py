@@ -21,7 +21,6 @@ class GustMeter:
     """The horizontal error while a position is held, over the last `window` s: its rms about the mean."""
 
     def __init__(self, window: float):
-        self.window = window
         self._samples = TimeWindow(window)
 
     def add(self, now: float, error_xy: Tuple[float, float]) -> None:

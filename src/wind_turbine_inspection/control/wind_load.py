@@ -18,7 +18,6 @@ from wind_turbine_inspection.control.time_window import TimeWindow
 
 class WindLoad:
     def __init__(self, window: float, saturation: float):
-        self.window = window  # s of samples kept
         self.saturation = saturation  # the load that counts as at the limit
         self._samples = TimeWindow(window)
         self._saturated_since: Optional[float] = None
