@@ -34,7 +34,7 @@ py::array_t<double> points(const std::vector<cv::Point2d>& line) {
   return out;
 }
 
-py::object vector(bool present, const cv::Point2d& p) {
+py::object pointOrNone(bool present, const cv::Point2d& p) {
   if (!present) return py::none();
   py::array_t<double> out(2);
   out.mutable_at(0) = p.x;
@@ -56,11 +56,11 @@ py::dict fields(const ArmMeasurement& arm) {
   d["taper"] = arm.taper;
   d["reaches_border"] = arm.reaches_border;
   d["centre_line"] = arm.centre_line.empty() ? py::object(py::none()) : py::object(points(arm.centre_line));
-  d["tip"] = vector(arm.has_tip, arm.tip);
+  d["tip"] = pointOrNone(arm.has_tip, arm.tip);
   d["length"] = arm.length;
-  d["axis_point"] = vector(arm.has_axis, arm.axis_point);
-  d["axis_direction"] = vector(arm.has_axis, arm.axis_direction);
-  d["full_direction"] = vector(arm.has_axis, arm.full_direction);
+  d["axis_point"] = pointOrNone(arm.has_axis, arm.axis_point);
+  d["axis_direction"] = pointOrNone(arm.has_axis, arm.axis_direction);
+  d["full_direction"] = pointOrNone(arm.has_axis, arm.full_direction);
   d["direction"] = arm.direction;
   d["hub_offset"] = arm.hub_offset;
   d["axis_weight"] = arm.axis_weight;
