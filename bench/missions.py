@@ -54,6 +54,9 @@ def main() -> int:
     parser.add_argument("--first-seed", type=int, default=1)
     parser.add_argument("--standoff", type=float, default=3.0, help="the planner's standoff, for the clearance check")
     parser.add_argument("--clearance-margin", type=float, default=0.3)
+    # run_mission's own default (900 s) is for a user at a quiet machine; the long random missions fly
+    # 450-530 s of simulated time, and a busy machine runs them at half speed (seed 14, 2026-12-21)
+    parser.add_argument("--timeout", type=float, default=2400.0, help="wall seconds a mission may take")
     parser.add_argument("--min-clearance", type=float, default=1.5,
                         help="the planner's min_clearance (config/planning.yaml)")
     parser.add_argument("--summarise", action="store_true",
@@ -70,7 +73,8 @@ def main() -> int:
         seed = args.first_seed + k
         out = folder / f"seed_{seed}"
         result = subprocess.run(["rosrun", "wind_turbine_inspection", "run_mission", "--scenario", "random",
-                                 "--seed", str(seed), "--out", str(out)], capture_output=True, text=True)
+                                 "--seed", str(seed), "--out", str(out), "--timeout", str(args.timeout)],
+                                capture_output=True, text=True)
         summary = read_summary(out, seed, result.stderr)
         summaries.append(summary)
         ok = sum(bool(s.get("success")) for s in summaries)
