@@ -17,6 +17,7 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import datetime  # noqa: E402
+import functools  # noqa: E402
 import hashlib  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
@@ -69,12 +70,13 @@ def view_file_name(drone: str, scenario: str, k: int, pose: Transform) -> str:
 
 
 def rendered_view(renderer, pose: Transform, k: int, cached: Optional[Path] = None) -> np.ndarray:
-    """The view rendered, or read from `cached` where an earlier run wrote it (PNG, lossless)."""
+    """The view rendered (`renderer()` gives the scene's SceneRenderer), or read from `cached` where an
+    earlier run wrote it (PNG, lossless)."""
     if cached is not None and cached.exists():
         image = cv2.imread(str(cached), cv2.IMREAD_COLOR)
         if image is not None:
             return cv2.cvtColor(image, cv2.COLOR_BGR2RGB)
-    image = renderer.render(pose, time_s=0.1 * k, frame_index=k)
+    image = renderer().render(pose, time_s=0.1 * k, frame_index=k)
     if cached is not None:
         cached.parent.mkdir(parents=True, exist_ok=True)
         cv2.imwrite(str(cached), cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
@@ -117,7 +119,8 @@ def main(argv=None) -> int:
             scenario = load_scenario(name) if name == "paper_sim" else random_scenario(int(name.split(":")[1]))
             world = build_world(scenario)
             camera = scenario_camera(adapter.default_camera(), scenario.camera)
-            renderer = SceneRenderer(scenario, camera, world)
+            # built only for a view the --frames folder lacks: building it is most of a cached run
+            renderer = functools.cache(functools.partial(SceneRenderer, scenario, camera, world))
             for k, (pose, positive) in enumerate(views(world, adapter.camera_mount(), rng, args.views)):
                 truth = detection_truth(world.turbine, camera, pose)
                 if positive and not truth.rotor_in_view:

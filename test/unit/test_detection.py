@@ -463,3 +463,41 @@ def test_with_the_band_removed_a_blade_along_the_horizon_does_not_pull_the_hub()
 def test_the_band_settings_are_checked():
     with pytest.raises(ConfigError, match="band_min_span"):
         detector_config_from_mapping({"segmentation": {"band_min_span": 1.5}})
+
+
+def _two_blades_cut_at_the_hub(cut_px):
+    """Two tapered blades (20 and 160 deg) meeting in a spinner, with a gap of sky `cut_px` wide cut
+    through the hub: two blobs of a cloud side by side look like this."""
+    image = np.zeros((360, 640, 3), np.uint8)
+    image[:] = SKY
+    hub, scale = np.array([320.0, 170.0]), 16
+    for angle in (math.radians(20.0), math.radians(160.0)):
+        direction = np.array([math.cos(angle), -math.sin(angle)])
+        across = np.array([-direction[1], direction[0]])
+        tip = hub + 130.0 * direction
+        poly = np.array([hub + across * 8, tip + across * 1.5, tip - across * 1.5, hub - across * 8])
+        cv2.fillPoly(image, [np.round(poly * scale).astype(np.int32)], WHITE, cv2.LINE_AA, 4)
+    cv2.circle(image, (320 * scale, 170 * scale), 9 * scale, WHITE, -1, cv2.LINE_AA, 4)
+    if cut_px:
+        image[:, 320 - cut_px // 2:320 - cut_px // 2 + cut_px] = SKY
+    return image
+
+
+def test_the_pieces_of_the_mask_the_blades_lie_on_are_counted():
+    mask = np.zeros((200, 300), np.uint8)
+    mask[95:105, 20:280] = 255  # two blades along one line through a hub at (150, 100)
+    left, right = _arm("blade", 180.0, 120.0, hub=(150.0, 100.0)), _arm("blade", 0.0, 120.0, hub=(150.0, 100.0))
+    assert grouping.most_joined_blades(mask, [left, right]) == 2
+    mask[:, 148:152] = 0  # cut at the hub
+    assert grouping.most_joined_blades(mask, [left, right]) == 1
+    assert grouping.most_joined_blades(np.zeros_like(mask), [left, right]) == 0
+
+
+def test_two_arms_in_separate_pieces_are_no_rotor(detector, monkeypatch):
+    """Bebop 2's bench (random scenario 31, a view of the sky): two blobs of a cloud, a few pixels apart,
+    were read as two blades of a hub between them (1 false detection in 61, target 1 %)."""
+    assert detector.detect(_two_blades_cut_at_the_hub(0)).found  # the drawing is a detectable rotor
+    assert not detector.detect(_two_blades_cut_at_the_hub(3)).found
+    # what makes the difference: without the test the cut pair is taken for a rotor
+    monkeypatch.setattr(grouping, "most_joined_blades", lambda mask, blades: len(blades))
+    assert detector.detect(_two_blades_cut_at_the_hub(3)).found

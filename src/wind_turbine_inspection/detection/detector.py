@@ -135,6 +135,7 @@ class TurbineDetector:
                 break
         else:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+        segmented = mask
         mask, hub, arms, blades, residuals = refined
         if config.angles.trace_tip:
             for blade in blades:
@@ -142,6 +143,12 @@ class TurbineDetector:
                 grouping.extend_tip_to_edges(blade, segments, hub)
         hidden = grouping.hidden_blade(blades, arms, hub, config.grouping, config.tower)
         all_blades = blades + ([hidden] if hidden is not None else [])
+        # Blades in separate pieces of the mask (as segmented: the closing at the hub bridges gaps) make a
+        # rotor only when they are the whole of it: two blobs of a cloud are two arms round a hub between
+        # them; a spinner that fails the colour test leaves a rotor's blades apart too, but all there.
+        if (len(all_blades) < config.grouping.n_blades
+                and grouping.most_joined_blades(segmented, blades) < config.grouping.min_blades_seen):
+            return Detection.not_found(self.method, segments=_segments(segments, {}), mask=segmented)
         angles = [grouping.blade_angle(b, config.angles.source, hub) for b in all_blades]
         lengths = [float(np.hypot(*(b.tip - hub))) if b.tip is not None else b.length for b in all_blades]
         confidence = self._confidence(blades, hidden, residuals)

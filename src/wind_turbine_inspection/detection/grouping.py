@@ -305,6 +305,31 @@ def select_blades(arms: List[Arm], hub: np.ndarray, config: GroupingConfig) -> L
     return chosen
 
 
+def most_joined_blades(mask: np.ndarray, blades: List[Arm]) -> int:
+    """How many of the blades the mask holds in one piece (8-connected), each blade's piece being the
+    one most of its centre line lies on.
+
+    A rotor is one piece: its blades meet at the hub. Two blobs of a cloud side by side can look like
+    two arms of a hub between them, but the gap between them stays (Bebop 2's bench, 2026-12-21).
+    """
+    pieces = []
+    x0, y0, x1, y1 = cv2.boundingRect(mask)
+    if x1 == 0 or y1 == 0:
+        return 0
+    count, labels = cv2.connectedComponents(mask[y0:y0 + y1, x0:x0 + x1], connectivity=8)
+    for blade in blades:
+        line = blade.centre_line
+        if line is None or len(line) == 0:
+            continue
+        u = np.clip(np.rint(line[:, 0]).astype(int) - x0, 0, x1 - 1)
+        v = np.clip(np.rint(line[:, 1]).astype(int) - y0, 0, y1 - 1)
+        found = labels[v, u]
+        found = found[found > 0]
+        if len(found):
+            pieces.append(int(np.bincount(found).argmax()))
+    return max(np.bincount(pieces)) if pieces else 0
+
+
 def tip_angle(arm: Arm, hub: np.ndarray) -> float:
     if arm.tip is not None:
         d = arm.tip - hub
