@@ -142,11 +142,19 @@ def remove_horizon_band(mask: np.ndarray, min_span: float, max_thickness: int) -
     height, width = mask.shape[:2]
     run = max(8, width // 10)
     runs = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((1, run), np.uint8))
-    span = np.count_nonzero(runs, axis=1) / width
+    span = cv2.reduce(runs, 1, cv2.REDUCE_SUM, dtype=cv2.CV_32S).ravel() / (255.0 * width)
+    broken = span >= _BAND_BROKEN_SPAN * min_span
+    if not broken.any():
+        return mask
+    covered = span >= min_span
     # several runs make a band too when they cover less (the turbine and trees hide parts of it):
-    # a horizontal blade is one run
-    starts = np.count_nonzero(np.diff((runs > 0).astype(np.int8), axis=1, prepend=0) == 1, axis=1)
-    covered = (span >= min_span) | ((span >= _BAND_BROKEN_SPAN * min_span) & (starts >= 2))
+    # a horizontal blade is one run (counted only on the rows that may need it: a whole-image count
+    # was an eighth of a detection's time)
+    rows = np.nonzero(broken & ~covered)[0]
+    if len(rows):
+        on = runs[rows] > 0
+        starts = np.count_nonzero(on[:, 1:] & ~on[:, :-1], axis=1) + on[:, 0]
+        covered[rows[starts >= 2]] = True
     if not covered.any():
         return mask
     out = mask.copy()
