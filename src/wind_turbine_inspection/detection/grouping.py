@@ -313,16 +313,16 @@ def most_joined_blades(mask: np.ndarray, blades: List[Arm]) -> int:
     two arms of a hub between them, but the gap between them stays (Bebop 2's bench, 2026-12-21).
     """
     pieces = []
-    x0, y0, x1, y1 = cv2.boundingRect(mask)
-    if x1 == 0 or y1 == 0:
+    x0, y0, width, height = cv2.boundingRect(mask)
+    if width == 0 or height == 0:
         return 0
-    count, labels = cv2.connectedComponents(mask[y0:y0 + y1, x0:x0 + x1], connectivity=8)
+    _, labels = cv2.connectedComponents(mask[y0:y0 + height, x0:x0 + width], connectivity=8)
     for blade in blades:
         line = blade.centre_line
         if line is None or len(line) == 0:
             continue
-        u = np.clip(np.rint(line[:, 0]).astype(int) - x0, 0, x1 - 1)
-        v = np.clip(np.rint(line[:, 1]).astype(int) - y0, 0, y1 - 1)
+        u = np.clip(np.rint(line[:, 0]).astype(int) - x0, 0, width - 1)
+        v = np.clip(np.rint(line[:, 1]).astype(int) - y0, 0, height - 1)
         found = labels[v, u]
         found = found[found > 0]
         if len(found):
