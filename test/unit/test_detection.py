@@ -36,14 +36,19 @@ def draw_turbine(phase_deg, hub=(320.0, 170.0), blade_px=130.0, size=(360, 640),
         cv2.fillPoly(image, [np.round(tower_poly * scale).astype(np.int32)], WHITE, cv2.LINE_AA, 4)
     angles = [math.radians(phase_deg + 120.0 * k) for k in range(3)]
     for a in angles:
-        direction = np.array([math.cos(a), -math.sin(a)])
-        across = np.array([-direction[1], direction[0]])
-        tip = hub + blade_px * direction
-        half_root = across * root_px / 2
-        poly = np.array([hub + half_root, tip + across * 1.5, tip - across * 1.5, hub - half_root])
-        cv2.fillPoly(image, [np.round(poly * scale).astype(np.int32)], WHITE, cv2.LINE_AA, 4)
+        _draw_blade(image, hub, a, blade_px, root_px)
     cv2.circle(image, (int(hub[0] * scale), int(hub[1] * scale)), 10 * scale, WHITE, -1, cv2.LINE_AA, 4)
     return image, [math.degrees(a) % 360.0 for a in angles]
+
+
+def _draw_blade(image, hub, angle, length, root_px):
+    """A light-grey blade tapering from `root_px` at the hub to 3 px at its tip (angle in rad, CCW, v down)."""
+    direction = np.array([math.cos(angle), -math.sin(angle)])
+    across = np.array([-direction[1], direction[0]])
+    tip = hub + length * direction
+    half_root = across * root_px / 2
+    poly = np.array([hub + half_root, tip + across * 1.5, tip - across * 1.5, hub - half_root])
+    cv2.fillPoly(image, [np.round(poly * 16).astype(np.int32)], WHITE, cv2.LINE_AA, 4)
 
 
 @pytest.fixture(scope="module")
@@ -470,14 +475,9 @@ def _two_blades_cut_at_the_hub(cut_px):
     through the hub: two blobs of a cloud side by side look like this."""
     image = np.zeros((360, 640, 3), np.uint8)
     image[:] = SKY
-    hub, scale = np.array([320.0, 170.0]), 16
     for angle in (math.radians(20.0), math.radians(160.0)):
-        direction = np.array([math.cos(angle), -math.sin(angle)])
-        across = np.array([-direction[1], direction[0]])
-        tip = hub + 130.0 * direction
-        poly = np.array([hub + across * 8, tip + across * 1.5, tip - across * 1.5, hub - across * 8])
-        cv2.fillPoly(image, [np.round(poly * scale).astype(np.int32)], WHITE, cv2.LINE_AA, 4)
-    cv2.circle(image, (320 * scale, 170 * scale), 9 * scale, WHITE, -1, cv2.LINE_AA, 4)
+        _draw_blade(image, np.array([320.0, 170.0]), angle, 130.0, 16.0)
+    cv2.circle(image, (320 * 16, 170 * 16), 9 * 16, WHITE, -1, cv2.LINE_AA, 4)
     if cut_px:
         image[:, 320 - cut_px // 2:320 - cut_px // 2 + cut_px] = SKY
     return image
