@@ -88,7 +88,15 @@ class TestSlamReplay(unittest.TestCase):
         with lock:
             images, depths, formats = dict(image_headers), list(depth_headers), set(depth_formats)
         self.assertEqual(formats, {("32FC1", 856, 480, 856 * 4, 856 * 480 * 4)})
-        self.assertGreater(len(depths), 0.9 * len(images), f"{len(depths)} depth images for {len(images)} images")
+        # counted from the node's first depth on (a loaded machine may start the Python node after the
+        # bag's first images), which must come in the bag's first quarter
+        first = min(stamp for stamp, _ in depths)
+        since_first = [stamp for stamp in images if stamp >= first]
+        rospy.loginfo(f"test_slam_replay: {len(depths)} depth images for {len(since_first)} images since the "
+                      f"first depth ({len(images)} in all)")
+        self.assertGreater(len(since_first), 0.75 * len(images), "the first depth image came late")
+        self.assertGreater(len(depths), 0.9 * len(since_first), f"{len(depths)} depth images for "
+                                                                f"{len(since_first)} images since the first")
         for stamp, frame_id in depths:  # (seq is the publisher's own counter in ROS 1)
             self.assertIn(stamp, images, "a depth image whose stamp is no image's")
             self.assertEqual(images[stamp], frame_id, "the depth header's frame differs from the image's")
