@@ -34,7 +34,7 @@ saturation_time: 1.5               # s ... for this long, the wind wins: abort, 
 # The gusts (control/gusts.py): the plan stands off farther by gain x the rms swing about the held
 # position in the climb and at the detection view (a 0.5 m rms swing foretold 0.75 m closer than
 # planned while inspecting), less the allowance the standoff's 0.3 m margin covers
-gust_standoff_gain: 2.5
+gust_standoff_gain: 3.0            # 4.2 sd on one axis (2.5 let random seed 18 pass 3 cm inside)
 gust_standoff_allowance: 0.15      # m
 max_gust_standoff: 1.0             # m at most (from 4 m a 0.13 m defect spans 17 px on the Bebop 2)
 gust_window: 30.0                  # s of the hold looked at

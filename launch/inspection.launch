@@ -31,6 +31,8 @@
   <arg name="sync_topics" default="[]"
        doc="drone:=sim only: stamped topics the simulator waits for after each camera frame (lockstep)"/>
   <arg name="sync_timeout" default="2.0" doc="drone:=sim only: wall seconds the lockstep waits at most per frame"/>
+  <arg name="sync_lag" default="0.1"
+       doc="drone:=sim only: simulated seconds the sync topics' stamps may trail a frame (at least their period)"/>
   <arg name="detection_config" default="$(eval 'sim' if drone in ('sim', 'tum_sim') else 'outdoor')"
        doc="config/detection/NAME.yaml or a path"/>
 
@@ -58,6 +60,7 @@
     <arg name="speed" value="$(arg speed)"/>
     <arg name="sync_topics" value="$(arg sync_topics)"/>
     <arg name="sync_timeout" value="$(arg sync_timeout)"/>
+    <arg name="sync_lag" value="$(arg sync_lag)"/>
     <arg name="faults" value="$(arg faults)"/>
   </include>
 

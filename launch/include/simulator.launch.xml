@@ -6,6 +6,7 @@
   <arg name="speed" default="1.0"/>
   <arg name="sync_topics" default="[]"/>
   <arg name="sync_timeout" default="2.0"/>
+  <arg name="sync_lag" default="0.1"/>
   <arg name="auto_takeoff" default="false"/>
   <arg name="duration" default="0" doc="simulated seconds to run, 0 = until shut down"/>
   <arg name="stats_file" default=""/>
@@ -17,6 +18,7 @@
     <param name="speed" value="$(arg speed)"/>
     <rosparam param="sync_topics" subst_value="true">$(arg sync_topics)</rosparam>
     <param name="sync_timeout" value="$(arg sync_timeout)"/>
+    <param name="sync_lag" value="$(arg sync_lag)"/>
     <param name="auto_takeoff" value="$(arg auto_takeoff)"/>
     <param name="duration" value="$(arg duration)"/>
     <param name="stats_file" value="$(arg stats_file)"/>

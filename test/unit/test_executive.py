@@ -541,9 +541,12 @@ class SwingingWorld(World):
         return out
 
 
-@pytest.mark.parametrize("radius, margin", [(0.0, 0.0), (0.4, 0.85)])
-def test_the_plan_is_asked_to_stand_farther_off_by_the_gusts_swing(radius, margin):
+@pytest.mark.parametrize("radius", [0.0, 0.3])
+def test_the_plan_is_asked_to_stand_farther_off_by_the_gusts_swing(radius):
     world = SwingingWorld(executive(view_tolerance=10.0), radius)
+    mission = world.ex.mission  # a circle's rms distance from its centre is its radius
+    margin = max(0.0, mission.gust_standoff_gain * radius - mission.gust_standoff_allowance)
+    assert margin < mission.max_gust_standoff
     fly_to_detect(world)
     for _ in range(100):  # 5 s at the detection view before the detections come
         world.tick()

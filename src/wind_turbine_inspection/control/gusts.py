@@ -43,7 +43,7 @@ class GustMeter:
 
 def standoff_margin(rms: float, gain: float, allowance: float, cap: float) -> float:
     """How much farther off than the standoff to plan: `gain` x the rms swing (the worst excursion
-    towards the rotor over a long inspection is about 3.5 sd on one axis, 2.5 x the 2-D rms), less
+    towards the rotor over a long inspection reached 4.4 sd on one axis, 3.1 x the 2-D rms), less
     the `allowance` the standoff's own margin covers, within [0, cap]."""
     if not math.isfinite(rms):
         return cap

@@ -56,7 +56,7 @@ class MissionConfig:
     saturation_time: float = 1.5  # ... for this long: the wind wins, abort (backing away)
     # the gusts (control/gusts.py): the plan stands farther off by gain x the rms swing about the held
     # position in the climb and at the detection view, less the allowance, at most max_gust_standoff
-    gust_standoff_gain: float = 2.5
+    gust_standoff_gain: float = 3.0
     gust_standoff_allowance: float = 0.15  # m
     max_gust_standoff: float = 1.0  # m
     gust_window: float = 30.0  # s of the hold looked at
