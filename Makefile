@@ -62,7 +62,7 @@ bench: build
 
 RUNS ?= 20
 bench-mission: build
-	@$(ENV) $(PY) bench/missions.py --out $(BUILD)/bench --runs $(RUNS)
+	@$(ENV) $(PY) bench/missions.py --out $(BUILD)/bench --runs $(RUNS) --doc docs/benchmarks.md
 
 CASES ?=
 bench-faults: build

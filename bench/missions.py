@@ -1,13 +1,16 @@
 """Benchmark: N whole missions on random scenarios (make bench-mission; issue 8: success >= 95 %, no
 clearance violation in any run). Each run is `run_mission --scenario random --seed N` into
-DIR/missions/seed_<N>/; the success rate and the distributions of the summary figures are printed
-and written to DIR/missions.json.
+DIR/missions/seed_<N>/; the success rate and the distributions of the summary figures are printed,
+written to DIR/missions.json and, with --doc, added as a row to the whole-missions table of
+docs/benchmarks.md (above its marker line).
 
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/missions.py --out .build/bench [--runs 20] [--first-seed 1]
+     [--doc docs/benchmarks.md]
 (--summarise aggregates the seed folders a stopped run left.)
 """
 
 import argparse
+import datetime
 import json
 import subprocess
 import sys
@@ -17,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 FIGURES = ("max_waypoint_error_m", "min_clearance_m", "slam_ate_rmse_m", "duration_sim_s", "wall_s")
+ROW_MARKER = "<!-- bench/missions.py: new rows go above this line -->"
 
 
 def aggregate(summaries, args, runs_planned: int) -> dict:
@@ -44,7 +48,44 @@ def read_summary(out: Path, seed: int, stderr: str = "") -> dict:
     summary = json.loads(summary_path.read_text()) if summary_path.is_file() else {
         "success": False, "abort_reason": stderr[-300:] or "no summary.json"}
     summary["seed"] = seed
+    version = out / "code_version.txt"  # the bench's commit when this seed flew (a --summarise row names it)
+    summary["code_version"] = version.read_text().strip() if version.is_file() else "unknown"
     return summary
+
+
+def table_row(result: dict, summaries, command: str) -> str:
+    """The row of docs/benchmarks.md's whole-missions table for these runs."""
+    def seeds(listed):
+        named = [f"seed {s['seed']}: {s['min_clearance_m']:.2f} m" for s in summaries if s["seed"] in listed]
+        return f"{len(listed)} of {len(summaries)}" + (f" ({', '.join(named)})" if named else "")
+
+    def pair(key, first, second, unit="m", digits=2):
+        stat = result["figures"].get(key)
+        return "-" if stat is None else f"{stat[first]:.{digits}f} / {stat[second]:.{digits}f} {unit}"
+
+    ok = sum(bool(s.get("success")) for s in summaries)
+    failed = "; ".join(f"seed {seed}: {reason}" for seed, reason in result["failures"].items())
+    cells = [datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), f"`{command}`", str(len(summaries)),
+             f"**{ok}/{len(summaries)}**" + (f" ({failed})" if failed else ""),
+             seeds(result["clearance_violations"]), seeds(result["below_min_clearance"]),
+             pair("max_waypoint_error_m", "median", "max"), pair("min_clearance_m", "median", "min"),
+             pair("slam_ate_rmse_m", "median", "max", digits=3), pair("wall_s", "median", "max", "s", 0)]
+    return "| " + " | ".join(cells) + " |"
+
+
+def add_row(doc: Path, row: str) -> bool:
+    text = doc.read_text()
+    if ROW_MARKER not in text:
+        print(f"missions: {doc} has no line {ROW_MARKER}; not written", file=sys.stderr)
+        return False
+    doc.write_text(text.replace(ROW_MARKER, row + "\n" + ROW_MARKER, 1))
+    return True
+
+
+def git_commit() -> str:
+    result = subprocess.run(["git", "-C", str(Path(__file__).resolve().parent), "describe", "--always", "--dirty"],
+                            capture_output=True, text=True)
+    return result.stdout.strip() or "unknown commit"
 
 
 def main() -> int:
@@ -61,7 +102,11 @@ def main() -> int:
                         help="the planner's min_clearance (config/planning.yaml)")
     parser.add_argument("--summarise", action="store_true",
                         help="only aggregate the seed_<N>/ folders already in --out (a run that was stopped)")
+    parser.add_argument("--doc", type=Path, help="add the result as a row of this markdown file's missions table")
     args = parser.parse_args()
+    command = " ".join(["bench/missions.py", "--out", str(args.out)] + (
+        ["--summarise"] if args.summarise else ["--runs", str(args.runs), "--first-seed", str(args.first_seed)]))
+    version = git_commit()
     folder = args.out / "missions"
     folder.mkdir(parents=True, exist_ok=True)
     summaries = []
@@ -72,6 +117,8 @@ def main() -> int:
     for k in range(0 if args.summarise else args.runs):
         seed = args.first_seed + k
         out = folder / f"seed_{seed}"
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "code_version.txt").write_text(version + "\n")
         result = subprocess.run(["rosrun", "wind_turbine_inspection", "run_mission", "--scenario", "random",
                                  "--seed", str(seed), "--out", str(out), "--timeout", str(args.timeout)],
                                 capture_output=True, text=True)
@@ -96,6 +143,9 @@ def main() -> int:
     for key, stat in result["figures"].items():
         print(f"  {key}: median {stat['median']:.3f}, p95 {stat['p95']:.3f}, min {stat['min']:.3f}, "
               f"max {stat['max']:.3f}")
+    versions = sorted({s["code_version"] for s in summaries})
+    if args.doc and add_row(args.doc, table_row(result, summaries, f"{command} at {', '.join(versions)}")):
+        print(f"missions: a row added to {args.doc}")
     return 0
 
 
