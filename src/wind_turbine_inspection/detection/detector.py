@@ -127,28 +127,17 @@ class TurbineDetector:
                 break  # every blade found and their axes meet: the other guesses cannot do better
         if not candidates:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
-        # the best-supported guess first; a guess whose full-resolution passes find too few blades
-        # gives way to the next (its first hub may sit where the blades read worse)
+        # the best-supported guess first; a guess whose full-resolution passes find too few blades, or
+        # blades that cannot be one rotor, gives way to the next (its first hub may sit where the blades
+        # read worse)
         for _, hub, reach, root_width in sorted(candidates, key=lambda c: -c[0]):
             refined = self._refine(mask, hub, reach, root_width, segments)
-            if refined is not None:
+            finished = self._rotor(mask, refined, segments) if refined is not None else None
+            if finished is not None:
                 break
         else:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
-        segmented = mask
-        mask, hub, arms, blades, residuals = refined
-        if config.angles.trace_tip:
-            for blade in blades:
-                grouping.trace_tip(mask, blade, hub)
-                grouping.extend_tip_to_edges(blade, segments, hub)
-        hidden = grouping.hidden_blade(blades, arms, hub, config.grouping, config.tower)
-        all_blades = blades + ([hidden] if hidden is not None else [])
-        # Blades in separate pieces of the mask (as segmented: the closing at the hub bridges gaps) make a
-        # rotor only when they are the whole of it: two blobs of a cloud are two arms round a hub between
-        # them; a spinner that fails the colour test leaves a rotor's blades apart too, but all there.
-        if (len(all_blades) < config.grouping.n_blades
-                and grouping.most_joined_blades(segmented, blades) < config.grouping.min_blades_seen):
-            return Detection.not_found(self.method, segments=_segments(segments, {}), mask=segmented)
+        mask, hub, blades, all_blades, hidden, residuals = finished
         angles = [grouping.blade_angle(b, config.angles.source, hub) for b in all_blades]
         lengths = [float(np.hypot(*(b.tip - hub))) if b.tip is not None else b.length for b in all_blades]
         confidence = self._confidence(blades, hidden, residuals)
@@ -163,6 +152,25 @@ class TurbineDetector:
                                   inferred=[b.inferred for b in all_blades])
         except ValueError:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+
+    def _rotor(self, segmented: np.ndarray, refined, segments: np.ndarray):
+        """The refined blades with their tips traced and the one hidden behind the tower inferred:
+        (mask, hub, blades, all_blades, hidden, residuals), or None when they cannot be one rotor."""
+        config = self.config
+        mask, hub, arms, blades, residuals = refined
+        if config.angles.trace_tip:
+            for blade in blades:
+                grouping.trace_tip(mask, blade, hub)
+                grouping.extend_tip_to_edges(blade, segments, hub)
+        hidden = grouping.hidden_blade(blades, arms, hub, config.grouping, config.tower)
+        all_blades = blades + ([hidden] if hidden is not None else [])
+        # Blades in separate pieces of the mask as segmented (the closing at the hub bridges gaps) make a
+        # rotor only when they are the whole of it: two blobs of a cloud are two arms round a hub between
+        # them; a spinner that fails the colour test leaves a rotor's blades apart too, but all there.
+        if (len(all_blades) < config.grouping.n_blades
+                and grouping.most_joined_blades(segmented, blades) < config.grouping.min_blades_seen):
+            return None
+        return mask, hub, blades, all_blades, hidden, residuals
 
     def _refine(self, mask: np.ndarray, hub: np.ndarray, reach: float, root_width: float, segments: np.ndarray):
         """Full-resolution passes from one coarse candidate's hub: (mask, hub, arms, blades, residuals),
