@@ -3,6 +3,7 @@ what grouping.measure_arms and trace_tip promise, measured directly, and refusal
 
 import math
 
+import blade_drawing  # test/unit's helper
 import cv2
 import numpy as np
 import pytest
@@ -15,14 +16,7 @@ HUB = np.array([320.0, 180.0])
 
 
 def draw_blade(mask, angle_deg, length, root_px, tip_px=2.0, hub=HUB):
-    """A straight tapering blade: a quadrilateral from the hub outwards, angle CCW from +u, v down."""
-    d = grouping.direction_vector(math.radians(angle_deg))
-    across = np.array([-d[1], d[0]])
-    tip = hub + length * d
-    corners = np.array([hub + 0.5 * root_px * across, tip + 0.5 * tip_px * across,
-                        tip - 0.5 * tip_px * across, hub - 0.5 * root_px * across])
-    cv2.fillConvexPoly(mask, np.round(corners * 16).astype(np.int32), 255, cv2.LINE_AA, shift=4)
-    return tip
+    return blade_drawing.draw_blade(mask, hub, math.radians(angle_deg), length, root_px, tip_px)
 
 
 def measure(mask, hub=HUB, disk=12.0):

@@ -4,6 +4,7 @@ bad input, the configuration schema, and the simulator's own paper_sim frame."""
 import dataclasses
 import math
 
+import blade_drawing  # test/unit's helper
 import cv2
 import numpy as np
 import pytest
@@ -43,12 +44,7 @@ def draw_turbine(phase_deg, hub=(320.0, 170.0), blade_px=130.0, size=(360, 640),
 
 def _draw_blade(image, hub, angle, length, root_px):
     """A light-grey blade tapering from `root_px` at the hub to 3 px at its tip (angle in rad, CCW, v down)."""
-    direction = np.array([math.cos(angle), -math.sin(angle)])
-    across = np.array([-direction[1], direction[0]])
-    tip = hub + length * direction
-    half_root = across * root_px / 2
-    poly = np.array([hub + half_root, tip + across * 1.5, tip - across * 1.5, hub - half_root])
-    cv2.fillPoly(image, [np.round(poly * 16).astype(np.int32)], WHITE, cv2.LINE_AA, 4)
+    blade_drawing.draw_blade(image, hub, angle, length, root_px, 3.0, WHITE)
 
 
 @pytest.fixture(scope="module")
