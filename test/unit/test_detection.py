@@ -239,15 +239,20 @@ def _arm(kind, angle_deg, length, hub=(300.0, 200.0)):
                         tip=line[-1], centre_line=line)
 
 
-@pytest.mark.parametrize("evidence, expected", [("tower", 270.0), ("clutter", 257.0), ("short clutter", None),
-                                                ("clutter far off", None)])
-def test_the_blade_the_tower_hides_or_merges_with(evidence, expected):
+@pytest.mark.parametrize("evidence, expected, length", [
+    ("tower", 270.0, 150.0), ("clutter", 257.0, 150.0), ("short clutter", None, None), ("clutter far off", None, None),
+    ("tower and an arm beside it", 282.0, 60.0), ("tower and a speck beside it", 270.0, 150.0)])
+def test_the_blade_the_tower_hides_or_merges_with(evidence, expected, length):
     """Two blades at 17 and 137 deg: the third hides in the gap. Behind the tower it points where the
-    tower does; merged with the tower into clutter it goes where the rotor's symmetry puts it."""
+    tower does; merged with the tower into clutter it goes where the rotor's symmetry puts it; a
+    separate arm beside the tower is the blade itself, seen end-on (foreshortened: short, no taper)."""
     hub = np.array([300.0, 200.0])
     blades = [_arm("blade", 17.0, 150.0), _arm("blade", 137.0, 150.0)]
-    others = {"tower": [_arm("tower", 270.0, 200.0)], "clutter": [_arm("clutter", 268.0, 210.0)],
-              "short clutter": [_arm("clutter", 262.0, 40.0)], "clutter far off": [_arm("clutter", 215.0, 210.0)]}
+    tower = _arm("tower", 270.0, 200.0)
+    others = {"tower": [tower], "clutter": [_arm("clutter", 268.0, 210.0)],
+              "short clutter": [_arm("clutter", 262.0, 40.0)], "clutter far off": [_arm("clutter", 215.0, 210.0)],
+              "tower and an arm beside it": [tower, _arm("clutter", 282.0, 60.0)],
+              "tower and a speck beside it": [tower, _arm("clutter", 282.0, 30.0)]}
     config = load_detector_config("sim")
     hidden = grouping.hidden_blade(blades, blades + others[evidence], hub, config.grouping, config.tower)
     if expected is None:
@@ -255,7 +260,24 @@ def test_the_blade_the_tower_hides_or_merges_with(evidence, expected):
     else:
         assert hidden is not None and hidden.inferred
         assert angle_difference_deg(math.degrees(hidden.direction), expected) < 0.5
-        assert hidden.length == pytest.approx(150.0)
+        assert hidden.length == pytest.approx(length)
+
+
+def test_a_tip_walk_that_turns_off_the_blade_is_not_taken(monkeypatch):
+    """The tip walk of a short blade beside the tower can run down the tower: a walk that turns the
+    hub-to-tip line by more than max_turn leaves the measured tip; a blade's own curve is taken."""
+    hub = np.array([300.0, 200.0])
+    mask = np.zeros((400, 600), np.uint8)
+    for turn_deg, taken in ((8.0, True), (40.0, False)):
+        arm = _arm("blade", 240.0, 100.0)
+        arm.full_direction, arm.far_width = np.array([math.cos(math.radians(240.0)), 0.866]), 6.0
+        walked = hub + 180.0 * np.array([math.cos(math.radians(240.0 + turn_deg)),
+                                         -math.sin(math.radians(240.0 + turn_deg))])
+        monkeypatch.setattr(grouping._arm_measurement, "trace_tip", lambda *args, _w=walked: (_w[0], _w[1]))
+        measured = arm.tip.copy()
+        grouping.trace_tip(mask, arm, hub, max_turn=math.radians(20.0))
+        assert np.allclose(arm.tip, walked if taken else measured), turn_deg
+        assert arm.length == pytest.approx(180.0 if taken else 100.0)
 
 
 def test_a_blade_pointing_at_the_camera_is_short_and_wide_at_the_spinner_but_kept():

@@ -245,9 +245,13 @@ class AnglesConfig:
     tip_fraction: float = 0.12  # the tip is the centroid of the blade's outermost fraction of its length
     # follow the blade along the mask, then its edges, to its real tip (grouping.trace_tip, extend_tip_to_edges)
     trace_tip: bool = False
+    # a walk that turns the hub-to-tip line by more has left the blade (down the tower, into a cloud):
+    # the measured tip stays (the real photos' blades turn it by at most 12 deg, one walk by 41)
+    max_tip_turn_deg: float = 20.0
 
     def validate(self) -> None:
         require(0.01 <= self.tip_fraction <= 0.5, "tip_fraction", "must be within 0.01..0.5")
+        require(0.0 < self.max_tip_turn_deg <= 180.0, "max_tip_turn_deg", "must be within 0..180")
 
 
 @dataclasses.dataclass(frozen=True)

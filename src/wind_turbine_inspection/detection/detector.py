@@ -160,7 +160,7 @@ class TurbineDetector:
         mask, hub, arms, blades, residuals = refined
         if config.angles.trace_tip:
             for blade in blades:
-                grouping.trace_tip(mask, blade, hub)
+                grouping.trace_tip(mask, blade, hub, max_turn=math.radians(config.angles.max_tip_turn_deg))
                 grouping.extend_tip_to_edges(blade, segments, hub)
         hidden = grouping.hidden_blade(blades, arms, hub, config.grouping, config.tower)
         all_blades = blades + ([hidden] if hidden is not None else [])
@@ -185,6 +185,10 @@ class TurbineDetector:
         for _ in range(max(1, config.hub.iterations)):
             new_arms, new_blades = self._blades_around(hub, self._disk_radius(mask, hub), segments, mask, max_radius,
                                                        bounds)
+            if support >= 0.0:
+                # the arms round the hub that is kept (the blades stay those that made it): the hidden
+                # blade's tower shows round the right hub, not always round a hub 30 px off
+                arms = new_arms
             if len(new_blades) < 2:
                 break
             new_hub, new_residuals = self._hub_from(new_blades, segments, new_arms)

@@ -418,11 +418,11 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
     symmetric = (angles[start] + 0.5 * widest) % TWO_PI
     tolerance = math.radians(_HIDDEN_BLADE_TOLERANCE_DEG)
     shortest = min(b.extent for b in blades)
-    best = None
+    best = beside = None
     for arm in arms:
         if arm.kind not in ("tower", "clutter") or arm.centre_line is None:
             continue
-        if arm.kind == "clutter" and arm.extent < 0.5 * shortest:
+        if arm.kind == "clutter" and arm.extent < _BESIDE_EXTENT * shortest:
             continue  # a speck at the hub hides no blade
         far = arm.centre_line[-1]
         angle = float(image_angle(far[0] - hub[0], far[1] - hub[1]))
@@ -431,6 +431,10 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
         off = abs(wrap_pi(angle - symmetric))
         if arm.kind != "tower" and off > tolerance:
             continue
+        if arm.kind == "clutter" and (beside is None or arm.extent > beside[0].extent):
+            beside = (arm, angle)
+        if arm.kind == "clutter" and arm.extent < 0.5 * shortest:
+            continue  # too short to stand for a blade by itself
         rank = (arm.kind == "tower", arm.extent)  # a tower first
         if best is None or rank > best[0]:
             best = (rank, arm, angle)
@@ -438,18 +442,25 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
         return None
     _, arm, angle = best
     direction = angle if arm.kind == "tower" else symmetric
-    length = min(float(np.median([b.length for b in blades])), arm.length)
     reason = "inferred behind the tower" if arm.kind == "tower" else "inferred beside the tower"
+    if arm.kind == "tower" and beside is not None:
+        # the tower is its own arm and another arm stands beside it: that is the blade, seen end-on
+        # from below (foreshortened, it neither tapers nor reaches far), on its own axis
+        arm, direction = beside
+        reason = "a short blade beside the tower"
+    length = min(float(np.median([b.length for b in blades])), arm.length)
     return Arm(index=-1, kind="blade", reason=reason, direction=direction, length=length,
                tip=hub + direction_vector(direction) * length, inferred=True)
 
 
 _BAND_OUTER_TAPER = 0.85  # an arm to the border whose outer part keeps this share of its width is no blade
 _HIDDEN_BLADE_TOLERANCE_DEG = 30.0  # clutter this far from the symmetric direction can hide a blade
+_BESIDE_EXTENT = 0.25  # an arm beside the tower this long (x the shortest blade) is the blade itself
 _EDGE_REACH_LIMIT = 1.35  # extend_tip_to_edges: an edge reaching beyond this times the traced length is not the blade's
 
 
-def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0, max_steps: int = 2000) -> None:
+def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0, max_steps: int = 2000,
+              max_turn: float = math.pi) -> None:
     """Follow a curved blade from its measured tip to where the mask really ends.
 
     The arm's rays stop where a curved blade bends away from them, short of the real tip; the label
@@ -457,12 +468,17 @@ def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0,
     in steps of `step_px`: each step looks across the current direction (as wide as the blade there
     plus a margin) for mask pixels, re-centres on them, and turns with them; it ends where the slice
     is empty or turns sharply. No library offers this ridge walk on a binary mask; it is C++
-    (src/detection/arm_measurement.cpp) with the arm measurement.
+    (src/detection/arm_measurement.cpp) with the arm measurement. A walk that turns the hub-to-tip
+    line by more than `max_turn` (rad) has left the blade (a short blade beside the tower, walked down
+    the tower) and is not taken.
     """
     if arm.tip is None or arm.inferred:
         return
     u, v = _arm_measurement.trace_tip(mask, float(arm.tip[0]), float(arm.tip[1]), float(hub[0]), float(hub[1]),
                                       arm.full_direction, arm.centre_line, float(arm.far_width), step_px, max_steps)
+    turn = wrap_pi(image_angle(u - hub[0], v - hub[1]) - image_angle(arm.tip[0] - hub[0], arm.tip[1] - hub[1]))
+    if abs(float(turn)) > max_turn:
+        return
     arm.tip = np.array([u, v])
     arm.length = float(math.hypot(u - hub[0], v - hub[1]))
 
