@@ -418,36 +418,37 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
     symmetric = (angles[start] + 0.5 * widest) % TWO_PI
     tolerance = math.radians(_HIDDEN_BLADE_TOLERANCE_DEG)
     shortest = min(b.extent for b in blades)
-    best = beside = None
+    in_gap = []  # (arm, the angle of its far end) for the towers and clutter in the widest gap
     for arm in arms:
         if arm.kind not in ("tower", "clutter") or arm.centre_line is None:
             continue
-        if arm.kind == "clutter" and arm.extent < _BESIDE_EXTENT * shortest:
+        if arm.extent < _BESIDE_EXTENT * shortest:
             continue  # a speck at the hub hides no blade
         far = arm.centre_line[-1]
         angle = float(image_angle(far[0] - hub[0], far[1] - hub[1]))
-        if not 0.0 < (angle - angles[start]) % TWO_PI < widest:
-            continue
-        off = abs(wrap_pi(angle - symmetric))
-        if arm.kind != "tower" and off > tolerance:
-            continue
-        if arm.kind == "clutter" and (beside is None or arm.extent > beside[0].extent):
-            beside = (arm, angle)
-        if arm.kind == "clutter" and arm.extent < 0.5 * shortest:
-            continue  # too short to stand for a blade by itself
-        rank = (arm.kind == "tower", arm.extent)  # a tower first
-        if best is None or rank > best[0]:
-            best = (rank, arm, angle)
-    if best is None:
-        return None
-    _, arm, angle = best
-    direction = angle if arm.kind == "tower" else symmetric
-    reason = "inferred behind the tower" if arm.kind == "tower" else "inferred beside the tower"
-    if arm.kind == "tower" and beside is not None:
-        # the tower is its own arm and another arm stands beside it: that is the blade, seen end-on
-        # from below (foreshortened, it neither tapers nor reaches far), on its own axis
-        arm, direction = beside
-        reason = "a short blade beside the tower"
+        if 0.0 < (angle - angles[start]) % TWO_PI < widest:
+            in_gap.append((arm, angle))
+    towers = [(arm, angle) for arm, angle in in_gap if arm.kind == "tower"]
+    if towers:
+        # the tower is the widest at its root; another arm in the gap is the blade beside it, seen
+        # end-on from below (foreshortened, it neither tapers nor reaches far, or it widens where it
+        # meets the tower's edge), on its own axis: the view from below is not symmetric
+        tower = max(towers, key=lambda t: (t[0].root_width, t[0].extent))
+        others = [t for t in in_gap if t[0] is not tower[0]]
+        if others:
+            arm, direction = max(others, key=lambda t: t[0].extent)
+            reason = "a short blade beside the tower"
+        else:
+            (arm, direction), reason = tower, "inferred behind the tower"
+    else:
+        # clutter: a blade and the tower merged into one blob; the blade goes where the rotor's
+        # symmetry wants it, if the blob is near there and long enough to hide a blade
+        near = [(arm, angle) for arm, angle in in_gap
+                if abs(wrap_pi(angle - symmetric)) <= tolerance and arm.extent >= 0.5 * shortest]
+        if not near:
+            return None
+        arm = max(near, key=lambda t: t[0].extent)[0]
+        direction, reason = symmetric, "inferred beside the tower"
     length = min(float(np.median([b.length for b in blades])), arm.length)
     return Arm(index=-1, kind="blade", reason=reason, direction=direction, length=length,
                tip=hub + direction_vector(direction) * length, inferred=True)
