@@ -231,18 +231,18 @@ def test_an_overexposed_sky_glow_is_not_turbine_outdoors():
     assert with_rule[turbine].mean() > 0.95
 
 
-def _arm(kind, angle_deg, length, hub=(300.0, 200.0), root_width=0.0):
+def _arm(kind, angle_deg, length, hub=(300.0, 200.0), root_width=0.0, reason=""):
     hub = np.asarray(hub)
     direction = np.array([math.cos(math.radians(angle_deg)), -math.sin(math.radians(angle_deg))])
     line = hub + np.outer(np.linspace(10.0, length, 20), direction)
     return grouping.Arm(index=0, kind=kind, direction=math.radians(angle_deg), length=length, extent=length - 10.0,
-                        tip=line[-1], centre_line=line, root_width=root_width)
+                        tip=line[-1], centre_line=line, root_width=root_width, reason=reason)
 
 
 @pytest.mark.parametrize("evidence, expected, length", [
     ("tower", 270.0, 150.0), ("clutter", 257.0, 150.0), ("short clutter", None, None), ("clutter far off", None, None),
     ("tower and an arm beside it", 282.0, 60.0), ("tower and a speck beside it", 270.0, 150.0),
-    ("two towers", 300.0, 80.0)])
+    ("two towers", 300.0, 80.0), ("tower and the horizon through the hub", 270.0, 150.0)])
 def test_the_blade_the_tower_hides_or_merges_with(evidence, expected, length):
     """Two blades at 17 and 137 deg: the third hides in the gap. Behind the tower it points where the
     tower does; merged with the tower into clutter it goes where the rotor's symmetry puts it; a
@@ -252,10 +252,12 @@ def test_the_blade_the_tower_hides_or_merges_with(evidence, expected, length):
     tower = _arm("tower", 270.0, 200.0)
     others = {"tower": [tower], "clutter": [_arm("clutter", 268.0, 210.0)],
               "short clutter": [_arm("clutter", 262.0, 40.0)], "clutter far off": [_arm("clutter", 215.0, 210.0)],
-              "tower and an arm beside it": [tower, _arm("clutter", 282.0, 60.0)],
-              "tower and a speck beside it": [tower, _arm("clutter", 282.0, 30.0)],
+              "tower and an arm beside it": [tower, _arm("clutter", 282.0, 60.0, reason="does not taper")],
+              "tower and a speck beside it": [tower, _arm("clutter", 282.0, 30.0, reason="does not taper")],
               # a blade's sliver that widens where it meets the tower's edge reads as a second tower
-              "two towers": [_arm("tower", 270.0, 200.0, root_width=25.0), _arm("tower", 300.0, 80.0, root_width=10.0)]}
+              "two towers": [_arm("tower", 270.0, 200.0, root_width=25.0), _arm("tower", 300.0, 80.0, root_width=10.0)],
+              "tower and the horizon through the hub": [tower, _arm(
+                  "clutter", 180.0, 250.0, reason="one band with the arm opposite (the horizon through the hub)")]}
     config = load_detector_config("sim")
     hidden = grouping.hidden_blade(blades, blades + others[evidence], hub, config.grouping, config.tower)
     if expected is None:

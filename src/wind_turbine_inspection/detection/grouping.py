@@ -400,13 +400,15 @@ def edge_axis(arm: Arm, segments: np.ndarray) -> Optional[Tuple[np.ndarray, np.n
 
 def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: GroupingConfig,
                  tower_config: TowerConfig) -> Optional[Arm]:
-    """A blade hidden by the tower or merged with it: one blade missing, and in the widest gap the
-    others leave, an arm that is no blade.
+    """A blade hidden by the tower, merged with it or seen end-on beside it: one blade missing, and
+    in the widest gap the others leave, an arm that is no blade.
 
-    A tower arm (it widens downwards like a tower: the blade is behind it, or in front of it seen
-    from the side) gives the blade its axis. Clutter there (a blade beside the tower, the two one
-    blob that neither tapers like a blade nor widens like a tower) does not: the blade is put where
-    the rotor's symmetry wants it, halfway round the widest gap. It is as long as the others.
+    With a tower arm there (it widens downwards like a tower; the widest-rooted one is the tower),
+    another arm in the gap that a blade seen end-on from below would make (short, not tapering, or a
+    sliver widening into the tower's edge) is the blade, on its own axis; without one, the blade is
+    behind the tower, on the tower's axis. Clutter alone (a blade beside the tower, the two one blob
+    that neither tapers like a blade nor widens like a tower) puts the blade where the rotor's
+    symmetry wants it, halfway round the widest gap. It is as long as the others (or its arm).
     """
     if not tower_config.infer_hidden_blade or len(blades) != config.n_blades - 1 or len(blades) < 2:
         return None
@@ -434,7 +436,7 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
         # end-on from below (foreshortened, it neither tapers nor reaches far, or it widens where it
         # meets the tower's edge), on its own axis: the view from below is not symmetric
         tower = max(towers, key=lambda t: (t[0].root_width, t[0].extent))
-        others = [t for t in in_gap if t[0] is not tower[0]]
+        others = [t for t in in_gap if t[0] is not tower[0] and (t[0].kind == "tower" or t[0].reason in _END_ON)]
         if others:
             arm, direction = max(others, key=lambda t: t[0].extent)
             reason = "a short blade beside the tower"
@@ -457,6 +459,8 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
 _BAND_OUTER_TAPER = 0.85  # an arm to the border whose outer part keeps this share of its width is no blade
 _HIDDEN_BLADE_TOLERANCE_DEG = 30.0  # clutter this far from the symmetric direction can hide a blade
 _BESIDE_EXTENT = 0.25  # an arm beside the tower this long (x the shortest blade) is the blade itself
+# why a blade seen end-on is clutter (not a band, a patchy run or something passing the hub)
+_END_ON = ("does not taper", "much shorter than the longest blade", "too short", "too wide for its length")
 _EDGE_REACH_LIMIT = 1.35  # extend_tip_to_edges: an edge reaching beyond this times the traced length is not the blade's
 
 
