@@ -79,7 +79,10 @@ class TestBagReplay(unittest.TestCase):
         self.assertEqual((images[0].width, images[0].height), (640, 360))
 
         image_stamps = {m.header.stamp for m in images}
-        self.assertGreaterEqual(len(depths), 20)
+        # as for the images: counted over the frames received (25 depth images in the whole bag)
+        depths_expected = int((stamps[-1] - stamps[0]) * rospy.get_param("~depth_rate")) + 1
+        self.assertGreaterEqual(len(depths), max(10, depths_expected - 1),
+                                f"{len(depths)} depth images over {stamps[-1] - stamps[0]:.1f} s of frames")
         for depth in depths:
             self.assertIn(depth.header.stamp, image_stamps, "a depth image without the RGB image of its stamp")
             self.assertEqual(depth.encoding, "32FC1")
