@@ -46,9 +46,13 @@ class TestBagReplay(unittest.TestCase):
         buffer = tf2_ros.Buffer()
         tf2_ros.TransformListener(buffer)
 
+        # until the camera stream stops (75 frames in 5 s; fewer reach a subscription that connected late)
         deadline = time.monotonic() + 60.0
-        while time.monotonic() < deadline and len(got["image"]) < 70:
+        while time.monotonic() < deadline and len(got["image"]) < 75:
             time.sleep(0.1)
+            with lock:
+                if got["image"] and time.monotonic() - got["image"][-1][0] > 2.0:
+                    break
         time.sleep(1.0)  # let the last ones in
         with lock:
             images = [m for _, m in got["image"]]
