@@ -8,6 +8,7 @@ import pytest
 
 from wind_turbine_inspection.control.executive import Action, DetectionResult, Executive, Inputs, State
 from wind_turbine_inspection.control.gains import load_control_config
+from wind_turbine_inspection.control.gusts import standoff_margin
 from wind_turbine_inspection.control.mission_config import MissionConfig, load_mission_config
 from wind_turbine_inspection.control.waypoint_controller import PoseEstimate
 from wind_turbine_inspection.drones import FlyingState
@@ -545,7 +546,8 @@ class SwingingWorld(World):
 def test_the_plan_is_asked_to_stand_farther_off_by_the_gusts_swing(radius):
     world = SwingingWorld(executive(view_tolerance=10.0), radius)
     mission = world.ex.mission  # a circle's rms distance from its centre is its radius
-    margin = max(0.0, mission.gust_standoff_gain * radius - mission.gust_standoff_allowance)
+    margin = standoff_margin(radius, mission.gust_standoff_gain, mission.gust_standoff_allowance,
+                             mission.max_gust_standoff)
     assert margin < mission.max_gust_standoff
     fly_to_detect(world)
     for _ in range(100):  # 5 s at the detection view before the detections come

@@ -481,7 +481,7 @@ def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0,
         return
     u, v = _arm_measurement.trace_tip(mask, float(arm.tip[0]), float(arm.tip[1]), float(hub[0]), float(hub[1]),
                                       arm.full_direction, arm.centre_line, float(arm.far_width), step_px, max_steps)
-    turn = wrap_pi(image_angle(u - hub[0], v - hub[1]) - image_angle(arm.tip[0] - hub[0], arm.tip[1] - hub[1]))
+    turn = wrap_pi(image_angle(u - hub[0], v - hub[1]) - tip_angle(arm, hub))
     if abs(float(turn)) > max_turn:
         return
     arm.tip = np.array([u, v])
