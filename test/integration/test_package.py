@@ -62,6 +62,17 @@ def test_rosrun_finds_the_nodes_through_relays_with_our_interpreter():
         assert first_line == f"#!{sys.executable}", f"{relay} runs {first_line}, not the venv's python"
 
 
+def test_env_sh_passes_a_tools_own_help_option_to_the_tool():
+    """`.build/ws/devel/env.sh rosrun PKG TOOL --help` shows the tool's usage (catkin's env.sh handed
+    --help to its own setup script, which sourced catkin's usage text and ran nothing)."""
+    env_sh = Path(os.environ.get("WTI_WS", ROOT / ".build" / "ws")) / "devel" / "env.sh"
+    assert env_sh.is_file(), f"no {env_sh}: build with make build"
+    result = run(str(env_sh), "rosrun", "wind_turbine_inspection", "run_mission", "--help")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert result.stdout.startswith("usage: run_mission"), result.stdout[:300]
+    assert "not found" not in result.stderr, result.stderr
+
+
 @pytest.mark.timeout(960)  # the whole mission in simulated time takes a few minutes on two cores
 def test_demo_flies_the_paper_sim_inspection_and_writes_its_report(tmp_path):
     """make demo's command end to end: the closed-loop mission in the simulator (issue 8)."""
