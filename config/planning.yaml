@@ -23,3 +23,18 @@ min_altitude: 1.0          # m above the ground
 max_altitude: 40.0
 geofence_radius: 60.0      # m around home
 min_clearance: 1.5         # m from the modelled turbine, at waypoints and along transits
+# The rotor plane measured from close views at the hub waypoint (planning/rotor_plane.py,
+# bench/rotor_plane_closeup.py); not flown by the mission yet (docs/planning.md)
+rotor_plane_measurement:
+  views: [[0.0, 0.0], [0.0, -0.8], [0.0, 0.8]]  # (right, up) m from the hub waypoint
+  close_px: 5
+  step_px: 4.0
+  min_samples: 20
+  width_tolerance: 1.3
+  max_line_rms_px: 3.0
+  min_blades: 2
+  min_plane_angle_deg: 6.0
+  max_residual_deg: 3.0
+  max_in_plane_error_deg: 8.0
+  max_yaw_change_deg: 30.0
+  tower_exclusion_deg: 8.0

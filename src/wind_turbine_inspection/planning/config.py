@@ -5,10 +5,52 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from typing import Literal, Optional, Union
+from typing import Literal, Optional, Tuple, Union
 
 from wind_turbine_inspection.paths import resolve_config_file
 from wind_turbine_inspection.schema import load_yaml, require
+
+
+@dataclasses.dataclass(frozen=True)
+class RotorPlaneMeasurementConfig:
+    """How the rotor plane is measured from close views at the hub waypoint (planning/rotor_plane.py)."""
+
+    # where the views are taken, (right, up) m from the hub waypoint as the drone faces the rotor:
+    # at it, below and above it. What tells the yaw is how a blade's depth changes across the rotor,
+    # which a blade shows the more the more horizontal it is, and those see the most parallax from a
+    # vertical step; a blade pointing up runs out of the lower view's frame within a few cross-
+    # sections (the hub sits high in it), a blade pointing down out of the upper one's, so each is
+    # triangulated from the views it shows in (bench/rotor_plane_closeup.py: views at -0.6 and +0.6
+    # only, 13 of 41 measured; these three, 30: docs/benchmarks.md)
+    views: Tuple[Tuple[float, float], ...] = ((0.0, 0.0), (0.0, -0.8), (0.0, 0.8))
+    close_px: int = 5  # the mask's holes closed before the cross-sections
+    step_px: float = 4.0  # between cross-sections
+    min_samples: int = 20  # cross-sections that must show the blade
+    width_tolerance: float = 1.3  # a run is the blade within this factor of the model's chord either way
+    max_line_rms_px: float = 3.0  # a blade's middles this far off a straight line: something else merged
+    min_blades: int = 2  # axes triangulated; the checks below need two to be checks at all
+    # an axis counts when its views' planes meet at this angle or more (a blade along the step shows
+    # no parallax; its axis's error goes as 1 / sin of it; near-vertical blades tell no yaw anyway)
+    min_plane_angle_deg: float = 6.0
+    max_residual_deg: float = 3.0  # every axis within this of the fitted plane
+    max_in_plane_error_deg: float = 8.0  # ... and of its predicted direction within the plane
+    max_yaw_change_deg: float = 30.0  # more than the start's geometry allows: something else was measured
+    tower_exclusion_deg: float = 8.0  # blades this near the tower's image direction are not measured
+
+    def validate(self) -> None:
+        require(len(self.views) >= 2, "views", "needs at least two views")
+        require(all(abs(r) <= 2.0 and abs(u) <= 2.0 for r, u in self.views), "views",
+                "each view within 2 m of the hub waypoint each way")
+        spread = max(math.hypot(a[0] - b[0], a[1] - b[1]) for a in self.views for b in self.views)
+        require(spread >= 0.3, "views", "views under 0.3 m apart give no parallax")
+        require(self.close_px >= 0 and self.step_px > 0 and self.min_samples >= 2, "step_px",
+                "must be > 0 (close_px >= 0, min_samples >= 2)")
+        require(self.width_tolerance > 1.0, "width_tolerance", "must be > 1")
+        require(self.max_line_rms_px > 0.0, "max_line_rms_px", "must be > 0")
+        require(self.min_blades >= 2, "min_blades", "must be >= 2 (one axis leaves the plane's yaw free)")
+        for name in ("min_plane_angle_deg", "max_residual_deg", "max_in_plane_error_deg", "max_yaw_change_deg",
+                     "tower_exclusion_deg"):
+            require(0.0 <= getattr(self, name) < 90.0, name, "must be within 0..90 deg")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,6 +89,9 @@ class PlanningConfig:
     hub_radius_ratio: float = 0.11
     tower_radius_ratio: float = 0.11
     nacelle_length_ratio: float = 0.5
+    # the rotor plane measured in flight from two close views at the hub waypoint (rotor_plane.py)
+    rotor_plane_measurement: RotorPlaneMeasurementConfig = dataclasses.field(
+        default_factory=RotorPlaneMeasurementConfig)
 
     def validate(self) -> None:
         require(1.0 <= self.distance_to_hub <= 500.0, "distance_to_hub", "must be within 1..500 m")

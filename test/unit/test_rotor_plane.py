@@ -1,0 +1,209 @@
+"""The rotor plane from close views (planning/rotor_plane.py) and a blade's axis in one
+(detection/blade_axes.py): drawn masks of known geometry, a simulator view, and bad input."""
+
+import dataclasses
+import math
+
+import cv2
+import numpy as np
+import pytest
+
+from wind_turbine_inspection.detection.blade_axes import AxisPrediction, measure_axis
+from wind_turbine_inspection.drones import load_adapter
+from wind_turbine_inspection.geometry import PinholeCamera, Transform, TurbineModel
+from wind_turbine_inspection.planning.config import PlanningConfig, RotorPlaneMeasurementConfig
+from wind_turbine_inspection.planning.rotor_plane import (
+    CloseView,
+    axis_from_planes,
+    facing,
+    measure_rotor_plane,
+    predict_axes,
+)
+from wind_turbine_inspection.schema import ConfigError, from_mapping
+
+CONFIG = RotorPlaneMeasurementConfig()
+
+
+def band_mask(origin, angle, start, widths, shape=(480, 856)):
+    """A tapering band from `origin` along `angle` (rad, v down), `widths` (px) at its start and 400 px on."""
+    mask = np.zeros(shape, np.uint8)
+    along = np.array([math.cos(angle), -math.sin(angle)])
+    across = np.array([along[1], -along[0]])
+    a, b = np.asarray(origin) + start * along, np.asarray(origin) + (start + 400) * along
+    corners = [a + across * widths[0] / 2, b + across * widths[1] / 2, b - across * widths[1] / 2,
+               a - across * widths[0] / 2]
+    cv2.fillPoly(mask, [np.round(corners).astype(np.int32)], 255)
+    return mask
+
+
+def angle_error_deg(a, b):
+    return abs(math.degrees((a - b + math.pi) % (2 * math.pi) - math.pi))
+
+
+def test_a_bands_axis_is_found_from_an_offset_prediction():
+    origin, angle = (400.0, 250.0), math.radians(200.0)
+    mask = band_mask(origin, angle, 40, (60, 30))
+    cv2.circle(mask, (400, 250), 45, 255, -1)  # the spinner
+    guess = AxisPrediction((origin[0] + 4.0, origin[1] - 5.0), angle + math.radians(3.0), 50.0, 55.0, 400.0, 35.0)
+    line = measure_axis(mask, guess)
+    assert line is not None and line.samples >= 50
+    assert angle_error_deg(line.angle, angle) < 0.3
+    # the measured line passes through the true origin (the band's axis does)
+    direction = np.array([math.cos(line.angle), -math.sin(line.angle)])
+    offset = (np.asarray(origin) - np.asarray(line.point_uv)) @ np.array([direction[1], -direction[0]])
+    assert abs(offset) < 1.0
+
+
+def test_a_run_much_wider_than_the_blade_is_not_taken_for_it():
+    """The nacelle or the tower merged with the blade: a run of 3 x the expected width gives nothing."""
+    origin, angle = (400.0, 250.0), math.radians(-20.0)
+    mask = band_mask(origin, angle, 40, (150, 150))
+    assert measure_axis(mask, AxisPrediction(origin, angle, 50.0, 50.0, 400.0, 50.0)) is None
+
+
+def test_no_mask_no_axis_and_bad_masks_are_refused():
+    prediction = AxisPrediction((400.0, 250.0), 0.3, 50.0, 40.0, 400.0, 20.0)
+    assert measure_axis(np.zeros((480, 856), np.uint8), prediction) is None
+    assert measure_axis(np.zeros((480, 856), np.uint8), dataclasses.replace(prediction, angle=math.nan)) is None
+    with pytest.raises(ValueError):
+        measure_axis(np.zeros((480, 856, 3), np.uint8), prediction)
+
+
+def test_two_planes_meet_in_their_common_line():
+    line = np.array([1.0, 2.0, 0.5]) / np.linalg.norm([1.0, 2.0, 0.5])
+    a = np.cross(line, [0.0, 0.0, 1.0])
+    a /= np.linalg.norm(a)
+    b = math.cos(0.2) * a + math.sin(0.2) * np.cross(line, a)  # turned 0.2 rad about the line
+    direction, spread = axis_from_planes(np.array([a, b]))
+    assert abs(abs(direction @ line) - 1.0) < 1e-9
+    assert spread == pytest.approx(math.sin(0.2), rel=1e-6)
+
+
+CAMERA = load_adapter("bebop2").default_camera()
+MOUNT = load_adapter("bebop2").camera_mount()
+
+
+def model(yaw_deg=0.0, phase_deg=90.0):
+    return TurbineModel(hub_height=8.0, blade_length=4.5, facing_yaw=math.radians(180.0 + yaw_deg),
+                        phase=math.radians(phase_deg), base=(0.0, 0.0, 0.0), blade_root_chord=0.65,
+                        blade_tip_chord=0.2, hub_radius=0.45, nacelle_length=2.0, tower_base_radius=0.45,
+                        tower_top_radius=0.28)
+
+
+def drawn_view(turbine: TurbineModel, camera_pose: Transform, camera: PinholeCamera = CAMERA) -> np.ndarray:
+    """The turbine's silhouette as the camera sees it: the blades' outlines and the spinner, filled."""
+    mask = np.zeros((camera.height, camera.width), np.uint8)
+    to_camera = camera_pose.inverse()
+    for i in range(turbine.n_blades):
+        pixels = camera.project(to_camera.apply(turbine.blade_outline(i, samples=12)))
+        if np.all(np.isfinite(pixels)):
+            cv2.fillPoly(mask, [np.round(pixels).astype(np.int32)], 255)
+    hub = to_camera.apply(turbine.hub)
+    centre = camera.project(hub[None, :])[0]
+    cv2.circle(mask, tuple(int(round(v)) for v in centre), int(turbine.hub_radius * camera.fx / hub[2]), 255, -1)
+    return mask
+
+
+def views_around_hub_point(planned: TurbineModel, truth: TurbineModel, standoff=3.5):
+    point = planned.hub + planned.normal * standoff
+    yaw = math.atan2(-planned.normal[1], -planned.normal[0])
+    views = []
+    for right, up in CONFIG.views:
+        body = Transform.from_xyz_yaw(point + planned.right * right + np.array([0.0, 0.0, up]), yaw)
+        pose = body @ MOUNT
+        views.append(CloseView(pose, drawn_view(truth, pose)))
+    return views
+
+
+@pytest.mark.parametrize("yaw_deg,phase_deg", [(15.0, 90.0), (-18.0, 90.0), (10.0, 30.0), (-12.0, 60.0)])
+def test_a_rotor_yawed_from_the_plans_plane_is_measured(yaw_deg, phase_deg):
+    planned = model(0.0, phase_deg)
+    truth = facing(planned, model(yaw_deg).normal, 0.0)  # the same hub, turned
+    result = measure_rotor_plane(planned, CAMERA, views_around_hub_point(planned, truth), CONFIG)
+    assert result.ok, result.reason
+    assert len(result.blades) >= 2
+    assert math.degrees(result.yaw_change) == pytest.approx(yaw_deg, abs=1.0)
+    assert abs(result.normal[2]) < 1e-12 and np.linalg.norm(result.normal) == pytest.approx(1.0)
+
+
+def test_the_plans_own_plane_measures_no_change():
+    planned = model(0.0, 90.0)
+    result = measure_rotor_plane(planned, CAMERA, views_around_hub_point(planned, planned), CONFIG)
+    assert result.ok, result.reason
+    assert abs(math.degrees(result.yaw_change)) < 0.5
+
+
+def test_the_blade_that_points_at_the_tower_is_not_measured():
+    planned = model(0.0, 270.0)  # blade 0 straight down, along the tower
+    pose = Transform.from_xyz_yaw(planned.hub + planned.normal * 3.5, math.pi + planned.facing_yaw) @ MOUNT
+    predictions = predict_axes(planned, CAMERA, pose, CONFIG.tower_exclusion_deg)
+    assert predictions[0] is None and predictions[1] is not None and predictions[2] is not None
+
+
+def test_what_cannot_be_measured_says_why():
+    planned = model()
+    views = views_around_hub_point(planned, planned)
+    one = measure_rotor_plane(planned, CAMERA, views[:1], CONFIG)
+    assert not one.ok and "two views" in one.reason
+    empty = [dataclasses.replace(v, mask=np.zeros_like(v.mask)) for v in views]
+    nothing = measure_rotor_plane(planned, CAMERA, empty, CONFIG)
+    assert not nothing.ok and "0 blade axes" in nothing.reason and nothing.normal is None
+    small = [dataclasses.replace(v, mask=np.zeros((10, 10), np.uint8)) for v in views]
+    wrong = measure_rotor_plane(planned, CAMERA, small, CONFIG)
+    assert not wrong.ok and "10 x 10" in wrong.reason
+
+
+def test_axes_that_disagree_are_not_used():
+    """The second view's rotor turned 8 deg in its plane (a view of another moment, or a pose that
+    is wrong): the axes triangulated leave the plane, and the measurement is refused."""
+    planned = model(0.0, 90.0)
+    views = views_around_hub_point(planned, planned)
+    turned = views_around_hub_point(planned, dataclasses.replace(planned, phase=planned.phase + math.radians(8.0)))
+    result = measure_rotor_plane(planned, CAMERA, [views[0], turned[1]], CONFIG)
+    assert not result.ok and result.normal is None, result.reason
+
+
+def test_facing_turns_the_rotor_about_its_hub():
+    planned = model(0.0, 40.0)
+    turned = facing(planned, model(20.0).normal, math.radians(5.0))
+    assert np.allclose(turned.hub, planned.hub)
+    assert angle_error_deg(turned.facing_yaw, planned.facing_yaw + math.radians(20.0)) < 1e-9
+    assert turned.facing_uncertainty == pytest.approx(math.radians(5.0))
+    assert turned.blade_angles == planned.blade_angles and turned.blade_length == planned.blade_length
+
+
+def test_a_simulator_view_of_paper_sim_measures_its_square_rotor():
+    """The renderer's views (shading, clouds, grass) segmented as the detector does: paper_sim's
+    rotor faces the takeoff spot, and the measured normal says so within a degree."""
+    from wind_turbine_inspection.detection import load_detector_config
+    from wind_turbine_inspection.detection.segmentation import segment
+    from wind_turbine_inspection.sim.render import SceneRenderer
+    from wind_turbine_inspection.sim.scenario import load_scenario
+    from wind_turbine_inspection.sim.world import build_world
+
+    scenario = load_scenario("paper_sim")
+    world = build_world(scenario)
+    planned = dataclasses.replace(world.turbine, facing_yaw=world.turbine.facing_yaw + math.radians(6.0))
+    planned = facing(world.turbine, planned.normal, 0.0)  # the plan 6 deg off, about the true hub
+    renderer = SceneRenderer(scenario, CAMERA, world)
+    segmentation = load_detector_config("sim").segmentation
+    point = planned.hub + planned.normal * 3.6
+    yaw = math.atan2(-planned.normal[1], -planned.normal[0])
+    views = []
+    for right, up in CONFIG.views:
+        pose = Transform.from_xyz_yaw(point + planned.right * right + np.array([0.0, 0.0, up]), yaw) @ MOUNT
+        views.append(CloseView(pose, segment(renderer.render(pose, time_s=0.0, frame_index=0), segmentation)))
+    result = measure_rotor_plane(planned, CAMERA, views, CONFIG)
+    assert result.ok, result.reason
+    assert math.degrees(result.yaw_change) == pytest.approx(-6.0, abs=1.0)
+
+
+def test_the_measurements_settings_are_checked():
+    with pytest.raises(ConfigError, match="views"):
+        from_mapping(PlanningConfig, {"rotor_plane_measurement": {"views": [[0.0, 0.5]]}})
+    with pytest.raises(ConfigError, match="views"):
+        from_mapping(PlanningConfig, {"rotor_plane_measurement": {"views": [[0.0, 0.1], [0.0, 0.2]]}})
+    with pytest.raises(ConfigError, match="width_tolerance"):
+        from_mapping(PlanningConfig, {"rotor_plane_measurement": {"width_tolerance": 0.9}})
+    config = from_mapping(PlanningConfig, {"rotor_plane_measurement": {"views": [[0.0, -1.0], [0.0, 1.0]]}})
+    assert config.rotor_plane_measurement.views == ((0.0, -1.0), (0.0, 1.0))
