@@ -6,8 +6,7 @@ is planned as the mission would (the paper's plane, facing the line of sight); t
 drone level and facing the planned normal), segmented with the simulation detector's segmentation,
 and measured. Printed per scenario and summarised: the planned normal's yaw error, the measured
 one's, how many measurements passed their checks (the others leave the plan as it is), and the
-worst error among those that passed (what the measured plane's doubt, `measured_yaw_margin_deg`,
-must cover).
+worst error among those that passed (what the doubt a measured plane keeps would have to cover).
 
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/rotor_plane_closeup.py --out .build/bench [--scenarios 40]
 """

@@ -6,8 +6,8 @@ large spinner, the nacelle's side when the rotor is yawed), which the whole-roto
 Here the plan's model already says where each blade should be, so each is measured alone:
 cross-sections of the mask perpendicular to the predicted direction, every `step_px` along it; the
 middle of the run of mask that crosses the predicted axis, when that run is a plausible blade (not
-much wider or narrower than the model's chord there, not cut by the window's ends); a robust line through the middles
-(`cv2.fitLine`, Huber), then the same again along that line. A silhouette's middle is the axis's
+much wider or narrower than the model's chord there, not cut by the window's ends); a robust line
+through the middles (`cv2.fitLine`, Huber), then the same again along that line. A silhouette's middle is the axis's
 image for a round rod and within a pixel of it for a flat blade seen nearly face on.
 """
 
@@ -102,8 +102,8 @@ def _middles(mask: np.ndarray, origin: np.ndarray, angle: float, prediction: Axi
     return np.array(out).reshape(-1, 2)
 
 
-def measure_axis(mask: np.ndarray, prediction: AxisPrediction, step_px: float = 4.0, min_samples: int = 8,
-                 passes: int = 2, width_tolerance: float = 1.6) -> Optional[ImageLine]:
+def measure_axis(mask: np.ndarray, prediction: AxisPrediction, step_px: float = 4.0, min_samples: int = 20,
+                 passes: int = 2, width_tolerance: float = 1.3) -> Optional[ImageLine]:
     """The blade's axis in the mask (uint8, 0 / 255, already closed), or None with fewer than
     `min_samples` cross-sections that show it."""
     if mask.ndim != 2 or mask.size == 0:

@@ -89,7 +89,7 @@ class PlanningConfig:
     hub_radius_ratio: float = 0.11
     tower_radius_ratio: float = 0.11
     nacelle_length_ratio: float = 0.5
-    # the rotor plane measured in flight from two close views at the hub waypoint (rotor_plane.py)
+    # the rotor plane measured from close views at the hub waypoint (rotor_plane.py)
     rotor_plane_measurement: RotorPlaneMeasurementConfig = dataclasses.field(
         default_factory=RotorPlaneMeasurementConfig)
 

@@ -7,13 +7,13 @@ rotor r sin(15 deg) farther off: a random seed yawed 18 deg passed 2.65 m from a
 paper_sim (no yaw) the tips' photos lost their smallest defect to the extra metre. From the hub
 waypoint the blades are 3-4 m away: views 0.8 m below and above it see a blade's axis from places
 10-25 deg apart, and the planes through each camera centre and that axis's image line meet in the
-axis itself (`axis_from_planes`). The rotor normal is the horizontal direction most perpendicular to the measured
-axes (a least-squares fit weighted by how well each axis was triangulated).
+axis itself (`axis_from_planes`). The rotor normal is the horizontal direction most perpendicular
+to the measured axes (a least-squares fit weighted by how well each axis was triangulated).
 
-A blade's line counts when its silhouette's middles lie on it within `max_line_rms_px`.
-Checks before a measurement is used (`RotorPlaneMeasurementConfig`, planning.yaml's
-`rotor_plane_measurement`): at least `min_blades` axes seen in both
-views, each triangulated from planes at least `min_plane_angle_deg` apart; every axis within
+A blade's line counts when its silhouette's middles lie on it within `max_line_rms_px`. Checks
+before a measurement is used (`RotorPlaneMeasurementConfig`, planning.yaml's
+`rotor_plane_measurement`): at least `min_blades` axes, each seen in two views or more and
+triangulated from planes at least `min_plane_angle_deg` apart; every axis within
 `max_residual_deg` of the fitted plane and within `max_in_plane_error_deg` of its predicted
 direction; the yaw change within `max_yaw_change_deg`. The blade that points at the tower (its
 silhouette merges with it) is not measured. A measurement that fails a check says why and leaves
