@@ -52,6 +52,18 @@ catkin_package(
   DEPENDS EIGEN3 OpenCV
 )
 
+# catkin's devel/env.sh sources setup.sh with the command's own arguments, and setup.sh hands them on
+# to _setup_util.py, which takes -h / --help for itself: `env.sh rosrun PKG TOOL --help` sourced
+# catkin's usage text as shell and ran nothing. Sourced from a function, setup.sh sees no arguments.
+# catkin writes env.sh at every configure (catkin_make run_tests configures too), before this file.
+set(_wti_env_sh "${CATKIN_DEVEL_PREFIX}/env.sh")
+if(EXISTS "${_wti_env_sh}")
+  file(READ "${_wti_env_sh}" _wti_env_text)
+  string(REPLACE ". \"$_CATKIN_SETUP_DIR/setup.sh\"\n"
+                 "_wti_setup() { . \"$_CATKIN_SETUP_DIR/setup.sh\"; }\n_wti_setup\n" _wti_env_text "${_wti_env_text}")
+  file(WRITE "${_wti_env_sh}" "${_wti_env_text}")
+endif()
+
 include_directories(include ${catkin_INCLUDE_DIRS})
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
