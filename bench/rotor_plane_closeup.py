@@ -8,7 +8,14 @@ and measured. Printed per scenario and summarised: the planned normal's yaw erro
 one's, how many measurements passed their checks (the others leave the plan as it is), and the
 worst error among those that passed (what the doubt a measured plane keeps would have to cover).
 
+In flight the views are taken by a drone that tilts in the wind (the Bebop's camera is stabilised,
+so the image stays level but the pose the SLAM gives is the camera's, with its errors):
+`--tilt-deg S` renders each view with the camera's roll and pitch drawn from N(0, S), and
+`--pose-noise-m M --pose-noise-deg A` hands the measurement the camera poses with errors drawn from
+N(0, M) per axis and N(0, A) about each axis (seeded).
+
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/rotor_plane_closeup.py --out .build/bench [--scenarios 40]
+     [--tilt-deg 1 --pose-noise-m 0.02 --pose-noise-deg 0.3]
 """
 
 import argparse
@@ -40,7 +47,13 @@ def yaw_between(a: np.ndarray, b: np.ndarray) -> float:
     return math.degrees(math.atan2(float(np.cross(a, b)[2]), float(a @ b)))
 
 
-def measure(scenario, adapter, segmentation) -> dict:
+def perturbed(pose: Transform, rng: np.random.Generator, metres: float, degrees: float) -> Transform:
+    """The pose moved by N(0, metres) per axis and turned by N(0, degrees) about each axis."""
+    error = Transform.from_xyz_rpy(rng.normal(0.0, metres, 3), np.radians(rng.normal(0.0, degrees, 3)))
+    return pose @ error
+
+
+def measure(scenario, adapter, segmentation, rng=None, tilt_deg=0.0, noise_m=0.0, noise_deg=0.0) -> dict:
     world = build_world(scenario)
     camera = scenario_camera(adapter.default_camera(), scenario.camera)
     position, yaw = detection_pose(world)
@@ -53,12 +66,17 @@ def measure(scenario, adapter, segmentation) -> dict:
     settings = config.rotor_plane_measurement
     renderer = SceneRenderer(scenario, camera, world)
     views = []
+    rng = rng or np.random.default_rng(0)
     for right, up in settings.views:
         body = Transform.from_xyz_yaw(np.asarray(hub_waypoint.position) + turbine.right * right + [0.0, 0.0, up],
                                       hub_waypoint.yaw)
         camera_pose = body @ adapter.camera_mount()
-        views.append(CloseView(camera_pose, segment(renderer.render(camera_pose, time_s=0.0, frame_index=0),
-                                                    segmentation)))
+        if tilt_deg > 0.0:  # roll and pitch of the camera: about its optical axis and its x axis
+            roll, pitch = np.radians(rng.normal(0.0, tilt_deg, 2))
+            camera_pose = camera_pose @ Transform.from_xyz_rpy([0.0, 0.0, 0.0], [pitch, 0.0, roll])
+        mask = segment(renderer.render(camera_pose, time_s=0.0, frame_index=0), segmentation)
+        seen_from = perturbed(camera_pose, rng, noise_m, noise_deg) if noise_m > 0 or noise_deg > 0 else camera_pose
+        views.append(CloseView(seen_from, mask))
     result = measure_rotor_plane(turbine, camera, views, settings)
     return {"scenario": scenario.name, "planned_error_deg": yaw_between(turbine.normal, world.turbine.normal),
             "ok": result.ok, "reason": result.reason, "blades": list(result.blades),
@@ -69,16 +87,20 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", required=True, type=Path)
     parser.add_argument("--scenarios", type=int, default=40, help="random scenarios 1..N (and paper_sim)")
+    parser.add_argument("--tilt-deg", type=float, default=0.0, help="the views' roll and pitch, N(0, S) deg")
+    parser.add_argument("--pose-noise-m", type=float, default=0.0, help="the poses' position error, N(0, M) m")
+    parser.add_argument("--pose-noise-deg", type=float, default=0.0, help="the poses' rotation error, N(0, A) deg")
     args = parser.parse_args()
-    if args.scenarios < 0:
-        print("rotor_plane_closeup: --scenarios must be >= 0", file=sys.stderr)
+    if args.scenarios < 0 or min(args.tilt_deg, args.pose_noise_m, args.pose_noise_deg) < 0:
+        print("rotor_plane_closeup: --scenarios, --tilt-deg and the pose noise must be >= 0", file=sys.stderr)
         return 2
+    rng = np.random.default_rng(0)
     adapter = load_adapter("bebop2")
     segmentation = load_detector_config("sim").segmentation
     scenarios = [load_scenario("paper_sim")] + [random_scenario(seed) for seed in range(1, args.scenarios + 1)]
     rows, started = [], time.monotonic()
     for k, scenario in enumerate(scenarios):
-        row = measure(scenario, adapter, segmentation)
+        row = measure(scenario, adapter, segmentation, rng, args.tilt_deg, args.pose_noise_m, args.pose_noise_deg)
         rows.append(row)
         after = "--" if row["measured_error_deg"] is None else f"{row['measured_error_deg']:+.2f}"
         print(f"  [{k + 1}/{len(scenarios)}, {time.monotonic() - started:.0f} s] {row['scenario']:10s} planned "
@@ -87,7 +109,8 @@ def main() -> int:
     used = [r for r in rows if r["ok"]]
     errors = np.abs([r["measured_error_deg"] for r in used]) if used else np.array([math.nan])
     planned = np.abs([r["planned_error_deg"] for r in rows])
-    summary = {"scenarios": len(rows), "used": len(used),
+    summary = {"scenarios": len(rows), "used": len(used), "tilt_deg": args.tilt_deg,
+               "pose_noise_m": args.pose_noise_m, "pose_noise_deg": args.pose_noise_deg,
                "planned_error_deg": {"median": float(np.median(planned)), "max": float(planned.max())},
                "measured_error_deg": {"median": float(np.median(errors)), "p90": float(np.percentile(errors, 90)),
                                       "max": float(errors.max())}}
