@@ -33,7 +33,7 @@ from wind_turbine_inspection.detection.segmentation import segment
 from wind_turbine_inspection.drones import load_adapter
 from wind_turbine_inspection.geometry import Transform
 from wind_turbine_inspection.planning import Observation, estimate_turbine, load_planning_config, plan_inspection
-from wind_turbine_inspection.planning.rotor_plane import CloseView, measure_rotor_plane
+from wind_turbine_inspection.planning.rotor_plane import CloseView, heading_change, measure_rotor_plane
 from wind_turbine_inspection.sim.detection_truth import detection_truth
 from wind_turbine_inspection.sim.render import SceneRenderer
 from wind_turbine_inspection.sim.scenario import load_scenario, random_scenario
@@ -44,7 +44,7 @@ from wind_turbine_inspection.sim.world import build_world
 
 def yaw_between(a: np.ndarray, b: np.ndarray) -> float:
     """Degrees from horizontal direction a to b, counter-clockwise."""
-    return math.degrees(math.atan2(float(np.cross(a, b)[2]), float(a @ b)))
+    return math.degrees(heading_change(a, b))
 
 
 def perturbed(pose: Transform, rng: np.random.Generator, metres: float, degrees: float) -> Transform:

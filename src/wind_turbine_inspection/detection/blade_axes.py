@@ -7,8 +7,9 @@ Here the plan's model already says where each blade should be, so each is measur
 cross-sections of the mask perpendicular to the predicted direction, every `step_px` along it; the
 middle of the run of mask that crosses the predicted axis, when that run is a plausible blade (not
 much wider or narrower than the model's chord there, not cut by the window's ends); a robust line
-through the middles (`cv2.fitLine`, Huber), then the same again along that line. A silhouette's middle is the axis's
-image for a round rod and within a pixel of it for a flat blade seen nearly face on.
+through the middles (`cv2.fitLine`, Huber), then the same again along that line. A silhouette's
+middle is the axis's image for a round rod and within a pixel of it for a flat blade seen nearly
+face on.
 """
 
 from __future__ import annotations

@@ -32,7 +32,7 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 
 from wind_turbine_inspection.detection.blade_axes import AxisPrediction, ImageLine, close_mask, measure_axis
-from wind_turbine_inspection.geometry import PinholeCamera, Transform, TurbineModel
+from wind_turbine_inspection.geometry import PinholeCamera, Transform, TurbineModel, wrap_angle
 from wind_turbine_inspection.planning.config import RotorPlaneMeasurementConfig
 
 UP = np.array([0.0, 0.0, 1.0])
@@ -66,22 +66,20 @@ def predict_axes(turbine: TurbineModel, camera: PinholeCamera, camera_pose: Tran
     below = camera.project(to_camera.apply(turbine.hub - UP * turbine.hub_radius * 4.0)[None, :])[0]
     tower_angle = math.atan2(-(below[1] - hub_uv[1]), below[0] - hub_uv[0])
     out: List[Optional[AxisPrediction]] = []
+    root = 1.1 * turbine.hub_radius / turbine.blade_length  # where the blade clears the spinner
     for i in range(turbine.n_blades):
-        direction = turbine.blade_direction(i)
-        start = camera.project(to_camera.apply(turbine.hub + direction * 1.1 * turbine.hub_radius)[None, :])[0]
-        far = camera.project(to_camera.apply(turbine.blade_point(i, 0.5))[None, :])[0]
+        start_c = to_camera.apply(turbine.blade_point(i, root))
+        far_c = to_camera.apply(turbine.blade_point(i, 0.5))
+        start, far = camera.project(np.array([start_c, far_c]))
         if not (np.all(np.isfinite(start)) and np.all(np.isfinite(far)) and np.all(np.isfinite(hub_uv))):
             out.append(None)
             continue
         angle = math.atan2(-(far[1] - hub_uv[1]), far[0] - hub_uv[0])
-        off_tower = abs((angle - tower_angle + math.pi) % (2 * math.pi) - math.pi)
+        off_tower = abs(wrap_angle(angle - tower_angle))
         inside = 0 <= start[0] < camera.width and 0 <= start[1] < camera.height
         if off_tower < math.radians(tower_exclusion_deg) or not inside:
             out.append(None)
             continue
-        start_c = to_camera.apply(turbine.hub + direction * 1.1 * turbine.hub_radius)
-        far_c = to_camera.apply(turbine.blade_point(i, 0.5))
-        root = 1.1 * turbine.hub_radius / turbine.blade_length
         out.append(AxisPrediction((float(hub_uv[0]), float(hub_uv[1])), angle, float(np.hypot(*(start - hub_uv))),
                                   float(turbine.blade_chord(root)) * camera.fx / start_c[2],
                                   float(np.hypot(*(far - hub_uv))),
@@ -108,6 +106,11 @@ def axis_from_planes(normals: np.ndarray) -> Tuple[np.ndarray, float]:
     low, high = max(0.0, float(values[1])), max(0.0, float(values[2]))
     spread = 2.0 * math.sqrt(low * high) / max(1e-12, low + high)
     return vectors[:, 0], min(1.0, spread)
+
+
+def heading_change(a: np.ndarray, b: np.ndarray) -> float:
+    """The angle (rad, counter-clockwise seen from above) that turns horizontal direction a into b."""
+    return math.atan2(float(np.cross(a, b)[2]), float(np.dot(a, b)))
 
 
 def horizontal_normal(directions: np.ndarray, weights: np.ndarray, near: np.ndarray) -> np.ndarray:
@@ -154,7 +157,7 @@ def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Seq
     directions, weights = np.array(directions), np.array(weights)
     normal = horizontal_normal(directions, weights, turbine.normal)
     residual = float(np.degrees(np.max(np.abs(np.arcsin(np.clip(directions @ normal, -1.0, 1.0))))))
-    yaw_change = math.atan2(float(np.cross(turbine.normal, normal)[2]), float(turbine.normal @ normal))
+    yaw_change = heading_change(turbine.normal, normal)
     summary = f"yaw {math.degrees(yaw_change):+.1f} deg from {len(blades)} blades (residual {residual:.1f} deg)"
     if residual > config.max_residual_deg:
         return RotorPlaneMeasurement(False, f"the axes are not coplanar: {summary}", blades=tuple(blades),
@@ -165,7 +168,7 @@ def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Seq
     for i, axis in zip(blades, directions):
         measured = math.atan2(float(axis @ UP), float(axis @ right))
         expected = turbine.blade_angles[i]
-        error = abs((measured - expected + math.pi) % (2 * math.pi) - math.pi)
+        error = abs(wrap_angle(measured - expected))
         if error > math.radians(config.max_in_plane_error_deg):
             return RotorPlaneMeasurement(False, f"blade {i} measured {math.degrees(error):.1f} deg from its "
                                                 f"predicted direction: {summary}", blades=tuple(blades),
