@@ -15,7 +15,7 @@ MESSAGES = {
     "TurbineDetection": ["bool found", "float64 hub_u", "float64[] blade_angles", "float64[] blade_lengths_px",
                          "float64 confidence", "string method", "LineSegment[] segments"],
     "Waypoint": ["uint8 HUB=0", "uint8 BLADE_MID=1", "uint8 BLADE_TIP=2", "uint8 TRANSIT=3", "uint8 HOME=4",
-                 "geometry_msgs/Pose pose", "uint8 kind", "int32 blade", "bool capture"],
+                 "uint8 VIEW=5", "geometry_msgs/Pose pose", "uint8 kind", "int32 blade", "bool capture"],
     "InspectionPlan": ["geometry_msgs/Point hub", "geometry_msgs/Vector3 rotor_normal", "float64 blade_length",
                        "float64 standoff", "Waypoint[] waypoints"],
     "MissionState": ["string state", "string substate", "uint32 waypoint_index", "float64 error_yaw"],

@@ -31,7 +31,8 @@ def test_a_good_detection_gives_a_plan(tmp_path):
     data = yaml.safe_load(out.read_text())
     assert data["hub"][0] == pytest_approx(10.0, 0.05) and abs(data["hub"][1]) < 0.05
     kinds = [w["kind"] for w in data["waypoints"]]
-    assert [k for k in kinds if k != "TRANSIT"] == ["HUB"] + ["BLADE_MID", "BLADE_TIP", "HUB"] * 3 + ["HOME"]
+    assert [k for k in kinds if k != "TRANSIT"] == ["HUB"] + ["VIEW"] * 3 + ["BLADE_MID", "BLADE_TIP", "HUB"] * 3 + [
+        "HOME"]
     hub, normal = data["hub"], data["rotor_normal"]
 
     def depth(w):

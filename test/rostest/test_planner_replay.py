@@ -44,8 +44,8 @@ class TestPlannerReplay(unittest.TestCase):
         hub = np.array([plan.hub.x, plan.hub.y, plan.hub.z])
         self.assertLess(np.linalg.norm(hub - true_hub), 0.02 * 10.0, f"planned hub {hub}, true {true_hub}")
         kinds = [w.kind for w in plan.waypoints if w.kind != Waypoint.TRANSIT]  # transits: backing off after tips
-        self.assertEqual(kinds, [Waypoint.HUB] + [Waypoint.BLADE_MID, Waypoint.BLADE_TIP, Waypoint.HUB] * 3
-                         + [Waypoint.HOME])
+        self.assertEqual(kinds, [Waypoint.HUB] + [Waypoint.VIEW] * 3  # the close views (rotor_plane_measurement)
+                         + [Waypoint.BLADE_MID, Waypoint.BLADE_TIP, Waypoint.HUB] * 3 + [Waypoint.HOME])
         self.assertGreaterEqual([w.kind for w in plan.waypoints].count(Waypoint.TRANSIT), 3)  # at least after each tip
         self.assertEqual(len(path.poses), len(plan.waypoints))
         self.assertGreater(len(markers.markers), len(plan.waypoints))

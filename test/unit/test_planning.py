@@ -19,7 +19,10 @@ from wind_turbine_inspection.planning import (
     load_planning_config,
     plan_inspection,
 )
+from wind_turbine_inspection.planning.config import RotorPlaneMeasurementConfig
 from wind_turbine_inspection.planning.estimate import ObservationError, fit_phase
+from wind_turbine_inspection.planning.plan import continued_plan
+from wind_turbine_inspection.planning.rotor_plane import facing
 from wind_turbine_inspection.schema import ConfigError
 from wind_turbine_inspection.sim.detection_truth import detection_truth
 from wind_turbine_inspection.sim.scenario import load_scenario
@@ -28,6 +31,11 @@ from wind_turbine_inspection.sim.world import build_world
 
 IDEAL = PinholeCamera(640, 360, 400.0, 400.0, 320.0, 180.0)
 MOUNT = Transform.from_xyz_rpy([0.0, 0.0, 0.0], (-math.pi / 2, 0.0, -math.pi / 2))
+
+
+def paper_pattern(**values) -> PlanningConfig:
+    """The paper's pattern: no close views after the hub (they have their own tests)."""
+    return PlanningConfig(rotor_plane_measurement=RotorPlaneMeasurementConfig(fly=False), **values)
 
 
 def camera_facing(yaw=math.pi, position=(10.0, 0.0, 6.0)):
@@ -67,7 +75,7 @@ def test_the_paper_s_altitude_first_legs_keep_the_standoff_with_back_off_transit
     """The waypoint machine flies each leg vertically first, then horizontally: that L, not the
     straight line, must keep the standoff from every surface (the spinner stands out of the thin tips)."""
     turbine = TurbineModel(hub_height=6.0, blade_length=3.5, facing_yaw=0.0, phase=math.radians(phase_deg))
-    plan = plan_inspection(turbine, PlanningConfig(standoff=3.0, points_per_blade=2), home=(11.0, 0.0, 6.0))
+    plan = plan_inspection(turbine, paper_pattern(standoff=3.0, points_per_blade=2), home=(11.0, 0.0, 6.0))
     transits = [w for w in plan.waypoints if w.kind is WaypointKind.TRANSIT]
     assert len(transits) == 3 and not any(w.capture for w in transits)  # after each tip, out to the hub's depth
     blade_pattern = [WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP, WaypointKind.HUB]
@@ -95,7 +103,7 @@ def test_the_paper_s_altitude_first_legs_keep_the_standoff_with_back_off_transit
 @pytest.mark.parametrize("phase_deg", [0, 25, 60, 90, 133, 200, 281, 359])
 def test_waypoint_pattern_for_phases_all_round(phase_deg):
     turbine = TurbineModel(hub_height=6.0, blade_length=3.5, facing_yaw=0.0, phase=math.radians(phase_deg))
-    config = PlanningConfig(standoff=3.0, points_per_blade=2, back_off_transits=False)
+    config = paper_pattern(standoff=3.0, points_per_blade=2, back_off_transits=False)
     plan = plan_inspection(turbine, config, home=(11.0, 0.0, 6.0))
     kinds = [w.kind for w in plan.waypoints]
     blade_pattern = [WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP, WaypointKind.HUB]
@@ -144,7 +152,7 @@ def test_safety_checks_name_the_waypoint():
         check_plan(plan, PlanningConfig(standoff=3.0, min_clearance=1.5), home=home)
     low = TurbineModel(hub_height=4.0, blade_length=3.5, facing_yaw=0.0, phase=-math.pi / 2)
     with pytest.raises(PlanRejected, match="below the 1 m minimum") as err:
-        check_plan(plan_inspection(low, PlanningConfig(), home=home), PlanningConfig(), home=home)
+        check_plan(plan_inspection(low, paper_pattern(), home=home), PlanningConfig(), home=home)
     assert err.value.waypoint == 2  # the tip of blade 0, pointing down: 0.5 m above the ground
     with pytest.raises(PlanRejected, match="outside the 5 m geofence"):
         check_plan(plan_inspection(turbine, PlanningConfig(), home=home), PlanningConfig(geofence_radius=5.0),
@@ -239,3 +247,52 @@ def test_the_standoff_holds_for_a_rotor_yawed_within_the_estimates_doubt():
                 assert nearest > config.standoff - 0.05, (yaw_deg, nearest)
             else:
                 assert nearest < config.standoff - 0.4, (yaw_deg, nearest)  # what the margin is for
+
+
+def test_the_close_views_follow_the_first_hub_point_at_its_depth():
+    turbine = TurbineModel(hub_height=6.0, blade_length=3.5, facing_yaw=0.0, phase=math.pi / 2)
+    config = PlanningConfig()  # the views as configured by default: at the hub point, 0.8 m below, above
+    plan = plan_inspection(turbine, config, home=(11.0, 0.0, 6.0))
+    kinds = [w.kind for w in plan.waypoints]
+    assert kinds[:5] == [WaypointKind.HUB] + [WaypointKind.VIEW] * 3 + [WaypointKind.BLADE_MID]
+    assert kinds.count(WaypointKind.VIEW) == 3
+    hub = np.asarray(plan.waypoints[0].position)
+    offsets = [np.asarray(w.position) - hub for w in plan.waypoints[1:4]]
+    assert [tuple(np.round(o, 9)) for o in offsets] == [(0.0, 0.0, 0.0), (0.0, 0.0, -0.8), (0.0, 0.0, 0.8)]
+    assert not any(w.capture for w in plan.waypoints[1:4])  # frames for the measurement, not photos
+    assert all(w.yaw == plan.waypoints[0].yaw for w in plan.waypoints[1:4])
+    check_plan(plan, config, home=(11.0, 0.0, 6.0), start=(11.0, 0.0, 6.0))
+    # the blade pattern after them is the paper's
+    paper = plan_inspection(turbine, paper_pattern(), home=(11.0, 0.0, 6.0))
+    assert [w.position for w in plan.waypoints[4:]] == [w.position for w in paper.waypoints[1:]]
+
+
+def test_a_continued_plan_keeps_what_was_flown_and_replans_the_blades_on_the_turned_rotor():
+    """The plan faced the line of sight; the rotor faces 12 deg away. Re-planned after the views on
+    the measured plane (4 deg of doubt), every blade point keeps the standoff from the true rotor,
+    where the first plan's tip points come nearer than its 3.6 m (3 m + the doubt's margin)."""
+    true = TurbineModel(hub_height=6.0, blade_length=3.5, facing_yaw=math.radians(12.0), phase=math.pi / 2,
+                        facing_uncertainty=math.radians(4.0))
+    believed = facing(true, [1.0, 0.0, 0.0], math.radians(15.0))  # the same hub, facing +x
+    assert believed.hub == pytest.approx(true.hub)
+    config = PlanningConfig()
+    home = (11.0, 0.0, 6.0)
+    first = plan_inspection(believed, config, home=home)
+    resume = 4  # after the hub and three views
+    refined = continued_plan(first, facing(believed, true.normal, math.radians(4.0)), config, home, resume)
+    assert refined.waypoints[:resume] == first.waypoints[:resume]
+    assert [w.kind for w in refined.waypoints[resume:resume + 3]] == [WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP,
+                                                                       WaypointKind.TRANSIT]
+    assert WaypointKind.VIEW not in [w.kind for w in refined.waypoints[resume:]]
+    assert refined.waypoints[-1].kind is WaypointKind.HOME
+    blade_points = [w for w in refined.waypoints[resume:] if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP)]
+    assert len(blade_points) == 6
+    assert np.min(true.distance(np.array([w.position for w in blade_points]))) >= 3.0 - 1e-6
+    facing_rotor = math.atan2(-true.normal[1], -true.normal[0])
+    assert all(abs(math.remainder(w.yaw - facing_rotor, 2 * math.pi)) < 1e-9 for w in blade_points)
+    first_blades = [w for w in first.waypoints if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP)]
+    assert np.min(true.distance(np.array([w.position for w in first_blades]))) < 3.0 + 3.5 * math.sin(math.radians(15))
+    check_plan(dataclasses.replace(refined, waypoints=refined.waypoints[resume:]), config, home=home,
+               start=first.waypoints[resume - 1].position)
+    with pytest.raises(ValueError, match="resume index"):
+        continued_plan(first, believed, config, home, len(first.waypoints) + 1)

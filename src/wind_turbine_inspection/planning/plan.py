@@ -4,7 +4,11 @@ the blade surface; a HOME point at the end. Each point is `standoff` in front of
 inspects (the modelled hub sphere, or the blade as a rod as thick as its chord): the standoff is
 the clearance kept, not a distance from the blade's axis; a point r across the rotor from the hub
 stands r sin(facing_uncertainty) farther off, so the standoff holds for a rotor that faces up to the
-estimate's uncertainty away from the estimate (a yaw turns the plane about the hub's vertical)."""
+estimate's uncertainty away from the estimate (a yaw turns the plane about the hub's vertical).
+
+With `rotor_plane_measurement.fly` the close views follow the first HUB point (VIEW points, no
+photo); the mission measures the rotor plane from them and `continued_plan` re-plans the blades on
+the turned model, keeping what was flown (planning/rotor_plane.py)."""
 
 from __future__ import annotations
 
@@ -27,6 +31,7 @@ class WaypointKind(enum.IntEnum):
     BLADE_TIP = 2
     TRANSIT = 3
     HOME = 4
+    VIEW = 5  # a close view at the hub waypoint, to measure the rotor plane (rotor_plane.py)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -90,6 +95,10 @@ def plan_inspection(turbine: TurbineModel, config: PlanningConfig,
 
     hub = front(turbine.hub, turbine.hub_radius)
     waypoints = [PlannedWaypoint(hub, facing, WaypointKind.HUB, -1, True)]
+    if config.rotor_plane_measurement.fly:
+        for right, up in config.rotor_plane_measurement.views:
+            p = np.asarray(hub) + turbine.right * right + np.array([0.0, 0.0, up])
+            waypoints.append(PlannedWaypoint((float(p[0]), float(p[1]), float(p[2])), facing, WaypointKind.VIEW))
     for i in range(turbine.n_blades):
         for fraction in blade_fractions(config.points_per_blade):
             kind = WaypointKind.BLADE_TIP if fraction >= 1.0 else WaypointKind.BLADE_MID
@@ -102,3 +111,20 @@ def plan_inspection(turbine: TurbineModel, config: PlanningConfig,
         waypoints.append(PlannedWaypoint(tuple(float(v) for v in home), facing, WaypointKind.HOME, -1, False))
     return Plan(turbine=turbine, standoff=config.standoff, distance_to_hub=config.distance_to_hub,
                 waypoints=tuple(waypoints))
+
+
+def continued_plan(flown: Plan, turbine: TurbineModel, config: PlanningConfig, home: Optional[Sequence[float]],
+                   resume: int) -> Plan:
+    """The plan refined at `resume` (the index of the next waypoint to fly): the first `resume`
+    waypoints of `flown` as they were (the executive has flown them, and its indices stay valid),
+    then the pattern on `turbine` from its first blade point on, with a back-off transit where the
+    leg from the last flown point ends farther out from the rotor."""
+    if not 0 < resume <= len(flown.waypoints):
+        raise ValueError(f"resume index {resume} outside the flown plan's 1..{len(flown.waypoints)}")
+    pattern = dataclasses.replace(config, back_off_transits=False, rotor_plane_measurement=dataclasses.replace(
+        config.rotor_plane_measurement, fly=False))
+    rest = list(plan_inspection(turbine, pattern, home=home).waypoints[1:])  # its hub: flown already
+    if config.back_off_transits:
+        rest = with_back_off_transits([flown.waypoints[resume - 1]] + rest, turbine.normal)[1:]
+    return Plan(turbine=turbine, standoff=flown.standoff, distance_to_hub=flown.distance_to_hub,
+                waypoints=tuple(flown.waypoints[:resume]) + tuple(rest))

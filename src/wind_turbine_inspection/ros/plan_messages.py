@@ -17,7 +17,7 @@ from wind_turbine_inspection.planning.plan import Plan, PlannedWaypoint, Waypoin
 
 _COLOURS = {WaypointKind.HUB: (1.0, 0.8, 0.1), WaypointKind.BLADE_MID: (0.2, 0.9, 0.3),
             WaypointKind.BLADE_TIP: (0.1, 0.6, 1.0), WaypointKind.TRANSIT: (0.7, 0.7, 0.7),
-            WaypointKind.HOME: (1.0, 0.3, 0.8)}
+            WaypointKind.HOME: (1.0, 0.3, 0.8), WaypointKind.VIEW: (0.9, 0.5, 0.1)}
 
 
 def _quaternion(yaw: float) -> Quaternion:
