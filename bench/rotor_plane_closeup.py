@@ -107,17 +107,32 @@ def main() -> int:
               f"{row['planned_error_deg']:+6.1f} deg -> {after} ({'used' if row['ok'] else 'not used'}: "
               f"{row['reason']})", flush=True)
     used = [r for r in rows if r["ok"]]
-    errors = np.abs([r["measured_error_deg"] for r in used]) if used else np.array([math.nan])
     planned = np.abs([r["planned_error_deg"] for r in rows])
+
+    def spread(chosen):
+        errors = np.abs([r["measured_error_deg"] for r in chosen]) if chosen else np.array([math.nan])
+        return {"count": len(chosen), "median": float(np.median(errors)), "p90": float(np.percentile(errors, 90)),
+                "max": float(errors.max())}
+
+    beyond = [r for r in rows if abs(r["planned_error_deg"]) > 15.0]
     summary = {"scenarios": len(rows), "used": len(used), "tilt_deg": args.tilt_deg,
                "pose_noise_m": args.pose_noise_m, "pose_noise_deg": args.pose_noise_deg,
                "planned_error_deg": {"median": float(np.median(planned)), "max": float(planned.max())},
-               "measured_error_deg": {"median": float(np.median(errors)), "p90": float(np.percentile(errors, 90)),
-                                      "max": float(errors.max())}}
+               "measured_error_deg": spread(used),
+               # the two doubts the re-planned pattern keeps (planning.yaml): one axis, two or more
+               "single_axis_error_deg": spread([r for r in used if len(r["blades"]) == 1]),
+               "several_axes_error_deg": spread([r for r in used if len(r["blades"]) > 1]),
+               "beyond_15_deg": {"scenarios": len(beyond), "used": sum(r["ok"] for r in beyond)}}
     print(f"rotor_plane_closeup: {len(used)} of {len(rows)} measurements used; planned normal's error median "
           f"{summary['planned_error_deg']['median']:.1f} / max {summary['planned_error_deg']['max']:.1f} deg; "
           f"measured (used ones) median {summary['measured_error_deg']['median']:.2f} / p90 "
           f"{summary['measured_error_deg']['p90']:.2f} / max {summary['measured_error_deg']['max']:.2f} deg")
+    for key, name in (("single_axis_error_deg", "one axis"), ("several_axes_error_deg", "two or more")):
+        part = summary[key]
+        print(f"  {name}: {part['count']} used, median {part['median']:.2f} / p90 {part['p90']:.2f} / max "
+              f"{part['max']:.2f} deg")
+    print(f"  planned normal beyond 15 deg: {summary['beyond_15_deg']['used']} of "
+          f"{summary['beyond_15_deg']['scenarios']} measured")
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "rotor_plane_closeup.json").write_text(json.dumps({"summary": summary, "rows": rows}, indent=2) + "\n")
     print(f"rotor_plane_closeup: wrote {args.out / 'rotor_plane_closeup.json'}")

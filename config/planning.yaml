@@ -24,17 +24,23 @@ max_altitude: 40.0
 geofence_radius: 60.0      # m around home
 min_clearance: 1.5         # m from the modelled turbine, at waypoints and along transits
 # The rotor plane measured from close views at the hub waypoint (planning/rotor_plane.py,
-# bench/rotor_plane_closeup.py); not flown by the mission yet (docs/planning.md)
+# bench/rotor_plane_closeup.py, docs/planning.md): the plan flies them after its first HUB point
+# and the mission re-plans the blades from them (/planner/refine_rotor_plane)
 rotor_plane_measurement:
+  fly: true                  # false: the paper's pattern, flown as first planned
   views: [[0.0, 0.0], [0.0, -0.8], [0.0, 0.8]]  # (right, up) m from the hub waypoint
   close_px: 5
   step_px: 4.0
   min_samples: 20
   width_tolerance: 1.3
   max_line_rms_px: 3.0
-  min_blades: 2
+  min_blades: 1              # axes; a single one must be well conditioned:
+  single_axis_min_strength: 0.15  # sin(its lean from vertical) x sin(its views' planes' angle)
   min_plane_angle_deg: 6.0
   max_residual_deg: 3.0
   max_in_plane_error_deg: 8.0
   max_yaw_change_deg: 30.0
   tower_exclusion_deg: 8.0
+  max_view_tilt_deg: 1.5     # a view from a camera tilted more than this is not used
+  measured_yaw_margin_deg: 4.0  # the re-planned pattern's doubt about the measured plane ...
+  single_axis_yaw_margin_deg: 6.0  # ... and about one measured from a single blade's axis

@@ -11,10 +11,13 @@ import pytest
 from wind_turbine_inspection.detection.blade_axes import AxisPrediction, measure_axis
 from wind_turbine_inspection.drones import load_adapter
 from wind_turbine_inspection.geometry import PinholeCamera, Transform, TurbineModel
+from wind_turbine_inspection.planning import WaypointKind, plan_inspection
 from wind_turbine_inspection.planning.config import PlanningConfig, RotorPlaneMeasurementConfig
+from wind_turbine_inspection.planning.refinement import refine_plan
 from wind_turbine_inspection.planning.rotor_plane import (
     CloseView,
     axis_from_planes,
+    camera_tilt,
     facing,
     measure_rotor_plane,
     predict_axes,
@@ -90,11 +93,13 @@ def model(yaw_deg=0.0, phase_deg=90.0):
                         tower_top_radius=0.28)
 
 
-def drawn_view(turbine: TurbineModel, camera_pose: Transform, camera: PinholeCamera = CAMERA) -> np.ndarray:
-    """The turbine's silhouette as the camera sees it: the blades' outlines and the spinner, filled."""
+def drawn_view(turbine: TurbineModel, camera_pose: Transform, camera: PinholeCamera = CAMERA,
+               blades=None) -> np.ndarray:
+    """The turbine's silhouette as the camera sees it: the blades' outlines (`blades`: only these) and
+    the spinner, filled."""
     mask = np.zeros((camera.height, camera.width), np.uint8)
     to_camera = camera_pose.inverse()
-    for i in range(turbine.n_blades):
+    for i in range(turbine.n_blades) if blades is None else blades:
         pixels = camera.project(to_camera.apply(turbine.blade_outline(i, samples=12)))
         if np.all(np.isfinite(pixels)):
             cv2.fillPoly(mask, [np.round(pixels).astype(np.int32)], 255)
@@ -104,14 +109,14 @@ def drawn_view(turbine: TurbineModel, camera_pose: Transform, camera: PinholeCam
     return mask
 
 
-def views_around_hub_point(planned: TurbineModel, truth: TurbineModel, standoff=3.5):
+def views_around_hub_point(planned: TurbineModel, truth: TurbineModel, standoff=3.5, blades=None, at=CONFIG.views):
     point = planned.hub + planned.normal * standoff
     yaw = math.atan2(-planned.normal[1], -planned.normal[0])
     views = []
-    for right, up in CONFIG.views:
+    for right, up in at:
         body = Transform.from_xyz_yaw(point + planned.right * right + np.array([0.0, 0.0, up]), yaw)
         pose = body @ MOUNT
-        views.append(CloseView(pose, drawn_view(truth, pose)))
+        views.append(CloseView(pose, drawn_view(truth, pose, blades=blades)))
     return views
 
 
@@ -163,6 +168,24 @@ def test_axes_that_disagree_are_not_used():
     assert not result.ok and result.normal is None, result.reason
 
 
+def test_views_from_a_tilted_camera_are_left_out():
+    """A view whose camera rolled 3 deg (an AR.Drone's in a gust) is not used: with the upper view
+    tilted the hub's and the lower one still measure; with two tilted the measurement is refused."""
+    planned = model(0.0, 90.0)
+    truth = facing(planned, model(12.0).normal, 0.0)
+    views = views_around_hub_point(planned, truth)
+    assert camera_tilt(views[0].camera_pose) == pytest.approx(0.0, abs=1e-9)
+    rolled = Transform.from_xyz_rpy([0.0, 0.0, 0.0], [0.0, 0.0, math.radians(3.0)])  # about the optical axis
+    tilted = [dataclasses.replace(v, camera_pose=v.camera_pose @ rolled) for v in views]
+    assert math.degrees(camera_tilt(tilted[0].camera_pose)) == pytest.approx(3.0, abs=1e-6)
+    pitched = views[0].camera_pose @ Transform.from_xyz_rpy([0.0, 0.0, 0.0], [math.radians(-2.0), 0.0, 0.0])
+    assert math.degrees(camera_tilt(pitched)) == pytest.approx(2.0, abs=1e-6)
+    two_level = measure_rotor_plane(planned, CAMERA, [views[0], views[1], tilted[2]], CONFIG)
+    assert two_level.ok and math.degrees(two_level.yaw_change) == pytest.approx(12.0, abs=1.0), two_level.reason
+    one_level = measure_rotor_plane(planned, CAMERA, [views[0], tilted[1], tilted[2]], CONFIG)
+    assert not one_level.ok and "2 of 3 views from a camera tilted more than 1.5 deg" in one_level.reason
+
+
 def test_facing_turns_the_rotor_about_its_hub():
     planned = model(0.0, 40.0)
     turned = facing(planned, model(20.0).normal, math.radians(5.0))
@@ -207,3 +230,69 @@ def test_the_measurements_settings_are_checked():
         from_mapping(PlanningConfig, {"rotor_plane_measurement": {"width_tolerance": 0.9}})
     config = from_mapping(PlanningConfig, {"rotor_plane_measurement": {"views": [[0.0, -1.0], [0.0, 1.0]]}})
     assert config.rotor_plane_measurement.views == ((0.0, -1.0), (0.0, 1.0))
+
+
+def test_a_refined_plan_faces_the_measured_rotor_and_keeps_its_standoff():
+    """planning/refinement.py: the first plan faces the line of sight, the rotor is yawed 14 deg. From
+    the close views the refined plan keeps the hub and views flown, turns the blades' points to the
+    measured plane with its 4 deg doubt, and every blade point keeps the standoff from the true rotor."""
+    planned = model(0.0, 90.0)
+    truth = facing(planned, model(14.0).normal, 0.0)
+    config = PlanningConfig()
+    home = tuple(planned.hub + planned.normal * 10.0)
+    first = plan_inspection(planned, config, home=home)
+    resume = 1 + len(config.rotor_plane_measurement.views)
+    start = first.waypoints[resume - 1].position
+    result = refine_plan(first, config, home, CAMERA, views_around_hub_point(planned, truth), resume, start)
+    assert result.ok, result.message
+    # within the doubt the refined plan keeps (this drawing: 12.9 deg)
+    assert math.degrees(result.measurement.yaw_change) == pytest.approx(14.0, abs=2.0)
+    assert result.plan.waypoints[:resume] == first.waypoints[:resume]
+    assert math.degrees(result.plan.turbine.facing_uncertainty) == pytest.approx(4.0)
+    blade_points = np.array([w.position for w in result.plan.waypoints[resume:]
+                             if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP)])
+    assert len(blade_points) == 6
+    assert np.min(truth.distance(blade_points)) >= config.standoff - 0.05
+    assert "waypoints re-planned from waypoint 4" in result.message
+
+
+def test_a_refinement_that_cannot_be_used_says_why_and_gives_no_plan():
+    planned = model(0.0, 90.0)
+    config = PlanningConfig()
+    home = tuple(planned.hub + planned.normal * 10.0)
+    first = plan_inspection(planned, config, home=home)
+    views = views_around_hub_point(planned, planned)
+    blank = [dataclasses.replace(v, mask=np.zeros_like(v.mask)) for v in views]
+    start = first.waypoints[3].position
+    not_seen = refine_plan(first, config, home, CAMERA, blank, 4, start)
+    assert not not_seen.ok and not_seen.plan is None and "rotor plane not measured: 0 blade axes" in not_seen.message
+    beyond = refine_plan(first, config, home, CAMERA, views, len(first.waypoints) + 1, start)
+    assert not beyond.ok and "resume index" in beyond.message
+    # measured, but the drone stands behind the rotor: the leg to the first blade point crosses it
+    behind = tuple(planned.hub - planned.normal * 4.0)
+    crossing = refine_plan(first, config, home, CAMERA, views, 4, behind)
+    assert not crossing.ok and crossing.plan is None and "re-planned waypoint 4 is refused" in crossing.message
+
+
+def test_one_leaning_axis_fixes_the_vertical_rotor_plane_a_vertical_one_does_not():
+    """Only one blade in view (the others lost to the frame's edges or the tower): an axis leaning
+    from vertical fixes the vertical plane through it; a near-vertical one cannot tell the yaw."""
+    planned = model(0.0, 90.0)  # blade 0 straight up, blades 1 and 2 at 210 and 330 deg
+    truth = facing(planned, model(12.0).normal, 0.0)
+    leaning = measure_rotor_plane(planned, CAMERA, views_around_hub_point(planned, truth, blades=[2]), CONFIG)
+    assert leaning.ok and leaning.blades == (2,), leaning.reason
+    assert math.degrees(leaning.yaw_change) == pytest.approx(12.0, abs=1.5)
+    # seen from beside the hub point the upright blade is triangulated well, but tells no yaw
+    beside = ((0.0, 0.0), (-0.8, 0.0), (0.8, 0.0))
+    upright = measure_rotor_plane(planned, CAMERA, views_around_hub_point(planned, truth, blades=[0], at=beside),
+                                  CONFIG)
+    assert not upright.ok and "0 deg from vertical" in upright.reason and "strength 0.00" in upright.reason, \
+        upright.reason
+    # the refined plan keeps the wider doubt of a single axis
+    config = PlanningConfig()
+    home = tuple(planned.hub + planned.normal * 10.0)
+    first = plan_inspection(planned, config, home=home)
+    refined = refine_plan(first, config, home, CAMERA, views_around_hub_point(planned, truth, blades=[2]), 4,
+                          first.waypoints[3].position)
+    assert refined.ok, refined.message
+    assert math.degrees(refined.plan.turbine.facing_uncertainty) == pytest.approx(6.0)

@@ -15,6 +15,10 @@ from wind_turbine_inspection.schema import load_yaml, require
 class RotorPlaneMeasurementConfig:
     """How the rotor plane is measured from close views at the hub waypoint (planning/rotor_plane.py)."""
 
+    # fly the views: the plan gets VIEW waypoints after its first HUB, and the mission re-plans the
+    # blades from them (false: the paper's pattern, the first plan flown as it is)
+    fly: bool = True
+
     # where the views are taken, (right, up) m from the hub waypoint as the drone faces the rotor:
     # at it, below and above it. What tells the yaw is how a blade's depth changes across the rotor,
     # which a blade shows the more the more horizontal it is, and those see the most parallax from a
@@ -28,7 +32,14 @@ class RotorPlaneMeasurementConfig:
     min_samples: int = 20  # cross-sections that must show the blade
     width_tolerance: float = 1.3  # a run is the blade within this factor of the model's chord either way
     max_line_rms_px: float = 3.0  # a blade's middles this far off a straight line: something else merged
-    min_blades: int = 2  # axes triangulated; the checks below need two to be checks at all
+    # axes triangulated. Two or more are checked against each other (coplanar); one alone fixes the
+    # vertical plane through it, checked only against its predicted direction, so it must be well
+    # conditioned: the yaw's error is the line's over sin(its lean from vertical) x sin(its planes'
+    # angle), which must reach `single_axis_min_strength`, and it keeps a wider doubt
+    # (bench/rotor_plane_closeup.py with the SLAM's pose errors: one axis of strength 0.08 measured
+    # 10 deg off, those of 0.15 or more 3.9 deg at most; docs/benchmarks.md)
+    min_blades: int = 1
+    single_axis_min_strength: float = 0.15
     # an axis counts when its views' planes meet at this angle or more (a blade along the step shows
     # no parallax; its axis's error goes as 1 / sin of it; near-vertical blades tell no yaw anyway)
     min_plane_angle_deg: float = 6.0
@@ -36,6 +47,14 @@ class RotorPlaneMeasurementConfig:
     max_in_plane_error_deg: float = 8.0  # ... and of its predicted direction within the plane
     max_yaw_change_deg: float = 30.0  # more than the start's geometry allows: something else was measured
     tower_exclusion_deg: float = 8.0  # blades this near the tower's image direction are not measured
+    # a camera tilted more than this from level (roll or pitch) when a view was taken: the view is not
+    # used (bench/rotor_plane_closeup.py --tilt-deg 2 took three of 41 rotors 3-9.5 deg off, not yet
+    # understood; the Bebop's stabilised camera stays level, the AR.Drone's tilts with the body)
+    max_view_tilt_deg: float = 1.5
+    # the doubt a measured plane keeps (facing_uncertainty of the re-planned pattern): the worst used
+    # measurement on 101 scenarios was 2.87 deg off, 3.15 with the SLAM's pose errors added
+    measured_yaw_margin_deg: float = 4.0
+    single_axis_yaw_margin_deg: float = 6.0  # ... and one measured from a single axis
 
     def validate(self) -> None:
         require(len(self.views) >= 2, "views", "needs at least two views")
@@ -47,10 +66,13 @@ class RotorPlaneMeasurementConfig:
                 "must be > 0 (close_px >= 0, min_samples >= 2)")
         require(self.width_tolerance > 1.0, "width_tolerance", "must be > 1")
         require(self.max_line_rms_px > 0.0, "max_line_rms_px", "must be > 0")
-        require(self.min_blades >= 2, "min_blades", "must be >= 2 (one axis leaves the plane's yaw free)")
+        require(self.min_blades >= 1, "min_blades", "must be >= 1")
+        require(0.0 <= self.single_axis_min_strength <= 1.0, "single_axis_min_strength", "must be within 0..1")
         for name in ("min_plane_angle_deg", "max_residual_deg", "max_in_plane_error_deg", "max_yaw_change_deg",
-                     "tower_exclusion_deg"):
+                     "tower_exclusion_deg", "max_view_tilt_deg"):
             require(0.0 <= getattr(self, name) < 90.0, name, "must be within 0..90 deg")
+        for name in ("measured_yaw_margin_deg", "single_axis_yaw_margin_deg"):
+            require(0.0 <= getattr(self, name) <= 45.0, name, "must be within 0..45 deg")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -15,12 +15,17 @@ before a measurement is used (`RotorPlaneMeasurementConfig`, planning.yaml's
 `rotor_plane_measurement`): at least `min_blades` axes, each seen in two views or more and
 triangulated from planes at least `min_plane_angle_deg` apart; every axis within
 `max_residual_deg` of the fitted plane and within `max_in_plane_error_deg` of its predicted
-direction; the yaw change within `max_yaw_change_deg`. The blade that points at the tower (its
-silhouette merges with it) is not measured. A measurement that fails a check says why and leaves
-the plan as it is; bench/rotor_plane_closeup.py measures how often that happens and how far off
-the ones that pass are (docs/benchmarks.md).
+direction; the yaw change within `max_yaw_change_deg`. A single axis fixes the vertical plane
+through it but is not checked against another, so it must be well conditioned (the sines of its
+lean from vertical and of its planes' angle, multiplied, `single_axis_min_strength` or more), and
+the re-planned pattern keeps a wider doubt about it (refinement.py). The blade that
+points at the tower (its silhouette merges with it) is not measured. A measurement that fails a
+check says why and leaves the plan as it is; bench/rotor_plane_closeup.py measures how often that
+happens and how far off the ones that pass are (docs/benchmarks.md).
 
-Not yet flown: the mission does not take these views or re-plan from them (docs/planning.md).
+A view whose camera was tilted more than `max_view_tilt_deg` from level is left out (tilted views
+were measured wrong in the bench, not yet understood). In flight: the plan's VIEW waypoints
+(plan.py), the planner's /planner/refine_rotor_plane service, `continued_plan` (docs/planning.md).
 """
 
 from __future__ import annotations
@@ -87,6 +92,13 @@ def predict_axes(turbine: TurbineModel, camera: PinholeCamera, camera_pose: Tran
     return out
 
 
+def camera_tilt(camera_pose: Transform) -> float:
+    """How far (rad) the optical frame is tilted from a level camera looking horizontally: the angle
+    between its y axis (image down) and gravity. Both drones mount their camera level, looking ahead."""
+    down = camera_pose.rotation.apply([0.0, 1.0, 0.0])
+    return math.acos(float(np.clip(-down @ UP, -1.0, 1.0)))
+
+
 def view_plane(camera: PinholeCamera, camera_pose: Transform, line: ImageLine) -> np.ndarray:
     """Unit normal (map) of the plane through the camera centre and the image line."""
     p = np.asarray(line.point_uv, dtype=float)
@@ -124,6 +136,11 @@ def horizontal_normal(directions: np.ndarray, weights: np.ndarray, near: np.ndar
 def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Sequence[CloseView],
                         config: RotorPlaneMeasurementConfig) -> RotorPlaneMeasurement:
     """The rotor plane from two close views of the modelled turbine (see the module's docstring)."""
+    level = [v for v in views if camera_tilt(v.camera_pose) <= math.radians(config.max_view_tilt_deg)]
+    if len(level) < len(views) and len(level) < 2:
+        return RotorPlaneMeasurement(False, f"{len(views) - len(level)} of {len(views)} views from a camera tilted "
+                                            f"more than {config.max_view_tilt_deg:g} deg")
+    views = level
     if len(views) < 2:
         return RotorPlaneMeasurement(False, f"needs two views or more, got {len(views)}")
     lines = []
@@ -155,6 +172,14 @@ def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Seq
         return RotorPlaneMeasurement(False, f"{len(blades)} blade axes triangulated, {config.min_blades} needed",
                                      blades=tuple(blades))
     directions, weights = np.array(directions), np.array(weights)
+    if len(blades) == 1:
+        lean = math.acos(min(1.0, abs(float(directions[0] @ UP))))
+        strength = math.sin(lean) * float(weights[0])  # weights: the sine of the planes' angle
+        if strength < config.single_axis_min_strength:
+            return RotorPlaneMeasurement(False, f"one blade axis, {math.degrees(lean):.0f} deg from vertical and "
+                                                f"from planes {math.degrees(math.asin(weights[0])):.0f} deg apart: "
+                                                f"strength {strength:.2f}, a single one needs "
+                                                f"{config.single_axis_min_strength:g}", blades=tuple(blades))
     normal = horizontal_normal(directions, weights, turbine.normal)
     residual = float(np.degrees(np.max(np.abs(np.arcsin(np.clip(directions @ normal, -1.0, 1.0))))))
     yaw_change = heading_change(turbine.normal, normal)
