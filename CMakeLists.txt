@@ -42,8 +42,9 @@ add_message_files(FILES
 add_service_files(FILES
   DetectTurbine.srv
   PlanInspection.srv
+  RefineRotorPlane.srv
 )
-generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include

@@ -72,6 +72,7 @@
   <!-- Planning: back-projection at D, the paper's pattern, safety checks; latched plan. -->
   <node pkg="wind_turbine_inspection" type="planner_node" name="planner" output="log">
     <param name="distance_to_hub" value="$(arg distance_to_hub)"/>
+    <param name="detection_config" value="$(arg detection_config)"/>  <!-- the close views' segmentation -->
   </node>
 
   <!-- The mission: the executive flying the plan through the drone adapter; photos into output_dir. -->

@@ -1,5 +1,6 @@
 # A complete inspection plan, published latched. header.frame_id is the map frame and
-# header.stamp the stamp of the detection it was built from.
+# header.stamp the stamp of the detection it was built from (for a plan refined in flight from the
+# close views, /planner/refine_rotor_plane, the time of the refinement).
 Header header
 
 # Estimated hub centre and rotor-plane unit normal (pointing from the rotor towards the drone).
