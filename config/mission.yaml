@@ -40,6 +40,8 @@ max_gust_standoff: 1.0             # m at most (from 4 m a 0.13 m defect spans 1
 gust_window: 30.0                  # s of the hold looked at
 gust_settle_time: 3.0              # s into CLIMB before its swing counts (the take-over from the hover)
 min_gust_span: 3.0                 # s of samples needed; with fewer the margin is max_gust_standoff
+refine_timeout: 10.0               # s held at the last close view (VIEW) for the plan refined from the views;
+                                   # then the plan is flown as it was
 timeouts:                          # s per state; running out aborts (HOLD too)
   TAKEOFF: 20.0
   CLIMB: 60.0

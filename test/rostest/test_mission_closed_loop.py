@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """The whole inspection closed loop (issue 8): the mission ends DONE without an abort reason, every
-waypoint of the published plan is reached, photos are taken, and the drone never came nearer the
-true turbine than the planner's minimum clearance (ground truth from the simulator)."""
+waypoint of the published plan is reached, photos are taken, the plan is refined once from the
+three close views at the hub, and the drone never came nearer the true turbine than the planner's
+minimum clearance (ground truth from the simulator)."""
 
 import json
+import os
 import time
 import unittest
 
@@ -50,6 +52,14 @@ class TestMissionClosedLoop(unittest.TestCase):
         reached = [e for e in events if e["event"] == "waypoint_reached"]
         self.assertEqual(len(reached), len(plans[-1].waypoints), "not every waypoint was reached")
         self.assertTrue([e for e in events if e["event"] == "photo"], "no photo was taken")
+        # the rotor plane measured from the close views and the blades re-planned on it, once
+        refinements = [e for e in events if e["event"] == "refinement"]
+        self.assertEqual(len(refinements), 1, refinements)
+        self.assertTrue(refinements[0]["success"], refinements[0]["message"])
+        views = [e for e in events if e["event"] == "view"]
+        self.assertEqual(len(views), 3)
+        for view in views:  # each kept in views/ for the measurement to be run again offline
+            self.assertTrue(os.path.isfile(os.path.join(output_dir, "views", view["file"])), view)
         clearance = float(np.min(turbine.distance(np.asarray(positions))))
         limit = load_planning_config().min_clearance
         self.assertGreaterEqual(clearance, limit, f"came within {clearance:.2f} m of the turbine")

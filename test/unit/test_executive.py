@@ -566,3 +566,85 @@ def test_without_a_measured_swing_the_plan_stands_off_by_the_whole_margin():
         out = world.tick(detection=DETECTED)
     assert out.state is State.PLAN
     assert [p for a, p in out.actions if a is Action.REQUEST_PLAN] == [world.ex.mission.max_gust_standoff]
+
+
+VIEWS_PLAN = (PLAN[0],
+              PlannedWaypoint((7.0, 0.0, 6.0), math.pi, WaypointKind.VIEW),
+              PlannedWaypoint((7.0, 0.0, 5.2), math.pi, WaypointKind.VIEW),
+              PlannedWaypoint((7.0, 0.0, 6.8), math.pi, WaypointKind.VIEW)) + PLAN[1:]
+# the blades re-planned on a rotor measured turned: the flown hub and views kept
+REFINED = VIEWS_PLAN[:4] + (PlannedWaypoint((7.1, 0.3, 7.75), math.pi - 0.1, WaypointKind.BLADE_MID, 0, True),
+                            PlannedWaypoint((7.2, 0.6, 9.5), math.pi - 0.1, WaypointKind.BLADE_TIP, 0, True),
+                            PlannedWaypoint((7.0, 0.0, 6.0), math.pi - 0.1, WaypointKind.HUB, 0, False),
+                            PLAN[-1])
+
+
+def at_the_last_view(world):
+    """Inspecting VIEWS_PLAN up to its last close view, where the refinement is asked for."""
+    fly_to_detect(world)
+    for _ in range(3):
+        world.tick(detection=DETECTED)
+    world.tick(plan=VIEWS_PLAN)
+    for _ in range(2000):
+        out = world.tick()
+        if Action.REFINE_PLAN in [a for a, _ in out.actions]:
+            return out
+    raise AssertionError("no REFINE_PLAN")
+
+
+def test_the_close_views_are_kept_and_the_refined_plan_is_flown_from_the_next_waypoint():
+    world = World(executive())
+    out = at_the_last_view(world)
+    views = [payload for o in world.outputs for a, payload in o.actions if a is Action.CAPTURE_VIEW]
+    assert views == [1, 2, 3]  # a frame at every view, none at the hub photo
+    assert dict(out.actions)[Action.REFINE_PLAN] == 4  # the refined plan resumes at the blade's first point
+    for _ in range(40):  # the planner takes its time: the drone holds at the last view
+        out = world.tick()
+        assert out.state is State.INSPECT and out.waypoint_index == 3 and world.position == (7.0, 0.0, 6.8)
+        assert out.reached is None and "refining" in out.message
+    out = world.tick(refined_plan=REFINED)
+    assert out.waypoint_count == len(REFINED) and out.waypoint_index == 4
+    assert "plan refined" in out.message
+    world.run_until(State.DONE)
+    assert [o.reached for o in world.outputs if o.reached is not None] == list(range(len(REFINED)))
+    captures = [payload for o in world.outputs for a, payload in o.actions if a is Action.CAPTURE]
+    assert captures == [0, 4, 5]
+    flown = [o.transition for o in world.outputs if o.transition]
+    assert not any("ABORT" in t for t in flown), flown
+    assert sum(a is Action.REFINE_PLAN for a in world.actions) == 1
+
+
+@pytest.mark.parametrize("answer", ["error", "timeout", "changes_the_flown"])
+def test_without_a_usable_refinement_the_plan_is_flown_as_it_was(answer):
+    world = World(executive(refine_timeout=3.0))
+    at_the_last_view(world)
+    if answer == "error":
+        out = world.tick(refine_error="rotor plane not measured: 1 blade axes triangulated, 2 needed")
+        assert "1 blade axes" in out.message
+    elif answer == "timeout":
+        for _ in range(int(3.0 / DT)):
+            out = world.tick()
+            assert out.waypoint_index == 3
+        out = world.tick()
+        assert "no refined plan within 3 s" in out.message
+    else:
+        moved = (dataclasses.replace(VIEWS_PLAN[0], position=(6.0, 0.0, 6.0)),) + REFINED[1:]
+        out = world.tick(refined_plan=moved)
+        assert "changes waypoints already flown" in out.message
+    assert out.waypoint_index == 4 and out.waypoint_count == len(VIEWS_PLAN)
+    world.run_until(State.DONE)
+    assert [o.reached for o in world.outputs if o.reached is not None] == list(range(len(VIEWS_PLAN)))
+    assert world.ex.abort_reason is None
+
+
+def test_a_refined_plan_that_comes_while_the_drone_holds_is_flown_after_the_hold():
+    world = World(executive())
+    at_the_last_view(world)
+    world.localisation_ok = False
+    world.run_until(State.HOLD)
+    world.tick(refined_plan=REFINED)  # answered while holding
+    world.localisation_ok = True
+    out = world.run_until(State.INSPECT)
+    for _ in range(5):
+        out = world.tick()
+    assert out.waypoint_count == len(REFINED) and out.waypoint_index >= 4

@@ -46,6 +46,13 @@ def test_a_restarted_mission_appends_photos(tmp_path):
         PhotoStore(tmp_path).save(np.zeros((0, 0, 3), np.uint8), {})
 
 
+def test_the_close_views_are_kept_apart_from_the_photos(tmp_path):
+    PhotoStore(tmp_path).save(image(), {"kind": "HUB"})
+    view = PhotoStore(tmp_path, subfolder="views").save(image(), {"kind": "view", "waypoint": 1})
+    assert view.parent == tmp_path / "views" and view.name == "000_view.png"
+    assert [p.name for p in (tmp_path / "photos").glob("*.png")] == ["000_hub.png"]
+
+
 def test_the_log_keeps_every_event_and_survives_a_torn_line(tmp_path):
     log = MissionLog(tmp_path)
     log.append("transition", text="IDLE -> TAKEOFF: start", t=0.0)

@@ -2,13 +2,16 @@
 
 IDLE -> TAKEOFF -> CLIMB -> DETECT (N consistent detections; SEARCH within limits when the turbine is
 not found) -> PLAN -> INSPECT (the waypoint state machine over the plan, a photo at every capture
-waypoint once settled) -> RETURN_HOME -> LAND -> DONE. HOLD (hover, zero command) while the pose is
-stale or the localisation lost or the drone's state silent, and back once they recover; ABORT ->
-LAND on a timeout, a failed plan, a lost search, low battery, an operator's abort, a pose that
-disagrees with the driver's odometry, or a wind too strong for the drone (its load before INSPECT,
-or the tilt limit reached while inspecting); ABORT -> BACK_OFF -> LAND near the turbine: away from
-the rotor first, to a distance behind the waypoint with a pose, backwards for a few seconds without
-one. EMERGENCY on request (motors cut). Every waiting state has a timeout.
+waypoint once settled; a frame kept at every VIEW waypoint, and after the last of a run of them the
+drone holds there while the planner refines the plan from those frames, at most `refine_timeout`,
+then flies the refined plan from the next waypoint, or the plan as it was) -> RETURN_HOME -> LAND ->
+DONE. HOLD (hover, zero command) while the pose is stale or the localisation lost or the drone's
+state silent, and back once they recover; ABORT -> LAND on a timeout, a failed plan, a lost
+search, low battery, an operator's abort, a pose that disagrees with the driver's odometry, or a
+wind too strong for the drone (its load before INSPECT, or the tilt limit reached while inspecting);
+ABORT -> BACK_OFF -> LAND near the turbine: away from the rotor first, to a distance behind the
+waypoint with a pose, backwards for a few seconds without one. EMERGENCY on request (motors cut).
+Every waiting state has a timeout.
 
 `Executive.step(inputs)` is pure in its inputs and the executive's own memory: the node feeds it the
 clock, the drone's flying state, the pose, and the answers to the requests it made; it returns the
@@ -65,6 +68,8 @@ class Action(enum.Enum):
     REQUEST_DETECTION = "request_detection"
     REQUEST_PLAN = "request_plan"  # payload: the standoff margin for the gusts, m (None: a given plan)
     CAPTURE = "capture"  # payload: the waypoint index
+    CAPTURE_VIEW = "capture_view"  # payload: the waypoint index (a VIEW: a frame to measure the rotor by)
+    REFINE_PLAN = "refine_plan"  # payload: the index of the next waypoint, where the refined plan resumes
 
 
 @dataclasses.dataclass(frozen=True)
@@ -85,6 +90,8 @@ class Inputs:
     detection: Optional[DetectionResult] = None  # the answer to a REQUEST_DETECTION, when it came this tick
     plan: Optional[Sequence[PlannedWaypoint]] = None  # the answer to a REQUEST_PLAN
     plan_error: Optional[str] = None
+    refined_plan: Optional[Sequence[PlannedWaypoint]] = None  # the answer to a REFINE_PLAN ...
+    refine_error: Optional[str] = None  # ... or why there is none (the plan is flown as it was)
     start: bool = False
     abort: bool = False
     emergency: bool = False
@@ -149,6 +156,9 @@ class Executive:
         self.plan: Tuple[PlannedWaypoint, ...] = ()
         self.index = 0
         self.captured = set()
+        self.viewed = set()  # the VIEW waypoints whose frame was kept
+        self.refine_since: Optional[float] = None  # when the refinement awaited was asked for (None: none)
+        self.refine_answer: Optional[Tuple[Optional[Tuple[PlannedWaypoint, ...]], Optional[str]]] = None
         self.abort_reason: Optional[str] = None
         self.last_land_sent = -math.inf
         self.last_takeoff_sent = -math.inf
@@ -190,6 +200,9 @@ class Executive:
             and i.now - i.pose.stamp <= self.mission.pose_timeout
         if i.flying_state is FlyingState.LANDED and pose_ok and self.state in (State.IDLE, State.TAKEOFF):
             self.ground = i.pose
+        if self.refine_since is not None and (i.refined_plan is not None or i.refine_error is not None):
+            # kept until INSPECT flies again: the answer may come while the drone holds
+            self.refine_answer = (None if i.refined_plan is None else tuple(i.refined_plan), i.refine_error)
 
         # --- what overrides every state -------------------------------------------------------
         if i.emergency and self.state is not State.EMERGENCY:
@@ -415,7 +428,8 @@ class Executive:
             go(State.DETECT, f"search pose reached ({len(self.search_targets)} left)")
         elif state is State.PLAN:
             if i.plan is not None:
-                self.plan, self.index, self.captured = tuple(i.plan), 0, set()
+                self.plan, self.index, self.captured, self.viewed = tuple(i.plan), 0, set(), set()
+                self.refine_since = self.refine_answer = None
                 too_windy = self.wind_load.verdict(self.mission.max_wind_load, self.mission.min_wind_span)
                 if not self.plan:
                     self._abort(go, "the planner returned an empty plan")
@@ -425,26 +439,68 @@ class Executive:
                     go(State.INSPECT, f"plan of {len(self.plan)} waypoints")
             elif i.plan_error is not None:
                 self._abort(go, i.plan_error)
+        elif state is State.INSPECT and self.refine_since is not None:
+            self._await_refinement(i.now, go)  # holding at the last view (the target stays)
         elif state is State.INSPECT and settled:
             self.reached = self.index
             waypoint = self.plan[self.index]
             if waypoint.capture and self.index not in self.captured:
                 actions.append((Action.CAPTURE, self.index))
                 self.captured.add(self.index)
-            self.index += 1
-            self.controller.reset()
-            if self.index >= len(self.plan):
-                go(State.LAND, "inspection complete")
-                self.index = len(self.plan) - 1
-            elif self.plan[self.index].kind is WaypointKind.HOME:
-                go(State.RETURN_HOME, "inspection complete, returning home")
-            else:
-                self.message = f"waypoint {self.index} of {len(self.plan)} ({self.plan[self.index].kind.name})"
+            following = self.index + 1
+            if waypoint.kind is WaypointKind.VIEW and self.index not in self.viewed:
+                actions.append((Action.CAPTURE_VIEW, self.index))
+                self.viewed.add(self.index)
+                if following < len(self.plan) and self.plan[following].kind is not WaypointKind.VIEW:
+                    actions.append((Action.REFINE_PLAN, following))
+                    self.refine_since, self.refine_answer = i.now, None
+                    self.message = f"holding at waypoint {self.index} (the last close view): refining the plan"
+                    return command, errors, phase.value
+            self._next_waypoint(go)
         elif state is State.RETURN_HOME and settled:
             homes = [k for k, w in enumerate(self.plan) if w.kind is WaypointKind.HOME]
             self.reached = homes[-1] if homes else None
             go(State.LAND, "home")
         return command, errors, phase.value
+
+    def _next_waypoint(self, go) -> None:
+        self.index += 1
+        self.controller.reset()
+        if self.index >= len(self.plan):
+            go(State.LAND, "inspection complete")
+            self.index = len(self.plan) - 1
+        elif self.plan[self.index].kind is WaypointKind.HOME:
+            go(State.RETURN_HOME, "inspection complete, returning home")
+        else:
+            self.message = f"waypoint {self.index} of {len(self.plan)} ({self.plan[self.index].kind.name})"
+
+    def _await_refinement(self, now: float, go) -> None:
+        """At the last close view: take the refined plan when it keeps every waypoint flown (the
+        indices stay valid), else fly on with the plan as it was; `refine_timeout` at most."""
+        resume = self.index + 1
+        if self.refine_answer is not None:
+            refined, error = self.refine_answer
+            if refined is not None and self._keeps_flown(refined, resume):
+                self.plan = refined
+                note = f"plan refined from the close views: {len(refined)} waypoints"
+            elif refined is not None:
+                note = "refined plan refused (it changes waypoints already flown): flying the plan as it was"
+            else:
+                note = f"plan not refined ({error}): flying it as it was"
+        elif now - self.refine_since > self.mission.refine_timeout:
+            note = f"no refined plan within {self.mission.refine_timeout:g} s: flying the plan as it was"
+        else:
+            return
+        self.refine_since = self.refine_answer = None
+        self._next_waypoint(go)
+        self.message = f"{note}; {self.message}"
+
+    def _keeps_flown(self, refined: Sequence[PlannedWaypoint], resume: int) -> bool:
+        if len(refined) <= resume:
+            return False
+        flown, kept = self.plan[:resume], refined[:resume]
+        return all(a.kind is b.kind and a.blade == b.blade and np.allclose(a.position, b.position, atol=1e-6)
+                   for a, b in zip(flown, kept))
 
     def standoff_margin(self) -> float:
         """How much farther off than its standoff the plan should stand (m), from the gusts' swing in the

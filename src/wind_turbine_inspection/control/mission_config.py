@@ -62,6 +62,9 @@ class MissionConfig:
     gust_window: float = 30.0  # s of the hold looked at
     gust_settle_time: float = 3.0  # s into CLIMB before its swing counts (the take-over from the hover)
     min_gust_span: float = 3.0  # s of samples needed; with fewer the margin is max_gust_standoff
+    # at the last VIEW waypoint the drone holds while the planner refines the plan from the views, at
+    # most this long; then it flies the plan as it was (a segmentation and a re-plan take < 1 s)
+    refine_timeout: float = 10.0  # s
     timeouts: Dict[str, float] = dataclasses.field(default_factory=lambda: dict(DEFAULT_TIMEOUTS))
 
     def validate(self) -> None:
@@ -93,6 +96,7 @@ class MissionConfig:
         require(self.gust_window > 0 and self.gust_settle_time >= 0, "gust_window",
                 "must be > 0 (gust_settle_time >= 0)")
         require(0.0 <= self.min_gust_span <= self.gust_window, "min_gust_span", "must be within 0..gust_window")
+        require(self.refine_timeout > 0, "refine_timeout", "must be > 0 s")
         for state, seconds in self.timeouts.items():
             require(state in DEFAULT_TIMEOUTS, f"timeouts.{state}",
                     f"not a state with a timeout ({', '.join(DEFAULT_TIMEOUTS)})")

@@ -15,12 +15,13 @@ from wind_turbine_inspection.report.run_folder import json_safe, write_bytes_ato
 
 
 class PhotoStore:
-    """`store.save(rgb, metadata)` -> the PNG's path, in <folder>/photos/."""
+    """`store.save(rgb, metadata)` -> the PNG's path, in <folder>/<subfolder>/ (photos/; the mission
+    keeps its close views for the rotor plane in views/)."""
 
-    def __init__(self, folder: os.PathLike, rotation_deg: int = 0):
+    def __init__(self, folder: os.PathLike, rotation_deg: int = 0, subfolder: str = "photos"):
         if rotation_deg % 90 != 0:
             raise ValueError(f"photo rotation must be a multiple of 90 degrees, got {rotation_deg}")
-        self.folder = Path(folder) / "photos"
+        self.folder = Path(folder) / subfolder
         self.folder.mkdir(parents=True, exist_ok=True)
         self.rotation = (rotation_deg // 90) % 4
         self.count = len(list(self.folder.glob("*.png")))  # a restarted mission appends, never overwrites
