@@ -47,6 +47,7 @@ def run_folder(folder: Path) -> Path:
                               "DETECT -> PLAN: 3", "PLAN -> INSPECT: plan", "INSPECT -> LAND: done",
                               "LAND -> DONE: landed"]):
         log.append("transition", text=text, t=5.0 * k)
+    log.append("refinement", success=True, message="rotor plane measured: yaw -1.4 deg from 2 blades", t=21.0)
     log.close()
     store = PhotoStore(folder)
     rng = np.random.default_rng(0)
@@ -84,7 +85,8 @@ def test_the_report_loads_with_every_image_in_a_real_browser(tmp_path):
         assert "Inspection report" in page.title
         text = page.find_element("tag name", "body").text
         for section in ("Summary", "Detection on the first frame", "Plan and flight", "Localisation", "Timeline",
-                        "Photos", "Hub", "Blade 0"):
+                        "Photos", "Hub", "Blade 0", "Rotor plane from the close views at the hub: plan refined "
+                        "(rotor plane measured: yaw -1.4 deg from 2 blades)"):
             assert section in text, f"the report lacks {section!r}"
         images = page.execute_script(
             "return Array.from(document.images).map(i => [i.alt, i.complete, i.naturalWidth]);")

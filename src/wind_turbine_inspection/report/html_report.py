@@ -3,8 +3,9 @@ with matplotlib and embedded (PNG data URIs), the photos as embedded thumbnails 
 full-size files beside the page.
 
 Sections: the summary figures, the detection on the first frame, the plan and the flown path in
-3D and in a frontal view, SLAM against ground truth on three axes with the RMSE, the state
-machine's timeline, and the photo gallery grouped by blade (hub, mid, tip) with each photo's pose.
+3D and in a frontal view (with what the close views at the hub measured of the rotor plane), SLAM
+against ground truth on three axes with the RMSE, the state machine's timeline, and the photo
+gallery grouped by blade (hub, mid, tip) with each photo's pose.
 """
 
 from __future__ import annotations
@@ -175,6 +176,13 @@ def write_report(folder: os.PathLike, world: Optional[dict] = None) -> Path:
     detection_html = (f'<img alt="detection on the first frame" src="{_thumbnail_uri(detection, 640)}">'
                       if detection.is_file() else "<p>No detection image was saved.</p>")
 
+    # the rotor plane measured from the close views at the hub, and whether the blades were re-planned
+    refinements = [e for e in read_mission_log(folder) if e.get("event") == "refinement"]
+    refinement_html = "".join(
+        f"<p>Rotor plane from the close views at the hub: <b>{'plan refined' if e.get('success') else 'not used'}"
+        f"</b> ({html.escape(str(e.get('message', '')))})</p>" for e in refinements) \
+        or "<p>The plan was not refined from close views.</p>"
+
     groups: Dict[str, List[str]] = {}
     for sidecar_path in sorted((folder / "photos").glob("*.json")):
         meta = json.loads(sidecar_path.read_text())
@@ -206,7 +214,7 @@ figure {{ margin: 0; width: 320px; }} figcaption {{ font-size: 0.8em; color: #55
 <h1>Wind turbine inspection: <span class="verdict">{verdict}</span></h1>
 <h2>Summary</h2><table>{rows}</table>
 <h2>Detection on the first frame</h2>{detection_html}
-<h2>Plan and flight</h2><img alt="plan and flown path" src="{plots['paths']}">
+<h2>Plan and flight</h2>{refinement_html}<img alt="plan and flown path" src="{plots['paths']}">
 <h2>Localisation</h2><img alt="SLAM against ground truth" src="{plots['slam']}">
 <h2>Timeline</h2><img alt="state machine timeline" src="{plots['timeline']}">
 <h2>Photos</h2>{gallery}
