@@ -187,6 +187,16 @@ def estimate_turbine(observation: Observation, camera: PinholeCamera, map_from_c
     blade_length = config.blade_length or (float(np.median(lengths)) if lengths else 0.0)
     if not blade_length > 0.0:
         raise ObservationError("no blade length: the detection gives none and planning.blade_length is 0")
+    return turbine_from_plane(hub, normal, angles, blade_length, config, uncertainty, n_blades)
+
+
+def turbine_from_plane(hub: Sequence[float], normal: Sequence[float], blade_angles: Sequence[float],
+                       blade_length: float, config: PlanningConfig, uncertainty: float,
+                       n_blades: int = 3) -> TurbineModel:
+    """The model of a rotor with its hub, plane (horizontal unit normal), blade angles (rad, in the
+    plane) and length: the parts a detection does not measure in the configured proportions. Also
+    what an InspectionPlan's fields (or a run folder's plan.yaml) give back as a model."""
+    hub, normal = np.asarray(hub, dtype=float), np.asarray(normal, dtype=float)
     hub_height = float(hub[2] - config.ground_z)
     scale = blade_length
     nacelle_length = config.nacelle_length_ratio * scale
@@ -197,7 +207,7 @@ def estimate_turbine(observation: Observation, camera: PinholeCamera, map_from_c
     try:
         return TurbineModel(
             hub_height=hub_height, blade_length=blade_length, facing_yaw=math.atan2(normal[1], normal[0]),
-            phase=fit_phase(angles, n_blades), base=tuple(float(v) for v in base), n_blades=n_blades,
+            phase=fit_phase(blade_angles, n_blades), base=tuple(float(v) for v in base), n_blades=n_blades,
             blade_root_chord=config.root_chord_ratio * scale, blade_tip_chord=config.tip_chord_ratio * scale,
             hub_radius=hub_radius, nacelle_length=nacelle_length, nacelle_width=nacelle_length / 2.0,
             nacelle_height=nacelle_length / 2.0, tower_base_radius=config.tower_radius_ratio * scale,
