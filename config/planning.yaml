@@ -34,8 +34,9 @@ rotor_plane_measurement:
   min_samples: 20
   width_tolerance: 1.3
   max_line_rms_px: 3.0
-  min_blades: 1              # axes; a single one must be well conditioned:
-  single_axis_min_strength: 0.15  # sin(its lean from vertical) x sin(its views' planes' angle)
+  min_blades: 2              # axes (1: one alone may fix the plane when well conditioned, by
+  single_axis_min_strength: 0.15  # sin(lean from vertical) x sin(views' planes' angle); not the default:
+                             # seed 10's flight measured one 14 deg off, docs/benchmarks.md)
   min_plane_angle_deg: 6.0
   max_residual_deg: 3.0
   max_in_plane_error_deg: 8.0

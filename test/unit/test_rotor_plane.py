@@ -275,21 +275,25 @@ def test_a_refinement_that_cannot_be_used_says_why_and_gives_no_plan():
 
 
 def test_one_leaning_axis_fixes_the_vertical_rotor_plane_a_vertical_one_does_not():
-    """Only one blade in view (the others lost to the frame's edges or the tower): an axis leaning
-    from vertical fixes the vertical plane through it; a near-vertical one cannot tell the yaw."""
+    """Only one blade in view (the others lost to the frame's edges or the tower). By default two
+    axes are needed; with `min_blades: 1` an axis leaning from vertical fixes the vertical plane
+    through it, and a near-vertical one cannot tell the yaw."""
     planned = model(0.0, 90.0)  # blade 0 straight up, blades 1 and 2 at 210 and 330 deg
     truth = facing(planned, model(12.0).normal, 0.0)
-    leaning = measure_rotor_plane(planned, CAMERA, views_around_hub_point(planned, truth, blades=[2]), CONFIG)
+    by_default = measure_rotor_plane(planned, CAMERA, views_around_hub_point(planned, truth, blades=[2]), CONFIG)
+    assert not by_default.ok and "1 blade axes triangulated, 2 needed" in by_default.reason
+    one = dataclasses.replace(CONFIG, min_blades=1)
+    leaning = measure_rotor_plane(planned, CAMERA, views_around_hub_point(planned, truth, blades=[2]), one)
     assert leaning.ok and leaning.blades == (2,), leaning.reason
     assert math.degrees(leaning.yaw_change) == pytest.approx(12.0, abs=1.5)
     # seen from beside the hub point the upright blade is triangulated well, but tells no yaw
     beside = ((0.0, 0.0), (-0.8, 0.0), (0.8, 0.0))
     upright = measure_rotor_plane(planned, CAMERA, views_around_hub_point(planned, truth, blades=[0], at=beside),
-                                  CONFIG)
+                                  one)
     assert not upright.ok and "0 deg from vertical" in upright.reason and "strength 0.00" in upright.reason, \
         upright.reason
     # the refined plan keeps the wider doubt of a single axis
-    config = PlanningConfig()
+    config = PlanningConfig(rotor_plane_measurement=one)
     home = tuple(planned.hub + planned.normal * 10.0)
     first = plan_inspection(planned, config, home=home)
     refined = refine_plan(first, config, home, CAMERA, views_around_hub_point(planned, truth, blades=[2]), 4,

@@ -37,8 +37,10 @@ class RotorPlaneMeasurementConfig:
     # conditioned: the yaw's error is the line's over sin(its lean from vertical) x sin(its planes'
     # angle), which must reach `single_axis_min_strength`, and it keeps a wider doubt
     # (bench/rotor_plane_closeup.py with the SLAM's pose errors: one axis of strength 0.08 measured
-    # 10 deg off, those of 0.15 or more 3.9 deg at most; docs/benchmarks.md)
-    min_blades: int = 1
+    # 10 deg off, those of 0.15 or more 3.9 deg at most; docs/benchmarks.md). Two by default: in
+    # random seed 10's flight the better of two discordant axes (strength 0.29) alone would have
+    # measured 14 deg off, where the bench's rendering measures it 1.5 deg off (not yet understood)
+    min_blades: int = 2
     single_axis_min_strength: float = 0.15
     # an axis counts when its views' planes meet at this angle or more (a blade along the step shows
     # no parallax; its axis's error goes as 1 / sin of it; near-vertical blades tell no yaw anyway)
