@@ -12,7 +12,8 @@ In flight the views are taken by a drone that tilts in the wind (the Bebop's cam
 so the image stays level but the pose the SLAM gives is the camera's, with its errors):
 `--tilt-deg S` renders each view with the camera's roll and pitch drawn from N(0, S), and
 `--pose-noise-m M --pose-noise-deg A` hands the measurement the camera poses with errors drawn from
-N(0, M) per axis and N(0, A) about each axis (seeded).
+N(0, M) per axis and N(0, A) about each axis (seeded). `--standoff-margin M` plans M m farther off,
+as the mission does for the gusts it measured (0.1-1 m): the views are taken that much farther.
 
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/rotor_plane_closeup.py --out .build/bench [--scenarios 40]
      [--tilt-deg 1 --pose-noise-m 0.02 --pose-noise-deg 0.3]
@@ -32,7 +33,13 @@ from wind_turbine_inspection.detection import load_detector_config
 from wind_turbine_inspection.detection.segmentation import segment
 from wind_turbine_inspection.drones import load_adapter
 from wind_turbine_inspection.geometry import Transform
-from wind_turbine_inspection.planning import Observation, estimate_turbine, load_planning_config, plan_inspection
+from wind_turbine_inspection.planning import (
+    Observation,
+    estimate_turbine,
+    load_planning_config,
+    plan_inspection,
+    with_standoff_margin,
+)
 from wind_turbine_inspection.planning.rotor_plane import CloseView, heading_change, measure_rotor_plane
 from wind_turbine_inspection.sim.detection_truth import detection_truth
 from wind_turbine_inspection.sim.render import SceneRenderer
@@ -53,14 +60,16 @@ def perturbed(pose: Transform, rng: np.random.Generator, metres: float, degrees:
     return pose @ error
 
 
-def measure(scenario, adapter, segmentation, rng=None, tilt_deg=0.0, noise_m=0.0, noise_deg=0.0) -> dict:
+def measure(scenario, adapter, segmentation, rng=None, tilt_deg=0.0, noise_m=0.0, noise_deg=0.0,
+            standoff_margin=0.0) -> dict:
     world = build_world(scenario)
     camera = scenario_camera(adapter.default_camera(), scenario.camera)
     position, yaw = detection_pose(world)
     pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
     truth = detection_truth(world.turbine, camera, pose)
     observation = Observation(tuple(truth.hub_uv), tuple(truth.blade_angles), tuple(truth.blade_lengths_px))
-    config = dataclasses.replace(load_planning_config(), distance_to_hub=scenario.start.distance_to_hub)
+    config = dataclasses.replace(with_standoff_margin(load_planning_config(), standoff_margin),
+                                 distance_to_hub=scenario.start.distance_to_hub)
     turbine = estimate_turbine(observation, camera, pose, config, takeoff_xy=world.takeoff.translation[:2])
     hub_waypoint = plan_inspection(turbine, config, home=position).waypoints[0]
     settings = config.rotor_plane_measurement
@@ -90,9 +99,12 @@ def main() -> int:
     parser.add_argument("--tilt-deg", type=float, default=0.0, help="the views' roll and pitch, N(0, S) deg")
     parser.add_argument("--pose-noise-m", type=float, default=0.0, help="the poses' position error, N(0, M) m")
     parser.add_argument("--pose-noise-deg", type=float, default=0.0, help="the poses' rotation error, N(0, A) deg")
+    parser.add_argument("--standoff-margin", type=float, default=0.0,
+                        help="plan M m farther off, as the mission does for its gusts (the views farther too)")
     args = parser.parse_args()
-    if args.scenarios < 0 or min(args.tilt_deg, args.pose_noise_m, args.pose_noise_deg) < 0:
-        print("rotor_plane_closeup: --scenarios, --tilt-deg and the pose noise must be >= 0", file=sys.stderr)
+    if args.scenarios < 0 or min(args.tilt_deg, args.pose_noise_m, args.pose_noise_deg, args.standoff_margin) < 0:
+        print("rotor_plane_closeup: --scenarios, --tilt-deg, the pose noise and the margin must be >= 0",
+              file=sys.stderr)
         return 2
     rng = np.random.default_rng(0)
     adapter = load_adapter("bebop2")
@@ -100,7 +112,8 @@ def main() -> int:
     scenarios = [load_scenario("paper_sim")] + [random_scenario(seed) for seed in range(1, args.scenarios + 1)]
     rows, started = [], time.monotonic()
     for k, scenario in enumerate(scenarios):
-        row = measure(scenario, adapter, segmentation, rng, args.tilt_deg, args.pose_noise_m, args.pose_noise_deg)
+        row = measure(scenario, adapter, segmentation, rng, args.tilt_deg, args.pose_noise_m, args.pose_noise_deg,
+                      args.standoff_margin)
         rows.append(row)
         after = "--" if row["measured_error_deg"] is None else f"{row['measured_error_deg']:+.2f}"
         print(f"  [{k + 1}/{len(scenarios)}, {time.monotonic() - started:.0f} s] {row['scenario']:10s} planned "
@@ -116,6 +129,7 @@ def main() -> int:
 
     beyond = [r for r in rows if abs(r["planned_error_deg"]) > 15.0]
     summary = {"scenarios": len(rows), "used": len(used), "tilt_deg": args.tilt_deg,
+               "standoff_margin_m": args.standoff_margin,
                "pose_noise_m": args.pose_noise_m, "pose_noise_deg": args.pose_noise_deg,
                "planned_error_deg": {"median": float(np.median(planned)), "max": float(planned.max())},
                "measured_error_deg": spread(used),
