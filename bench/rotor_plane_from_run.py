@@ -24,18 +24,18 @@ import numpy as np
 import yaml
 
 from wind_turbine_inspection.detection import load_detector_config
-from wind_turbine_inspection.detection.blade_axes import close_mask, measure_axis
+from wind_turbine_inspection.detection.blade_axes import close_mask
 from wind_turbine_inspection.detection.segmentation import segment
 from wind_turbine_inspection.drones import load_adapter
-from wind_turbine_inspection.geometry import PinholeCamera, Transform
+from wind_turbine_inspection.geometry import PinholeCamera, Transform, rotate_xy
 from wind_turbine_inspection.planning import load_planning_config
 from wind_turbine_inspection.planning.estimate import turbine_from_plane
 from wind_turbine_inspection.planning.rotor_plane import (
     CloseView,
     axis_from_planes,
     camera_tilt,
+    lines_in_view,
     measure_rotor_plane,
-    predict_axes,
     view_plane,
 )
 from wind_turbine_inspection.report.mission_log import read_mission_log
@@ -71,8 +71,7 @@ def main() -> int:
     normal = np.asarray(plan["rotor_normal"], dtype=float)
     if refinements and refinements[-1].get("success") and refinements[-1].get("yaw_change_deg") is not None:
         back = -math.radians(refinements[-1]["yaw_change_deg"])  # plan.yaml holds the refined rotor
-        c, s = math.cos(back), math.sin(back)
-        normal = np.array([c * normal[0] - s * normal[1], s * normal[0] + c * normal[1], 0.0])
+        normal = np.array([*rotate_xy(float(normal[0]), float(normal[1]), back), 0.0])
     turbine = turbine_from_plane(plan["hub"], normal, [math.radians(a) for a in plan["blade_angles_deg"]],
                                  float(plan["blade_length"]), config, math.radians(config.rotor_yaw_margin_deg))
     segmentation = load_detector_config(args.detection).segmentation
@@ -97,12 +96,9 @@ def main() -> int:
           f"blades at {', '.join(f'{math.degrees(a):.0f}' for a in turbine.blade_angles)} deg")
     lines = []
     for k, (view, mask) in enumerate(zip(views, masks)):
-        predictions = predict_axes(turbine, camera, view.camera_pose, settings.tower_exclusion_deg)
         seen = []
         drawn = cv2.cvtColor(mask, cv2.COLOR_GRAY2BGR)
-        for i, p in enumerate(predictions):
-            line = None if p is None else measure_axis(mask, p, settings.step_px, settings.min_samples,
-                                                      width_tolerance=settings.width_tolerance)
+        for i, (p, line) in enumerate(zip(*lines_in_view(turbine, camera, view, settings))):
             used = line is not None and line.rms_px <= settings.max_line_rms_px
             seen.append(line if used else None)
             if p is None:

@@ -133,6 +133,18 @@ def horizontal_normal(directions: np.ndarray, weights: np.ndarray, near: np.ndar
     return n if n @ near >= 0 else -n
 
 
+def lines_in_view(turbine: TurbineModel, camera: PinholeCamera, view: CloseView,
+                  config: RotorPlaneMeasurementConfig) -> Tuple[List[Optional[AxisPrediction]],
+                                                                List[Optional[ImageLine]]]:
+    """Per blade, where the model predicts its axis in the view and the line found near it (None:
+    not predicted, or no line), before the lines' rms is checked."""
+    mask = close_mask(view.mask, config.close_px)
+    predictions = predict_axes(turbine, camera, view.camera_pose, config.tower_exclusion_deg)
+    return predictions, [None if p is None else measure_axis(mask, p, config.step_px, config.min_samples,
+                                                             width_tolerance=config.width_tolerance)
+                         for p in predictions]
+
+
 def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Sequence[CloseView],
                         config: RotorPlaneMeasurementConfig) -> RotorPlaneMeasurement:
     """The rotor plane from two close views of the modelled turbine (see the module's docstring)."""
@@ -148,10 +160,7 @@ def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Seq
         if view.mask.shape[:2] != (camera.height, camera.width):
             return RotorPlaneMeasurement(False, f"a mask of {view.mask.shape[1]} x {view.mask.shape[0]} for a "
                                                 f"{camera.width} x {camera.height} camera")
-        mask = close_mask(view.mask, config.close_px)
-        predictions = predict_axes(turbine, camera, view.camera_pose, config.tower_exclusion_deg)
-        seen = [None if p is None else measure_axis(mask, p, config.step_px, config.min_samples,
-                                                    width_tolerance=config.width_tolerance) for p in predictions]
+        _, seen = lines_in_view(turbine, camera, view, config)
         lines.append([line if line is not None and line.rms_px <= config.max_line_rms_px else None for line in seen])
     directions, weights, blades = [], [], []
     min_sin = math.sin(math.radians(config.min_plane_angle_deg))
