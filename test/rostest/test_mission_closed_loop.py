@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The whole inspection closed loop (issue 8): the mission ends DONE without an abort reason, every
-waypoint of the published plan is reached, photos are taken, the plan is refined once from the
-three close views at the hub, and the drone never came nearer the true turbine than the planner's
+waypoint of the plan flown (/inspection/plan) is reached, photos are taken, the plan is refined
+once from the three close views at the hub, and the drone never came nearer the true turbine than the planner's
 minimum clearance (ground truth from the simulator)."""
 
 import json
@@ -27,9 +27,10 @@ class TestMissionClosedLoop(unittest.TestCase):
         world = json.loads(rospy.wait_for_message("/sim/turbine", String, timeout=60).data)
         turbine = turbine_from_description(world)
         ground_z = world["takeoff"]["xyz"][2]
-        states, plans, positions = [], [], []
+        states, plans, flown, positions = [], [], [], []
         rospy.Subscriber("/inspection/state", MissionState, lambda m: states.append(m))
         rospy.Subscriber("/planner/plan", InspectionPlan, lambda m: plans.append(m))
+        rospy.Subscriber("/inspection/plan", InspectionPlan, lambda m: flown.append(m))
 
         def on_truth(msg):
             p = msg.pose.pose.position
@@ -49,8 +50,11 @@ class TestMissionClosedLoop(unittest.TestCase):
         end = [e for e in events if e["event"] == "end"][-1]
         self.assertIsNone(end.get("abort_reason"), end)
         self.assertTrue(plans, "no plan was published")
+        # the mission says what it flies: the first plan, then the refined one (the planner's last)
+        self.assertEqual(len(flown), 2, "/inspection/plan should carry the first plan and the refined one")
+        self.assertEqual(flown[-1].waypoints, plans[-1].waypoints)
         reached = [e for e in events if e["event"] == "waypoint_reached"]
-        self.assertEqual(len(reached), len(plans[-1].waypoints), "not every waypoint was reached")
+        self.assertEqual(len(reached), len(flown[-1].waypoints), "not every waypoint was reached")
         self.assertTrue([e for e in events if e["event"] == "photo"], "no photo was taken")
         # the rotor plane measured from the close views and the blades re-planned on it, once
         refinements = [e for e in events if e["event"] == "refinement"]
@@ -60,6 +64,7 @@ class TestMissionClosedLoop(unittest.TestCase):
         self.assertEqual(len(views), 3)
         for view in views:  # each kept in views/ for the measurement to be run again offline
             self.assertTrue(os.path.isfile(os.path.join(output_dir, "views", view["file"])), view)
+            self.assertTrue(view["camera_info"]["frame_id"], view)  # the camera it was taken with
         clearance = float(np.min(turbine.distance(np.asarray(positions))))
         limit = load_planning_config().min_clearance
         self.assertGreaterEqual(clearance, limit, f"came within {clearance:.2f} m of the turbine")
