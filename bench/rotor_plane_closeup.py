@@ -13,7 +13,9 @@ so the image stays level but the pose the SLAM gives is the camera's, with its e
 `--tilt-deg S` renders each view with the camera's roll and pitch drawn from N(0, S), and
 `--pose-noise-m M --pose-noise-deg A` hands the measurement the camera poses with errors drawn from
 N(0, M) per axis and N(0, A) about each axis (seeded). `--standoff-margin M` plans M m farther off,
-as the mission does for the gusts it measured (0.1-1 m): the views are taken that much farther.
+as the mission does for the gusts it measured (0.1-1 m): the views are taken that much farther
+(and spread as much, `spread_views_with_distance`). `--set NAME=VALUE` (repeatable) changes one of
+planning.yaml's `rotor_plane_measurement` settings, VALUE in YAML (`--set "views=[[0,0],[0,-1],[0,1]]"`).
 
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/rotor_plane_closeup.py --out .build/bench [--scenarios 40]
      [--tilt-deg 1 --pose-noise-m 0.02 --pose-noise-deg 0.3]
@@ -28,6 +30,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from wind_turbine_inspection.detection import load_detector_config
 from wind_turbine_inspection.detection.segmentation import segment
@@ -60,15 +63,34 @@ def perturbed(pose: Transform, rng: np.random.Generator, metres: float, degrees:
     return pose @ error
 
 
+def planning_config(settings: dict):
+    """planning.yaml with `settings` of its rotor_plane_measurement replaced; ValueError naming what
+    is wrong."""
+    config = load_planning_config()
+    names = {f.name for f in dataclasses.fields(config.rotor_plane_measurement)}
+    unknown = sorted(set(settings) - names)
+    if unknown:
+        raise ValueError(f"no rotor_plane_measurement setting {', '.join(unknown)} "
+                         f"(there are: {', '.join(sorted(names))})")
+    if "views" in settings:
+        settings = {**settings, "views": tuple(tuple(float(v) for v in view) for view in settings["views"])}
+    measurement = dataclasses.replace(config.rotor_plane_measurement, **settings)
+    try:
+        measurement.validate()
+    except Exception as err:  # schema's ConfigError, or a value of the wrong type
+        raise ValueError(str(err)) from err
+    return dataclasses.replace(config, rotor_plane_measurement=measurement)
+
+
 def measure(scenario, adapter, segmentation, rng=None, tilt_deg=0.0, noise_m=0.0, noise_deg=0.0,
-            standoff_margin=0.0) -> dict:
+            standoff_margin=0.0, settings=None) -> dict:
     world = build_world(scenario)
     camera = scenario_camera(adapter.default_camera(), scenario.camera)
     position, yaw = detection_pose(world)
     pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
     truth = detection_truth(world.turbine, camera, pose)
     observation = Observation(tuple(truth.hub_uv), tuple(truth.blade_angles), tuple(truth.blade_lengths_px))
-    config = dataclasses.replace(with_standoff_margin(load_planning_config(), standoff_margin),
+    config = dataclasses.replace(with_standoff_margin(planning_config(settings or {}), standoff_margin),
                                  distance_to_hub=scenario.start.distance_to_hub)
     turbine = estimate_turbine(observation, camera, pose, config, takeoff_xy=world.takeoff.translation[:2])
     hub_waypoint = plan_inspection(turbine, config, home=position).waypoints[0]
@@ -89,6 +111,7 @@ def measure(scenario, adapter, segmentation, rng=None, tilt_deg=0.0, noise_m=0.0
     result = measure_rotor_plane(turbine, camera, views, settings)
     return {"scenario": scenario.name, "planned_error_deg": yaw_between(turbine.normal, world.turbine.normal),
             "ok": result.ok, "reason": result.reason, "blades": list(result.blades),
+            "strength": None if math.isnan(result.strength) else round(result.strength, 3),
             "measured_error_deg": None if result.normal is None else yaw_between(result.normal, world.turbine.normal)}
 
 
@@ -101,7 +124,24 @@ def main() -> int:
     parser.add_argument("--pose-noise-deg", type=float, default=0.0, help="the poses' rotation error, N(0, A) deg")
     parser.add_argument("--standoff-margin", type=float, default=0.0,
                         help="plan M m farther off, as the mission does for its gusts (the views farther too)")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="a rotor_plane_measurement setting, VALUE in YAML (repeatable)")
     args = parser.parse_args()
+    settings = {}
+    for item in args.set:
+        name, equals, value = item.partition("=")
+        try:
+            if not equals:
+                raise ValueError("expected NAME=VALUE")
+            settings[name.strip()] = yaml.safe_load(value)
+        except (ValueError, yaml.YAMLError) as err:
+            print(f"rotor_plane_closeup: --set {item!r}: {err}", file=sys.stderr)
+            return 2
+    try:
+        planning_config(settings)
+    except (ValueError, TypeError) as err:
+        print(f"rotor_plane_closeup: --set: {err}", file=sys.stderr)
+        return 2
     if args.scenarios < 0 or min(args.tilt_deg, args.pose_noise_m, args.pose_noise_deg, args.standoff_margin) < 0:
         print("rotor_plane_closeup: --scenarios, --tilt-deg, the pose noise and the margin must be >= 0",
               file=sys.stderr)
@@ -113,7 +153,7 @@ def main() -> int:
     rows, started = [], time.monotonic()
     for k, scenario in enumerate(scenarios):
         row = measure(scenario, adapter, segmentation, rng, args.tilt_deg, args.pose_noise_m, args.pose_noise_deg,
-                      args.standoff_margin)
+                      args.standoff_margin, settings)
         rows.append(row)
         after = "--" if row["measured_error_deg"] is None else f"{row['measured_error_deg']:+.2f}"
         print(f"  [{k + 1}/{len(scenarios)}, {time.monotonic() - started:.0f} s] {row['scenario']:10s} planned "
@@ -129,7 +169,7 @@ def main() -> int:
 
     beyond = [r for r in rows if abs(r["planned_error_deg"]) > 15.0]
     summary = {"scenarios": len(rows), "used": len(used), "tilt_deg": args.tilt_deg,
-               "standoff_margin_m": args.standoff_margin,
+               "standoff_margin_m": args.standoff_margin, "settings": settings,
                "pose_noise_m": args.pose_noise_m, "pose_noise_deg": args.pose_noise_deg,
                "planned_error_deg": {"median": float(np.median(planned)), "max": float(planned.max())},
                "measured_error_deg": spread(used),

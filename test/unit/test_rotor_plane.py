@@ -21,6 +21,7 @@ from wind_turbine_inspection.planning.rotor_plane import (
     facing,
     measure_rotor_plane,
     predict_axes,
+    yaw_strength,
 )
 from wind_turbine_inspection.schema import ConfigError, from_mapping
 
@@ -82,6 +83,15 @@ def test_two_planes_meet_in_their_common_line():
     assert spread == pytest.approx(math.sin(0.2), rel=1e-6)
 
 
+def test_the_yaw_strength_adds_leaning_well_triangulated_axes():
+    assert yaw_strength(np.array([[0.0, 0.0, 1.0]]), np.array([0.9])) == pytest.approx(0.0)  # vertical: no yaw
+    assert yaw_strength(np.array([[1.0, 0.0, 0.0]]), np.array([0.3])) == pytest.approx(0.3)
+    leaning = [math.sin(0.5), 0.0, math.cos(0.5)]
+    assert yaw_strength(np.array([leaning]), np.array([0.2])) == pytest.approx(math.sin(0.5) * 0.2)
+    assert yaw_strength(np.array([[1.0, 0.0, 0.0], leaning]), np.array([0.3, 0.2])) == pytest.approx(
+        math.hypot(0.3, math.sin(0.5) * 0.2))
+
+
 CAMERA = load_adapter("bebop2").default_camera()
 MOUNT = load_adapter("bebop2").camera_mount()
 
@@ -128,6 +138,7 @@ def test_a_rotor_yawed_from_the_plans_plane_is_measured(yaw_deg, phase_deg):
     assert result.ok, result.reason
     assert len(result.blades) >= 2
     assert math.degrees(result.yaw_change) == pytest.approx(yaw_deg, abs=1.0)
+    assert result.strength > 0.1 and f"strength {result.strength:.2f}" in result.reason
     assert abs(result.normal[2]) < 1e-12 and np.linalg.norm(result.normal) == pytest.approx(1.0)
 
 
@@ -235,7 +246,7 @@ def test_the_measurements_settings_are_checked():
 def test_a_refined_plan_faces_the_measured_rotor_and_keeps_its_standoff():
     """planning/refinement.py: the first plan faces the line of sight, the rotor is yawed 14 deg. From
     the close views the refined plan keeps the hub and views flown, turns the blades' points to the
-    measured plane with its 4 deg doubt, and every blade point keeps the standoff from the true rotor."""
+    measured plane with its 5 deg doubt, and every blade point keeps the standoff from the true rotor."""
     planned = model(0.0, 90.0)
     truth = facing(planned, model(14.0).normal, 0.0)
     config = PlanningConfig()
@@ -248,7 +259,8 @@ def test_a_refined_plan_faces_the_measured_rotor_and_keeps_its_standoff():
     # within the doubt the refined plan keeps (this drawing: 12.9 deg)
     assert math.degrees(result.measurement.yaw_change) == pytest.approx(14.0, abs=2.0)
     assert result.plan.waypoints[:resume] == first.waypoints[:resume]
-    assert math.degrees(result.plan.turbine.facing_uncertainty) == pytest.approx(4.0)
+    assert math.degrees(result.plan.turbine.facing_uncertainty) == pytest.approx(
+        config.rotor_plane_measurement.measured_yaw_margin_deg)
     blade_points = np.array([w.position for w in result.plan.waypoints[resume:]
                              if w.kind in (WaypointKind.BLADE_MID, WaypointKind.BLADE_TIP)])
     assert len(blade_points) == 6

@@ -57,6 +57,7 @@ class RotorPlaneMeasurement:
     yaw_change: float = 0.0  # rad, measured facing - the model's
     blades: Tuple[int, ...] = ()  # the blades measured
     residual_deg: float = math.nan  # the largest axis's angle out of the fitted plane
+    strength: float = math.nan  # how well the axes fix the yaw (yaw_strength): its error goes as 1 / it
 
 
 def predict_axes(turbine: TurbineModel, camera: PinholeCamera, camera_pose: Transform,
@@ -125,6 +126,16 @@ def heading_change(a: np.ndarray, b: np.ndarray) -> float:
     return math.atan2(float(np.cross(a, b)[2]), float(np.dot(a, b)))
 
 
+def yaw_strength(directions: np.ndarray, plane_sines: np.ndarray) -> float:
+    """How well axes fix the rotor's yaw: sqrt(sum sin^2(lean_i) sin^2(planes' angle_i)). An axis's
+    error out of the rotor plane goes as 1 / sin(its planes' angle), and turns the yaw the more the
+    more it leans from vertical (a vertical axis lies in every vertical plane), so the fitted yaw's
+    standard error is the lines' own over this (one axis: the single-axis strength)."""
+    d = np.asarray(directions, dtype=float)
+    lean_sines = np.sqrt(np.clip(1.0 - (d @ UP) ** 2, 0.0, 1.0))
+    return float(np.sqrt(np.sum((lean_sines * np.asarray(plane_sines, dtype=float)) ** 2)))
+
+
 def horizontal_normal(directions: np.ndarray, weights: np.ndarray, near: np.ndarray) -> np.ndarray:
     """The horizontal unit vector minimising sum w (n . d)^2 over the axes' directions, on `near`'s side."""
     d = np.asarray(directions, dtype=float)[:, :2] * np.asarray(weights, dtype=float)[:, None]  # w^2: inverse variance
@@ -181,23 +192,26 @@ def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Seq
         return RotorPlaneMeasurement(False, f"{len(blades)} blade axes triangulated, {config.min_blades} needed",
                                      blades=tuple(blades))
     directions, weights = np.array(directions), np.array(weights)
+    strength = yaw_strength(directions, weights)  # weights: the sines of the planes' angles
     if len(blades) == 1:
         lean = math.acos(min(1.0, abs(float(directions[0] @ UP))))
-        strength = math.sin(lean) * float(weights[0])  # weights: the sine of the planes' angle
         if strength < config.single_axis_min_strength:
             return RotorPlaneMeasurement(False, f"one blade axis, {math.degrees(lean):.0f} deg from vertical and "
                                                 f"from planes {math.degrees(math.asin(weights[0])):.0f} deg apart: "
                                                 f"strength {strength:.2f}, a single one needs "
-                                                f"{config.single_axis_min_strength:g}", blades=tuple(blades))
+                                                f"{config.single_axis_min_strength:g}", blades=tuple(blades),
+                                         strength=strength)
     normal = horizontal_normal(directions, weights, turbine.normal)
     residual = float(np.degrees(np.max(np.abs(np.arcsin(np.clip(directions @ normal, -1.0, 1.0))))))
     yaw_change = heading_change(turbine.normal, normal)
-    summary = f"yaw {math.degrees(yaw_change):+.1f} deg from {len(blades)} blades (residual {residual:.1f} deg)"
+    summary = (f"yaw {math.degrees(yaw_change):+.1f} deg from {len(blades)} blades (residual {residual:.1f} deg, "
+               f"strength {strength:.2f})")
     if residual > config.max_residual_deg:
         return RotorPlaneMeasurement(False, f"the axes are not coplanar: {summary}", blades=tuple(blades),
-                                     residual_deg=residual)
+                                     residual_deg=residual, strength=strength)
     if abs(math.degrees(yaw_change)) > config.max_yaw_change_deg:
-        return RotorPlaneMeasurement(False, f"implausible: {summary}", blades=tuple(blades), residual_deg=residual)
+        return RotorPlaneMeasurement(False, f"implausible: {summary}", blades=tuple(blades), residual_deg=residual,
+                                     strength=strength)
     right = np.cross(-normal, UP)
     for i, axis in zip(blades, directions):
         measured = math.atan2(float(axis @ UP), float(axis @ right))
@@ -206,8 +220,8 @@ def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Seq
         if error > math.radians(config.max_in_plane_error_deg):
             return RotorPlaneMeasurement(False, f"blade {i} measured {math.degrees(error):.1f} deg from its "
                                                 f"predicted direction: {summary}", blades=tuple(blades),
-                                         residual_deg=residual)
-    return RotorPlaneMeasurement(True, summary, normal, yaw_change, tuple(blades), residual)
+                                         residual_deg=residual, strength=strength)
+    return RotorPlaneMeasurement(True, summary, normal, yaw_change, tuple(blades), residual, strength)
 
 
 def facing(turbine: TurbineModel, normal: np.ndarray, uncertainty: float) -> TurbineModel:
