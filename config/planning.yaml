@@ -29,6 +29,7 @@ min_clearance: 1.5         # m from the modelled turbine, at waypoints and along
 rotor_plane_measurement:
   fly: true                  # false: the paper's pattern, flown as first planned
   views: [[0.0, 0.0], [0.0, -0.8], [0.0, 0.8]]  # (right, up) m from the hub waypoint
+  spread_views_with_distance: true  # a plan farther off for the gusts spreads the views as much
   close_px: 5
   step_px: 4.0
   min_samples: 20
@@ -43,5 +44,5 @@ rotor_plane_measurement:
   max_yaw_change_deg: 30.0
   tower_exclusion_deg: 8.0
   max_view_tilt_deg: 1.5     # a view from a camera tilted more than this is not used
-  measured_yaw_margin_deg: 4.0  # the re-planned pattern's doubt about the measured plane ...
+  measured_yaw_margin_deg: 5.0  # the re-planned pattern's doubt about the measured plane ...
   single_axis_yaw_margin_deg: 6.0  # ... and about one measured from a single blade's axis

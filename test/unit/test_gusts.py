@@ -1,7 +1,9 @@
 """The gusts' swing about a held position and the standoff margin it asks of the planner."""
 
+import dataclasses
 import math
 
+import numpy as np
 import pytest
 
 from wind_turbine_inspection.control.gusts import GustMeter, standoff_margin
@@ -42,3 +44,14 @@ def test_the_planner_stands_farther_off_by_the_margin_up_to_its_cap():
     for bad in (-0.1, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="standoff margin"):
             with_standoff_margin(config, bad)
+
+
+def test_farther_off_the_close_views_spread_as_much_unless_told_not_to():
+    config = load_planning_config()
+    views = config.rotor_plane_measurement.views
+    farther = with_standoff_margin(config, 1.5).rotor_plane_measurement.views
+    scale = (config.standoff + 1.5) / config.standoff
+    assert np.allclose(farther, np.asarray(views) * scale)  # the planes through each axis as far apart
+    fixed = dataclasses.replace(config, rotor_plane_measurement=dataclasses.replace(
+        config.rotor_plane_measurement, spread_views_with_distance=False))
+    assert with_standoff_margin(fixed, 1.5).rotor_plane_measurement.views == views

@@ -27,6 +27,12 @@ class RotorPlaneMeasurementConfig:
     # triangulated from the views it shows in (bench/rotor_plane_closeup.py: views at -0.6 and +0.6
     # only, 13 of 41 measured; these three, 30: docs/benchmarks.md)
     views: Tuple[Tuple[float, float], ...] = ((0.0, 0.0), (0.0, -0.8), (0.0, 0.8))
+    # the views as given are for the standoff; a plan that stands farther off for the gusts
+    # (with_standoff_margin) spreads them in proportion, so that each axis is seen from planes as far
+    # apart: their angle shrinks with the distance and an axis's error grows as 1 / its sine (the bench
+    # with the views 1 m farther off and the pose errors: 7.6 deg worst with the views as given, 4.1
+    # spread; docs/benchmarks.md)
+    spread_views_with_distance: bool = True
     close_px: int = 5  # the mask's holes closed before the cross-sections
     step_px: float = 4.0  # between cross-sections
     min_samples: int = 20  # cross-sections that must show the blade
@@ -39,7 +45,8 @@ class RotorPlaneMeasurementConfig:
     # (bench/rotor_plane_closeup.py with the SLAM's pose errors: one axis of strength 0.08 measured
     # 10 deg off, those of 0.15 or more 3.9 deg at most; docs/benchmarks.md). Two by default: in
     # random seed 10's flight the better of two discordant axes (strength 0.29) alone would have
-    # measured 14 deg off, where the bench's rendering measures it 1.5 deg off (not yet understood)
+    # measured 14 deg off (its views stood 0.6-1 m farther off for the gusts, not yet spread; the
+    # bench's rendering at the flight's view poses fails the same way: docs/benchmarks.md)
     min_blades: int = 2
     single_axis_min_strength: float = 0.15
     # an axis counts when its views' planes meet at this angle or more (a blade along the step shows
@@ -54,8 +61,11 @@ class RotorPlaneMeasurementConfig:
     # understood; the Bebop's stabilised camera stays level, the AR.Drone's tilts with the body)
     max_view_tilt_deg: float = 1.5
     # the doubt a measured plane keeps (facing_uncertainty of the re-planned pattern): the worst used
-    # measurement on 101 scenarios was 2.87 deg off, 3.15 with the SLAM's pose errors added
-    measured_yaw_margin_deg: float = 4.0
+    # measurement on 101 scenarios was 2.87 deg off, 3.34 with the SLAM's pose errors added; with the
+    # views 0.5-1 m farther off for the gusts (spread), 3.72 and 4.15 with pose errors of the flights'
+    # size (bench/rotor_plane_closeup.py; with larger pose errors 1-2 of 70-81 a run went 5.0-6.2 deg
+    # off: docs/benchmarks.md)
+    measured_yaw_margin_deg: float = 5.0
     single_axis_yaw_margin_deg: float = 6.0  # ... and one measured from a single axis
 
     def validate(self) -> None:
@@ -149,11 +159,17 @@ def load_planning_config(name_or_path: Optional[Union[str, os.PathLike]] = None)
 
 def with_standoff_margin(config: PlanningConfig, margin: float) -> PlanningConfig:
     """The configuration with its standoff `margin` m larger (the mission's margin for its gusts),
-    the margin capped at `max_standoff_margin`; ValueError for a negative or non-finite margin."""
+    the margin capped at `max_standoff_margin`, and the close views spread as much farther apart
+    (`spread_views_with_distance`); ValueError for a negative or non-finite margin."""
     margin = float(margin)
     if not math.isfinite(margin) or margin < 0.0:
         raise ValueError(f"the standoff margin must be a finite number of metres >= 0, got {margin!r}")
     margin = min(margin, config.max_standoff_margin)
     if margin == 0.0:
         return config
-    return dataclasses.replace(config, standoff=config.standoff + margin)
+    measurement = config.rotor_plane_measurement
+    if measurement.spread_views_with_distance:
+        scale = (config.standoff + margin) / config.standoff
+        views = tuple((right * scale, up * scale) for right, up in measurement.views)
+        measurement = dataclasses.replace(measurement, views=views)
+    return dataclasses.replace(config, standoff=config.standoff + margin, rotor_plane_measurement=measurement)
