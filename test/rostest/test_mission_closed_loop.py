@@ -12,7 +12,7 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import Odometry, Path
 from std_msgs.msg import String
 
 from wind_turbine_inspection.evaluation.mission_evaluation import turbine_from_description
@@ -27,10 +27,11 @@ class TestMissionClosedLoop(unittest.TestCase):
         world = json.loads(rospy.wait_for_message("/sim/turbine", String, timeout=60).data)
         turbine = turbine_from_description(world)
         ground_z = world["takeoff"]["xyz"][2]
-        states, plans, flown, positions = [], [], [], []
+        states, plans, flown, paths, positions = [], [], [], [], []
         rospy.Subscriber("/inspection/state", MissionState, lambda m: states.append(m))
         rospy.Subscriber("/planner/plan", InspectionPlan, lambda m: plans.append(m))
         rospy.Subscriber("/inspection/plan", InspectionPlan, lambda m: flown.append(m))
+        rospy.Subscriber("/inspection/path", Path, lambda m: paths.append(m))
 
         def on_truth(msg):
             p = msg.pose.pose.position
@@ -53,6 +54,8 @@ class TestMissionClosedLoop(unittest.TestCase):
         # the mission says what it flies: the first plan, then the refined one (the planner's last)
         self.assertEqual(len(flown), 2, "/inspection/plan should carry the first plan and the refined one")
         self.assertEqual(flown[-1].waypoints, plans[-1].waypoints)
+        self.assertEqual([p.pose.position for p in paths[-1].poses],
+                         [w.pose.position for w in flown[-1].waypoints])  # rviz's line of it
         reached = [e for e in events if e["event"] == "waypoint_reached"]
         self.assertEqual(len(reached), len(flown[-1].waypoints), "not every waypoint was reached")
         self.assertTrue([e for e in events if e["event"] == "photo"], "no photo was taken")

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """rviz/inspection.rviz in a real rviz under Xvfb: the test publishes one message of every displayed
-type (TF, plan markers and path, flown path, map points, mission state text, camera image), takes a
+type (TF, plan markers and path, the mission's plan, flown path, map points, mission state text, camera image), takes a
 screenshot, and asserts that rviz stayed up and drew our data (the colours only our messages use).
 The screenshot is kept as a test artefact."""
 
@@ -25,6 +25,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 RED = (255, 0, 0)  # hub marker, 3D view
 MAGENTA = (255, 0, 255)  # camera image, image panel
+GREEN = (0, 255, 0)  # the plan the mission flies (/inspection/path), 3D view
 
 
 def start_xvfb():
@@ -136,6 +137,7 @@ class TestRvizDisplay(unittest.TestCase):
                               transform("base_link", "camera_optical", (0.1, 0, 0), (-0.5, 0.5, -0.5, 0.5))])
         markers = rospy.Publisher("/planner/markers", MarkerArray, queue_size=1, latch=True)
         plan = rospy.Publisher("/planner/path", Path, queue_size=1, latch=True)
+        mission_plan = rospy.Publisher("/inspection/path", Path, queue_size=1, latch=True)
         flown = rospy.Publisher("/slam/path", Path, queue_size=1, latch=True)
         cloud = rospy.Publisher("/slam/map_points", PointCloud2, queue_size=1, latch=True)
         state = rospy.Publisher("/inspection/state_marker", Marker, queue_size=1, latch=True)
@@ -143,7 +145,7 @@ class TestRvizDisplay(unittest.TestCase):
         rng = np.random.default_rng(1)
         points = np.column_stack([np.full(300, 10.5), rng.uniform(-4, 4, 300), rng.uniform(1, 9, 300)])
 
-        red = magenta = 0
+        red = magenta = green = 0
         frame = None
         deadline = time.monotonic() + 120.0
         while time.monotonic() < deadline:
@@ -151,6 +153,7 @@ class TestRvizDisplay(unittest.TestCase):
             stamp = rospy.Time.now()
             markers.publish(plan_markers(stamp))
             plan.publish(path(stamp, [(0, 0, 1.5), (7, 0, 5), (7, 0, 9), (7, 3, 3), (7, 0, 5)]))
+            mission_plan.publish(path(stamp, [(0, 0, 1.5), (7, 0.5, 5), (7, 0.5, 9), (7, -3, 3), (0, 0, 1.5)]))
             flown.publish(path(stamp, [(0, 0, 1.5), (3, 0.2, 3), (6, -0.2, 4.8)]))
             cloud.publish(point_cloud2.create_cloud_xyz32(Header(stamp=stamp, frame_id="map"), points.tolist()))
             state.publish(state_text(stamp))
@@ -161,12 +164,14 @@ class TestRvizDisplay(unittest.TestCase):
             self.assertEqual(grab.returncode, 0, f"screenshot failed: {grab.stderr}")
             frame = cv2.cvtColor(cv2.imread(shot, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
             red, magenta = count_colour(frame, RED), count_colour(frame, MAGENTA)
-            if red > 200 and magenta > 2000:
+            green = count_colour(frame, GREEN, tolerance=60)
+            if red > 200 and magenta > 2000 and green > 100:
                 break
         self.assertIsNotNone(frame, "no screenshot was taken")
         self.assertIsNone(self.rviz.poll(), "rviz did not stay up")
         self.assertGreater(red, 200, f"the 3D view does not show the hub marker (red pixels: {red}); see {shot}")
         self.assertGreater(magenta, 2000, f"the image panel does not show the camera image ({magenta}); see {shot}")
+        self.assertGreater(green, 100, f"the 3D view does not show the plan flown ({green} green pixels); see {shot}")
         # more than our two colours and the background: the grid, paths and text were drawn too
         distinct = len(np.unique((frame // 32).reshape(-1, 3), axis=0))
         self.assertGreater(distinct, 8, f"the screenshot is nearly uniform ({distinct} colour bins)")

@@ -3,7 +3,7 @@ numbered waypoint arrows, the standoff surface, the clearance envelope)."""
 
 from __future__ import annotations
 
-from typing import Tuple
+from typing import Sequence, Tuple
 
 import numpy as np
 from geometry_msgs.msg import Point, PoseStamped, Quaternion, Vector3
@@ -58,9 +58,14 @@ def waypoints_from_msg(msg: InspectionPlan) -> Tuple[PlannedWaypoint, ...]:
 
 
 def path_msg(plan: Plan, stamp, frame_id: str = "map") -> Path:
+    return waypoints_path(plan.waypoints, stamp, frame_id)
+
+
+def waypoints_path(waypoints: Sequence[PlannedWaypoint], stamp, frame_id: str = "map") -> Path:
+    """The waypoints as a nav_msgs/Path (rviz draws it)."""
     header = Header(stamp=stamp, frame_id=frame_id)
     path = Path(header=header)
-    for w in plan.waypoints:
+    for w in waypoints:
         pose = PoseStamped(header=header)
         pose.pose.position = _point(w.position)
         pose.pose.orientation = _quaternion(w.yaw)
