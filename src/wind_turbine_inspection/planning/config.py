@@ -57,8 +57,9 @@ class RotorPlaneMeasurementConfig:
     max_yaw_change_deg: float = 30.0  # more than the start's geometry allows: something else was measured
     tower_exclusion_deg: float = 8.0  # blades this near the tower's image direction are not measured
     # a camera tilted more than this from level (roll or pitch) when a view was taken: the view is not
-    # used (bench/rotor_plane_closeup.py --tilt-deg 2 took three of 41 rotors 3-9.5 deg off, not yet
-    # understood; the Bebop's stabilised camera stays level, the AR.Drone's tilts with the body)
+    # used (bench/rotor_plane_closeup.py --tilt-deg 2: tilted views alone measured within 2.2 deg, but
+    # their lines agree less, and with the pose errors added three of 31 were taken 3-9.5 deg off;
+    # the Bebop's stabilised camera stays level, the AR.Drone's tilts with the body)
     max_view_tilt_deg: float = 1.5
     # the doubt a measured plane keeps (facing_uncertainty of the re-planned pattern): the worst used
     # measurement on 101 scenarios was 2.87 deg off, 3.34 with the SLAM's pose errors added; with the

@@ -24,8 +24,9 @@ check says why and leaves the plan as it is; bench/rotor_plane_closeup.py measur
 happens and how far off the ones that pass are (docs/benchmarks.md).
 
 A view whose camera was tilted more than `max_view_tilt_deg` from level is left out (tilted views
-were measured wrong in the bench, not yet understood). In flight: the plan's VIEW waypoints
-(plan.py), the planner's /planner/refine_rotor_plane service, `continued_plan` (docs/planning.md).
+agree less, and with the pose errors some were taken several degrees off in the bench). In
+flight: the plan's VIEW waypoints (plan.py), the planner's /planner/refine_rotor_plane service,
+`continued_plan` (docs/planning.md).
 """
 
 from __future__ import annotations
