@@ -29,9 +29,9 @@ class RotorPlaneMeasurementConfig:
     views: Tuple[Tuple[float, float], ...] = ((0.0, 0.0), (0.0, -0.8), (0.0, 0.8))
     # the views as given are for the standoff; a plan that stands farther off for the gusts
     # (with_standoff_margin) spreads them in proportion, so that each axis is seen from planes as far
-    # apart: their angle shrinks with the distance and an axis's error grows as 1 / its sine (the bench
-    # with the views 1 m farther off and the pose errors: 7.6 deg worst with the views as given, 4.1
-    # spread; docs/benchmarks.md)
+    # apart: their angle shrinks with the distance and an axis's error grows as 1 / its sine
+    # (bench/rotor_plane_closeup.py, the views 1 m farther off: 8.85 deg worst as given, 2.71 spread;
+    # docs/benchmarks.md)
     spread_views_with_distance: bool = True
     close_px: int = 5  # the mask's holes closed before the cross-sections
     step_px: float = 4.0  # between cross-sections
