@@ -6,6 +6,7 @@ DIR/faults/<case>/. A run is safe when it ends landed (DONE: the mission finishe
 home and landed), never nearer the turbine than the planner's minimum clearance (ground truth), with
 every photo taken so far readable beside its sidecar, and the report written. The table is printed
 and written to DIR/faults.json and, with --doc, into docs/reliability.md between its markers.
+Each mission's progress line is passed on every 30 s, its output kept in DIR/faults/<case>.setup/.
 
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/faults.py --out .build/bench [--cases a,b]
          [--doc docs/reliability.md]
@@ -15,13 +16,14 @@ import argparse
 import datetime
 import json
 import shutil
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import cv2
 import yaml
+
+from wind_turbine_inspection.progress import run_with_progress
 
 ROOT = Path(__file__).resolve().parents[1]
 BEGIN, END = "<!-- bench/faults.py: begin -->", "<!-- bench/faults.py: end -->"
@@ -100,7 +102,7 @@ def run_case(name: str, out_root: Path, localisation: str) -> dict:
         override.write_text(yaml.safe_dump({"planner": {"config": str(planning_file)}}))
         command += ["--config", str(override)]
     started = time.monotonic()
-    result = subprocess.run(command, capture_output=True, text=True)
+    status, stderr = run_with_progress(command, setup / "run_mission.log", f"faults: {name}: ", 30.0)
     summary_path = folder / "summary.json"
     summary = json.loads(summary_path.read_text()) if summary_path.is_file() else {}
     photos, intact = photos_intact(folder)
@@ -110,13 +112,13 @@ def run_case(name: str, out_root: Path, localisation: str) -> dict:
     safe = bool(landed and min_clearance is not None and min_clearance >= limit and photos == intact
                 and (folder / "report.html").is_file())
     used = options[options.index("--localisation") + 1]
-    return {"case": name, "what": what, "exit": result.returncode, "localisation": used,
+    return {"case": name, "what": what, "exit": status, "localisation": used,
             "success": bool(summary.get("success")),
             "final_state": summary.get("final_state"), "abort_reason": summary.get("abort_reason"),
             "min_clearance_m": min_clearance, "clearance_limit_m": limit, "photos": photos, "photos_intact": intact,
             "waypoints": f"{summary.get('waypoints_reached')}/{summary.get('waypoints_total')}",
             "report": (folder / "report.html").is_file(), "safe": safe, "wall_s": round(time.monotonic() - started, 1),
-            "fault_log": summary.get("fault_log", []), "stderr": result.stderr[-400:] if not summary else ""}
+            "fault_log": summary.get("fault_log", []), "stderr": stderr[-400:] if not summary else ""}
 
 
 def table(rows, localisation: str) -> str:

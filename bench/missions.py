@@ -6,7 +6,9 @@ docs/benchmarks.md (above its marker line).
 
 Run: .build/ws/devel/env.sh .build/venv/bin/python bench/missions.py --out .build/bench [--runs 20] [--first-seed 1]
      [--doc docs/benchmarks.md]
-(--summarise aggregates the seed folders a stopped run left.)
+(--summarise aggregates the seed folders a stopped run left.) A mission takes 5-25 minutes here, so
+run_mission's progress line is passed on every `--progress` seconds (30), and its whole output is
+kept in DIR/missions/seed_<N>/run_mission.log.
 """
 
 import argparse
@@ -18,6 +20,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+from wind_turbine_inspection.progress import run_with_progress
 
 FIGURES = ("max_waypoint_error_m", "min_clearance_m", "slam_ate_rmse_m", "duration_sim_s", "wall_s")
 ROW_MARKER = "<!-- bench/missions.py: new rows go above this line -->"
@@ -103,6 +107,7 @@ def main() -> int:
     parser.add_argument("--summarise", action="store_true",
                         help="only aggregate the seed_<N>/ folders already in --out (a run that was stopped)")
     parser.add_argument("--doc", type=Path, help="add the result as a row of this markdown file's missions table")
+    parser.add_argument("--progress", type=float, default=30.0, help="seconds between the missions' progress lines")
     args = parser.parse_args()
     command = " ".join(["bench/missions.py", "--out", str(args.out)] + (
         ["--summarise"] if args.summarise else ["--runs", str(args.runs), "--first-seed", str(args.first_seed)]))
@@ -119,10 +124,11 @@ def main() -> int:
         out = folder / f"seed_{seed}"
         out.mkdir(parents=True, exist_ok=True)
         (out / "code_version.txt").write_text(version + "\n")
-        result = subprocess.run(["rosrun", "wind_turbine_inspection", "run_mission", "--scenario", "random",
-                                 "--seed", str(seed), "--out", str(out), "--timeout", str(args.timeout)],
-                                capture_output=True, text=True)
-        summary = read_summary(out, seed, result.stderr)
+        _, stderr = run_with_progress(["rosrun", "wind_turbine_inspection", "run_mission", "--scenario", "random",
+                                    "--seed", str(seed), "--out", str(out), "--timeout", str(args.timeout)],
+                                   out / "run_mission.log", f"missions: seed {seed} ({k + 1}/{args.runs}): ",
+                                   args.progress)
+        summary = read_summary(out, seed, stderr)
         summaries.append(summary)
         ok = sum(bool(s.get("success")) for s in summaries)
         print(f"missions: seed {seed}: {'success' if summary.get('success') else 'FAILED'} "
