@@ -44,6 +44,7 @@ from wind_turbine_inspection.planning import (
     with_standoff_margin,
 )
 from wind_turbine_inspection.planning.rotor_plane import CloseView, heading_change, measure_rotor_plane
+from wind_turbine_inspection.schema import ConfigError
 from wind_turbine_inspection.sim.detection_truth import detection_truth
 from wind_turbine_inspection.sim.render import SceneRenderer
 from wind_turbine_inspection.sim.scenario import load_scenario, random_scenario
@@ -77,20 +78,21 @@ def planning_config(settings: dict):
     measurement = dataclasses.replace(config.rotor_plane_measurement, **settings)
     try:
         measurement.validate()
-    except Exception as err:  # schema's ConfigError, or a value of the wrong type
+    except (ConfigError, TypeError) as err:  # a value out of bounds, or of the wrong type
         raise ValueError(str(err)) from err
     return dataclasses.replace(config, rotor_plane_measurement=measurement)
 
 
 def measure(scenario, adapter, segmentation, rng=None, tilt_deg=0.0, noise_m=0.0, noise_deg=0.0,
-            standoff_margin=0.0, settings=None) -> dict:
+            standoff_margin=0.0, planning=None) -> dict:
+    """One scenario measured; `planning`: the planner's configuration (planning.yaml by default)."""
     world = build_world(scenario)
     camera = scenario_camera(adapter.default_camera(), scenario.camera)
     position, yaw = detection_pose(world)
     pose = Transform.from_xyz_yaw(position, yaw) @ adapter.camera_mount()
     truth = detection_truth(world.turbine, camera, pose)
     observation = Observation(tuple(truth.hub_uv), tuple(truth.blade_angles), tuple(truth.blade_lengths_px))
-    config = dataclasses.replace(with_standoff_margin(planning_config(settings or {}), standoff_margin),
+    config = dataclasses.replace(with_standoff_margin(planning or load_planning_config(), standoff_margin),
                                  distance_to_hub=scenario.start.distance_to_hub)
     turbine = estimate_turbine(observation, camera, pose, config, takeoff_xy=world.takeoff.translation[:2])
     hub_waypoint = plan_inspection(turbine, config, home=position).waypoints[0]
@@ -138,7 +140,7 @@ def main() -> int:
             print(f"rotor_plane_closeup: --set {item!r}: {err}", file=sys.stderr)
             return 2
     try:
-        planning_config(settings)
+        planning = planning_config(settings)
     except (ValueError, TypeError) as err:
         print(f"rotor_plane_closeup: --set: {err}", file=sys.stderr)
         return 2
@@ -153,7 +155,7 @@ def main() -> int:
     rows, started = [], time.monotonic()
     for k, scenario in enumerate(scenarios):
         row = measure(scenario, adapter, segmentation, rng, args.tilt_deg, args.pose_noise_m, args.pose_noise_deg,
-                      args.standoff_margin, settings)
+                      args.standoff_margin, planning)
         rows.append(row)
         after = "--" if row["measured_error_deg"] is None else f"{row['measured_error_deg']:+.2f}"
         print(f"  [{k + 1}/{len(scenarios)}, {time.monotonic() - started:.0f} s] {row['scenario']:10s} planned "

@@ -34,6 +34,7 @@ from wind_turbine_inspection.planning.rotor_plane import (
     CloseView,
     axis_from_planes,
     camera_tilt,
+    line_counts,
     lines_in_view,
     measure_rotor_plane,
     view_plane,
@@ -99,7 +100,7 @@ def main() -> int:
         seen = []
         drawn = cv2.cvtColor(mask, cv2.COLOR_GRAY2BGR)
         for i, (p, line) in enumerate(zip(*lines_in_view(turbine, camera, view, settings))):
-            used = line is not None and line.rms_px <= settings.max_line_rms_px
+            used = line_counts(line, settings)
             seen.append(line if used else None)
             if p is None:
                 what = "not predicted in view (or along the tower)"

@@ -157,6 +157,11 @@ def lines_in_view(turbine: TurbineModel, camera: PinholeCamera, view: CloseView,
                          for p in predictions]
 
 
+def line_counts(line: Optional[ImageLine], config: RotorPlaneMeasurementConfig) -> bool:
+    """Whether a view's line of a blade is straight enough to triangulate from."""
+    return line is not None and line.rms_px <= config.max_line_rms_px
+
+
 def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Sequence[CloseView],
                         config: RotorPlaneMeasurementConfig) -> RotorPlaneMeasurement:
     """The rotor plane from two close views of the modelled turbine (see the module's docstring)."""
@@ -173,7 +178,7 @@ def measure_rotor_plane(turbine: TurbineModel, camera: PinholeCamera, views: Seq
             return RotorPlaneMeasurement(False, f"a mask of {view.mask.shape[1]} x {view.mask.shape[0]} for a "
                                                 f"{camera.width} x {camera.height} camera")
         _, seen = lines_in_view(turbine, camera, view, config)
-        lines.append([line if line is not None and line.rms_px <= config.max_line_rms_px else None for line in seen])
+        lines.append([line if line_counts(line, config) else None for line in seen])
     directions, weights, blades = [], [], []
     min_sin = math.sin(math.radians(config.min_plane_angle_deg))
     for i in range(turbine.n_blades):
