@@ -94,11 +94,10 @@ add_library(${PROJECT_NAME}_slam
 target_link_libraries(${PROJECT_NAME}_slam ${OpenCV_LIBS} Ceres::ceres Threads::Threads)
 target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 
-# the offline runner: bags through the core (rosbag, cv_bridge; not part of the core)
-# --- Detection: the arm measurement on the polar image (ROS-free C++), and its Python module ---
-# grouping.py imports it as wind_turbine_inspection._arm_measurement: it is built into the devel
+# --- Detection: the arm measurement on the polar image and the segmentation filters (ROS-free C++), and their Python modules ---
+# grouping.py imports wind_turbine_inspection._arm_measurement: it is built into the devel
 # space's package folder, beside the generated msg and srv modules.
-add_library(${PROJECT_NAME}_detection STATIC src/detection/arm_measurement.cpp)
+add_library(${PROJECT_NAME}_detection STATIC src/detection/arm_measurement.cpp src/detection/segmentation_filters.cpp)
 set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_detection PRIVATE -Wall -Wextra)
@@ -110,7 +109,15 @@ target_compile_options(_arm_measurement PRIVATE -Wall -Wextra)
 pybind11_extension(_arm_measurement)  # the module's file name: no lib prefix, Python's own suffix
 set_target_properties(_arm_measurement PROPERTIES CXX_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+# segmentation.py's filters, the same way: wind_turbine_inspection._segmentation_filters
+add_library(_segmentation_filters MODULE src/detection/segmentation_filters_python.cpp)
+target_link_libraries(_segmentation_filters PRIVATE pybind11::module ${PROJECT_NAME}_detection)
+target_compile_options(_segmentation_filters PRIVATE -Wall -Wextra)
+pybind11_extension(_segmentation_filters)
+set_target_properties(_segmentation_filters PROPERTIES CXX_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
 
+# the offline runner: bags through the core (rosbag, cv_bridge; not part of the core)
 add_executable(slam_offline src/slam_offline.cpp)
 target_link_libraries(slam_offline ${PROJECT_NAME}_slam ${catkin_LIBRARIES} ${OpenCV_LIBS})
 target_compile_options(slam_offline PRIVATE -Wall -Wextra)
@@ -143,7 +150,7 @@ install(TARGETS ${PROJECT_NAME}_slam
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS _arm_measurement
+install(TARGETS _arm_measurement _segmentation_filters
   LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION}
 )
 install(TARGETS slam_node slam_offline

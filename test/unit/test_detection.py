@@ -122,7 +122,10 @@ def test_the_debug_image_shows_the_detection(detector):
 @pytest.mark.parametrize("mapping, key", [({"lines": {"method": "hogh"}}, "lines.method"),
                                           ({"segmentation": {"low": [0, 0, 300]}}, "segmentation.low"),
                                           ({"grouping": {"n_blade": 3}}, "grouping.n_blade"),
-                                          ({"hub": {"iterations": "two"}}, "hub.iterations")])
+                                          ({"hub": {"iterations": "two"}}, "hub.iterations"),
+                                          ({"segmentation": {"solid_px": 17}}, "segmentation.solid_px"),
+                                          ({"segmentation": {"presmooth_px": 20}}, "segmentation.presmooth_px"),
+                                          ({"segmentation": {"texture_px": 300}}, "segmentation.texture_px")])
 def test_bad_configuration_names_the_key(mapping, key):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
         detector_config_from_mapping(mapping)

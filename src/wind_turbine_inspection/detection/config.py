@@ -70,14 +70,15 @@ class SegmentationConfig:
                 "must be an increasing pair within 0..255")
         require(self.otsu_min_separation >= 0, "otsu_min_separation", "must be >= 0")
         require(self.median_px == 0 or self.median_px % 2 == 1, "median_px", "must be 0 or odd")
-        require(self.presmooth_px >= 0, "presmooth_px", "must be >= 0")
-        require(self.solid_px >= 0, "solid_px", "must be >= 0")
+        # the C++ filters sum a window in 16 bits (segmentation_filters.cpp): 257 levels of 255 at most
+        require(0 <= self.presmooth_px <= 16, "presmooth_px", "must be within 0..16")
+        require(0 <= self.solid_px <= 16, "solid_px", "must be within 0..16")
         require(0 < self.solid_fraction <= 1, "solid_fraction", "must be in (0, 1]")
         require(0 <= self.clipped_blue_excess <= 255, "clipped_blue_excess", "must be within 0..255")
         require(0 <= self.max_blue_excess <= 255, "max_blue_excess", "must be within 0..255")
         require(self.max_texture >= 0, "max_texture", "must be >= 0")
         require(self.fill_holes_px >= 0, "fill_holes_px", "must be >= 0")
-        require(self.texture_px >= 2, "texture_px", "must be >= 2")
+        require(2 <= self.texture_px <= 255, "texture_px", "must be within 2..255")
         require(0.0 <= self.band_min_span <= 1.0, "band_min_span", "must be within 0..1")
         require(self.band_max_px >= 1, "band_max_px", "must be >= 1")
         for name in ("median_px", "open_px", "close_px", "min_component_px"):

@@ -22,6 +22,11 @@ the two classes it separates must differ by `otsu_min_separation` grey levels, o
 nothing to segment. A median filter, a speckle filter (only solid regions and what touches them
 survive: textured grey ground does not), morphology (opening, closing) and a minimum component
 size follow, each optional.
+
+The per-pixel filters of the simulator's path (the box filter with the HSV thresholds and the blue
+test, the texture test, the speckle filter) are C++ (src/detection/segmentation_filters.cpp): as
+chains of cv2 calls they were nearly half of a detection's time, mostly memory traffic. They give
+the cv2 chains' masks bit for bit (test_segmentation_filters.py holds those chains as references).
 """
 
 from __future__ import annotations
@@ -31,6 +36,7 @@ from typing import Optional, Tuple
 import cv2
 import numpy as np
 
+from wind_turbine_inspection import _segmentation_filters as _filters
 from wind_turbine_inspection.detection.config import SegmentationConfig
 from wind_turbine_inspection.detection.lines import mask_roi
 
@@ -83,20 +89,27 @@ def thresholds_for(converted: np.ndarray, config: SegmentationConfig) -> Optiona
 
 def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     """The turbine mask of an RGB uint8 image: H x W uint8, 255 = turbine-coloured."""
-    original = rgb
-    if config.presmooth_px > 1:
-        rgb = cv2.blur(rgb, (config.presmooth_px, config.presmooth_px))
-    converted = convert(rgb, config.colour_space)
-    bounds = thresholds_for(converted, config)
-    if bounds is None:
-        return np.zeros(rgb.shape[:2], np.uint8)
-    low, high = bounds
-    mask = cv2.inRange(converted, tuple(int(x) for x in low), tuple(int(x) for x in high))
+    if config.colour_space == "hsv" and config.thresholds == "fixed":
+        # the box filter, the conversion and both thresholds in one pass (the same bits as below)
+        mask, neutral = _filters.hsv_in_range(rgb, config.presmooth_px, tuple(int(x) for x in config.low),
+                                              tuple(int(x) for x in config.high), config.max_blue_excess)
+    else:
+        smoothed = cv2.blur(rgb, (config.presmooth_px, config.presmooth_px)) if config.presmooth_px > 1 else rgb
+        converted = convert(smoothed, config.colour_space)
+        bounds = thresholds_for(converted, config)
+        if bounds is None:
+            return np.zeros(rgb.shape[:2], np.uint8)
+        low, high = bounds
+        mask = cv2.inRange(converted, tuple(int(x) for x in low), tuple(int(x) for x in high))
+        neutral = None
+        if config.max_blue_excess < 255:
+            blue_excess = cv2.subtract(cv2.extractChannel(smoothed, 2), cv2.extractChannel(smoothed, 0))
+            neutral = cv2.threshold(blue_excess, config.max_blue_excess, 255, cv2.THRESH_BINARY_INV)[1]
     if config.clipped_blue_excess < 255:
         # where the blue channel is clipped its colour is lost: the glow of the sky around the sun,
         # over-exposed, turns grey in b* though it is bluer than it reads; a clipped white turbine
         # clips red as much as blue
-        blue, red = cv2.extractChannel(original, 2), cv2.extractChannel(original, 0)
+        blue, red = cv2.extractChannel(rgb, 2), cv2.extractChannel(rgb, 0)
         clipped = cv2.bitwise_and(cv2.compare(blue, 250, cv2.CMP_GE),
                                   cv2.compare(cv2.subtract(blue, red), config.clipped_blue_excess, cv2.CMP_GT))
         clipped = cv2.bitwise_and(clipped, mask)
@@ -106,15 +119,12 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
             mask = cv2.bitwise_and(mask, cv2.bitwise_not(clipped))
     # The two tests below decide which pixels may seed the turbine (the core); the colour mask keeps
     # the outline, so a blade's edge pixels, mixed with the sky, stay where they touch the core.
-    core = None
-    if config.max_blue_excess < 255:
-        # clouds and haze are white lit by the blue sky: grey in saturation, but bluer than the turbine
-        blue_excess = cv2.subtract(cv2.extractChannel(rgb, 2), cv2.extractChannel(rgb, 0))
-        neutral = cv2.threshold(blue_excess, config.max_blue_excess, 255, cv2.THRESH_BINARY_INV)[1]
-        core = cv2.bitwise_and(mask, neutral)
+    # Clouds and haze are white lit by the blue sky: grey in saturation, but bluer than the turbine
+    # (`neutral`: blue minus red, after the box filter, at most max_blue_excess).
+    core = None if neutral is None else cv2.bitwise_and(mask, neutral)
     if config.max_texture > 0:
         smooth = _within_mask_box(mask, config.texture_px + 2,
-                                  lambda y0, y1, x0, x1: smooth_pixels(original[y0:y1, x0:x1], config.texture_px,
+                                  lambda y0, y1, x0, x1: smooth_pixels(rgb[y0:y1, x0:x1], config.texture_px,
                                                                        config.max_texture))
         core = cv2.bitwise_and(mask if core is None else core, smooth)
     mask = clean(mask, config, core)
@@ -197,24 +207,11 @@ def smooth_pixels(rgb: np.ndarray, size: int, max_step: float) -> np.ndarray:
     The smallest of the four counts: a step of shading between two facets of the tower, and a thin
     blade tip, are smooth along their length; texture is rough every way. A blade's silhouette edge
     is not smooth either, but it lies next to smooth pixels and comes back when the solid cores are
-    grown (`clean`). All in 8 bits (absolute differences and box filters), which keeps it cheap.
+    grown (`clean`). All in 8 bits: the grey level of cv2.COLOR_RGB2GRAY, absolute differences, box
+    means rounded to the nearest level, the box's borders reflected (BORDER_REFLECT_101), in one C++
+    pass (src/detection/segmentation_filters.cpp; as four cv2 filters it was a tenth of a detection).
     """
-    gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
-    height, width = gray.shape
-    diagonal = np.eye(size, dtype=np.float32) / size
-    best = None
-    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
-        step = np.zeros_like(gray)
-        x0, x1 = max(dx, 0), width + min(dx, 0)
-        step[dy:, x0:x1] = cv2.absdiff(gray[dy:, x0:x1], gray[:height - dy, x0 - dx:x1 - dx])
-        if dy == 0:
-            mean = cv2.blur(step, (size, 1))
-        elif dx == 0:
-            mean = cv2.blur(step, (1, size))
-        else:
-            mean = cv2.filter2D(step, -1, diagonal if dx == 1 else np.ascontiguousarray(diagonal[::-1]))
-        best = mean if best is None else cv2.min(best, mean)
-    return cv2.threshold(best, max_step, 255, cv2.THRESH_BINARY_INV)[1]  # 255 where best <= max_step
+    return _filters.smooth_pixels(rgb, size, max_step)
 
 
 def clean(mask: np.ndarray, config: SegmentationConfig, core: Optional[np.ndarray] = None) -> np.ndarray:
@@ -278,16 +275,11 @@ def remove_speckle(mask: np.ndarray, size: int, fraction: float, core: Optional[
     is smooth along its centre line, which links it to the blade, while gravel's few smooth pixels
     are isolated.
     """
-    density = cv2.blur(mask if core is None else core, (size, size))
-    solid = cv2.threshold(density, int(round(255 * fraction)) - 1, 255, cv2.THRESH_BINARY)[1]  # density >= limit
-    if core is not None and grow:
-        count, labels = cv2.connectedComponents(core, connectivity=8)
-        if count > 1:
-            seeds = cv2.findNonZero(cv2.bitwise_and(solid, core))
-            if seeds is not None:
-                solid = cv2.bitwise_or(solid, _labels_in(labels, count, labels[seeds[:, 0, 1], seeds[:, 0, 0]]))
-    keep = cv2.dilate(solid, np.ones((size, size), np.uint8))
-    return cv2.bitwise_and(mask, keep)
+    # C++ (segmentation_filters.cpp): the windows' means, the flood over the core from the solid ones
+    # and the growth by half a window, where cv2 labelled every component of the image
+    min_level = int(round(255 * fraction))
+    return _filters.remove_speckle(mask, mask if core is None else core, size, min_level,
+                                   grow and core is not None)
 
 
 def _labels_in(labels: np.ndarray, count: int, chosen: np.ndarray) -> np.ndarray:

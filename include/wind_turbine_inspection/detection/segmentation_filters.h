@@ -1,0 +1,43 @@
+// The colour segmentation's per-pixel filters (segmentation.py explains what each one is for).
+//
+// Each is a short chain of OpenCV operations (a box filter, a colour conversion, thresholds,
+// absolute differences, connected components) that cost a pass over the image and a buffer
+// each: composed from cv2 they were nearly half of a detection's time, most of it memory traffic
+// for results one comparison later reduced to a bit. Here each chain is one or two passes with the
+// same arithmetic, so the masks are those of the OpenCV composition bit for bit (the unit tests
+// hold both side by side on simulator views, real photographs and random images): OpenCV's 8-bit
+// HSV and grey conversions (fixed point, 12 and 15 bits), box means rounded to nearest, borders
+// reflected as BORDER_REFLECT_101. Box sizes are odd in every configuration, where a mean is never
+// half-way; an even size rounds halves up.
+//
+// Knows nothing of ROS or Python (the bindings are in segmentation_filters_python.cpp).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <array>
+
+namespace wind_turbine_inspection {
+namespace detection {
+
+// Inputs and outputs are CV_8UC3 RGB and CV_8U masks (0 / 255) of the same size.
+
+// The HSV thresholds after a box filter of `presmooth` pixels (<= 1: none): 255 where every
+// channel of cv::COLOR_RGB2HSV (H 0..179, S, V 0..255) lies within [low, high]. `neutral`, when
+// max_blue_excess < 255, gets 255 where the smoothed blue minus red (saturated at 0) is at most
+// max_blue_excess (clouds are bluer than the turbine); otherwise it is released (empty).
+void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low, const std::array<int, 3>& high,
+                int max_blue_excess, cv::Mat& mask, cv::Mat& neutral);
+
+// 255 where the grey level (cv::COLOR_RGB2GRAY) changes little between neighbours: in one of four
+// directions (along the row, the column, either diagonal) the mean absolute difference of adjacent
+// pixels over `size` pixels, rounded to the nearest level, is at most `max_step`.
+cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step);
+
+// The mask kept only within size / 2 of windows (size x size) of `core` whose mean level is at least
+// `min_level`; with `grow`, also where `core` is connected (8-neighbours) to such a window's core
+// pixels. (segmentation.remove_speckle; core may be the mask itself.)
+cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int min_level, bool grow);
+
+}  // namespace detection
+}  // namespace wind_turbine_inspection

@@ -1,0 +1,288 @@
+#include "wind_turbine_inspection/detection/segmentation_filters.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <stdexcept>
+#include <vector>
+
+namespace wind_turbine_inspection {
+namespace detection {
+namespace {
+
+constexpr int kHsvShift = 12;   // OpenCV's fixed point for 8-bit HSV
+constexpr int kGrayShift = 15;  // ... and for 8-bit grey: 0.299, 0.587, 0.114 in 1/32768 (OpenCV 4's)
+constexpr int kGrayR = 9798, kGrayG = 19235, kGrayB = 3735;
+
+// OpenCV's division tables for 8-bit RGB -> HSV (S = diff * 255 / V, H = diff' * 180 / (6 diff))
+struct HsvTables {
+  std::array<int, 256> saturation{}, hue{};
+  HsvTables() {
+    for (int i = 1; i < 256; ++i) {
+      saturation[i] = cvRound((255 << kHsvShift) / static_cast<double>(i));
+      hue[i] = cvRound((180 << kHsvShift) / (6.0 * i));
+    }
+  }
+};
+
+const HsvTables& hsvTables() {
+  static const HsvTables tables;
+  return tables;
+}
+
+// The box filter's anchor is its centre (k / 2, OpenCV's default); the image is padded by
+// BORDER_REFLECT_101 so that every window lies in the padded image.
+cv::Mat reflected(const cv::Mat& src, int k) {
+  const int before = k / 2, after = k - 1 - k / 2;
+  cv::Mat padded;
+  cv::copyMakeBorder(src, padded, before, after, before, after, cv::BORDER_REFLECT_101);
+  return padded;
+}
+
+// Sums over k x k windows of an 8-bit image (any channel count), one output row at a time: the
+// sums along k padded rows kept in a ring and a running sum down the columns. Streaming keeps the
+// buffers in cache; whole images of int sums cost more in memory traffic than the filter itself.
+template <typename Sum>
+class RunningBoxSum {
+ public:
+  RunningBoxSum(const cv::Mat& src, int k)
+      : padded_(reflected(src, k)), k_(k), channels_(src.channels()), width_(src.cols * src.channels()),
+        ring_(static_cast<size_t>(k) * width_), column_(width_, 0) {
+    for (int r = 0; r < k; ++r) enter(r);
+  }
+
+  // the sums of output row y, for y = 0, 1, 2, ... in turn
+  const Sum* next() {
+    if (next_row_ > 0) {
+      Sum* slot = slot_for(next_row_ + k_ - 1);  // the ring slot of the row that leaves (next_row_ - 1)
+      for (int x = 0; x < width_; ++x) column_[x] -= slot[x];
+      enter(next_row_ + k_ - 1);
+    }
+    ++next_row_;
+    return column_.data();
+  }
+
+ private:
+  Sum* slot_for(int padded_row) { return ring_.data() + static_cast<size_t>(padded_row % k_) * width_; }
+
+  void enter(int padded_row) {
+    Sum* slot = slot_for(padded_row);
+    const uint8_t* in = padded_.ptr<uint8_t>(padded_row);
+    for (int x = 0; x < width_; ++x) slot[x] = in[x];
+    for (int i = 1; i < k_; ++i) {
+      const uint8_t* shifted = in + i * channels_;
+      for (int x = 0; x < width_; ++x) slot[x] += shifted[x];
+    }
+    for (int x = 0; x < width_; ++x) column_[x] += slot[x];
+  }
+
+  cv::Mat padded_;
+  int k_, channels_, width_;
+  std::vector<Sum> ring_, column_;
+  int next_row_ = 0;
+};
+
+// 16-bit sums (twice the SIMD lanes of 32) hold any window up to 257 levels
+using SmallBoxSum = RunningBoxSum<uint16_t>;
+constexpr int kSmallBoxMax = 65535 / 255;
+
+// A sum of n levels as their mean rounded to the nearest level (halves up; n odd has none)
+inline int roundedMean(int sum, int n) { return (2 * sum + n) / (2 * n); }
+
+// roundedMean for every sum of n levels, looked up: a division a pixel was most of a filter's time
+std::vector<uint8_t> meanTable(int n) {
+  std::vector<uint8_t> table(255 * static_cast<size_t>(n) + 1);
+  for (size_t sum = 0; sum < table.size(); ++sum) table[sum] = static_cast<uint8_t>(roundedMean(static_cast<int>(sum), n));
+  return table;
+}
+
+void requireRgb(const cv::Mat& rgb, const char* what) {
+  if (rgb.type() != CV_8UC3 || rgb.empty()) throw std::invalid_argument(std::string(what) + ": expected an RGB uint8 image");
+}
+
+void requireSize(int size, const char* what) {
+  if (size < 1) throw std::invalid_argument(std::string(what) + ": the window must be at least 1 px");
+}
+
+}  // namespace
+
+void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low, const std::array<int, 3>& high,
+                int max_blue_excess, cv::Mat& mask, cv::Mat& neutral) {
+  requireRgb(rgb, "hsvInRange");
+  const bool smooth = presmooth > 1;
+  const int window = smooth ? presmooth * presmooth : 1;
+  if (smooth && window > kSmallBoxMax) throw std::invalid_argument("hsvInRange: presmooth is at most 16 px");
+  std::unique_ptr<SmallBoxSum> sums;
+  if (smooth) sums = std::make_unique<SmallBoxSum>(rgb, presmooth);
+  const bool test_blue = max_blue_excess < 255;
+  const HsvTables& tables = hsvTables();
+  const std::vector<uint8_t> mean = meanTable(window);
+  // where every hue passes (the usual case) S and V decide alone: one lookup by (V, max - min)
+  const bool any_hue = low[0] <= 0 && high[0] >= 179;
+  std::vector<uint8_t> passes(any_hue ? 256 * 256 : 0);
+  for (int v = 0; any_hue && v < 256; ++v) {
+    for (int diff = 0; diff <= v; ++diff) {
+      const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
+      passes[256 * v + diff] = low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2];
+    }
+  }
+  mask.create(rgb.size(), CV_8U);
+  if (test_blue) {
+    neutral.create(rgb.size(), CV_8U);
+  } else {
+    neutral.release();
+  }
+  for (int y = 0; y < rgb.rows; ++y) {
+    const uint8_t* raw = rgb.ptr<uint8_t>(y);
+    const uint16_t* summed = smooth ? sums->next() : nullptr;
+    uint8_t* out = mask.ptr<uint8_t>(y);
+    uint8_t* blue_ok = test_blue ? neutral.ptr<uint8_t>(y) : nullptr;
+    for (int x = 0; x < rgb.cols; ++x) {
+      int r, g, b;
+      if (smooth) {
+        r = mean[summed[3 * x]];
+        g = mean[summed[3 * x + 1]];
+        b = mean[summed[3 * x + 2]];
+      } else {
+        r = raw[3 * x];
+        g = raw[3 * x + 1];
+        b = raw[3 * x + 2];
+      }
+      if (test_blue) blue_ok[x] = std::max(0, b - r) <= max_blue_excess ? 255 : 0;
+      const int v = std::max(r, std::max(g, b));
+      const int diff = v - std::min(r, std::min(g, b));
+      if (any_hue) {
+        out[x] = passes[256 * v + diff] ? 255 : 0;
+        continue;
+      }
+      // cv::COLOR_RGB2HSV for 8 bits, step by step (its fixed-point tables and rounding)
+      const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
+      int h;
+      if (v == r) {
+        h = g - b;
+      } else if (v == g) {
+        h = b - r + 2 * diff;
+      } else {
+        h = r - g + 4 * diff;
+      }
+      h = (h * tables.hue[diff] + (1 << (kHsvShift - 1))) >> kHsvShift;
+      if (h < 0) h += 180;
+      const bool inside = low[0] <= h && h <= high[0] && low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2];
+      out[x] = inside ? 255 : 0;
+    }
+  }
+}
+
+cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
+  requireRgb(rgb, "smoothPixels");
+  requireSize(size, "smoothPixels");
+  const int rows = rgb.rows, cols = rgb.cols;
+  cv::Mat gray(rows, cols, CV_8U);
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* in = rgb.ptr<uint8_t>(y);
+    uint8_t* out = gray.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      out[x] = static_cast<uint8_t>(
+          (in[3 * x] * kGrayR + in[3 * x + 1] * kGrayG + in[3 * x + 2] * kGrayB + (1 << (kGrayShift - 1))) >> kGrayShift);
+    }
+  }
+  // the absolute step to the previous neighbour in each direction (0 where there is none), then its
+  // sum over `size` pixels along that direction, the windows centred and the steps' image reflected
+  // at its borders (as cv::blur and cv::filter2D would)
+  struct Direction {
+    int dy, dx;
+  };
+  const Direction directions[] = {{0, 1}, {1, 0}, {1, 1}, {1, -1}};
+  const int before = size / 2;
+  if (size > kSmallBoxMax) throw std::invalid_argument("smoothPixels: the window is at most 257 px");
+  cv::Mat best(rows, cols, CV_16U, cv::Scalar(65535));
+  cv::Mat step(rows, cols, CV_8U);
+  std::vector<uint16_t> sum(cols);
+  for (const Direction& d : directions) {
+    step.setTo(0);
+    for (int y = d.dy; y < rows; ++y) {
+      const uint8_t* here = gray.ptr<uint8_t>(y);
+      const uint8_t* previous = gray.ptr<uint8_t>(y - d.dy);
+      uint8_t* out = step.ptr<uint8_t>(y);
+      const int x0 = std::max(d.dx, 0), x1 = cols + std::min(d.dx, 0);
+      for (int x = x0; x < x1; ++x) out[x] = static_cast<uint8_t>(std::abs(here[x] - previous[x - d.dx]));
+    }
+    const cv::Mat padded = reflected(step, size);
+    for (int y = 0; y < rows; ++y) {
+      std::fill(sum.begin(), sum.end(), 0);
+      for (int i = 0; i < size; ++i) {
+        // the i-th pixel of each output pixel's window, in padded coordinates
+        int row = y + before, column = i;             // along the row
+        if (d.dy == 1 && d.dx == 0) row = y + i, column = before;  // along the column
+        if (d.dy == 1 && d.dx == 1) row = y + i, column = i;       // the main diagonal
+        if (d.dy == 1 && d.dx == -1) row = y + i, column = size - 1 - i;  // the other diagonal
+        const uint8_t* in = padded.ptr<uint8_t>(row) + column;
+        for (int x = 0; x < cols; ++x) sum[x] += in[x];
+      }
+      uint16_t* kept = best.ptr<uint16_t>(y);
+      for (int x = 0; x < cols; ++x) kept[x] = std::min(kept[x], sum[x]);
+    }
+  }
+  // the smallest mean is the mean of the smallest sum (rounding keeps the order): smooth up to the
+  // largest sum whose mean is within max_step
+  const std::vector<uint8_t> mean = meanTable(size);
+  int largest = -1;
+  while (largest + 1 < static_cast<int>(mean.size()) && mean[largest + 1] <= max_step) ++largest;
+  cv::Mat smooth(rows, cols, CV_8U);
+  for (int y = 0; y < rows; ++y) {
+    const uint16_t* kept = best.ptr<uint16_t>(y);
+    uint8_t* out = smooth.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) out[x] = static_cast<int>(kept[x]) <= largest ? 255 : 0;
+  }
+  return smooth;
+}
+
+cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int min_level, bool grow) {
+  if (mask.type() != CV_8U || core.type() != CV_8U || mask.size() != core.size())
+    throw std::invalid_argument("removeSpeckle: expected two uint8 masks of one size");
+  requireSize(size, "removeSpeckle");
+  const int rows = mask.rows, cols = mask.cols, window = size * size;
+  if (window > kSmallBoxMax) throw std::invalid_argument("removeSpeckle: the window is at most 16 px");
+  SmallBoxSum sums(core, size);
+  const std::vector<uint8_t> mean = meanTable(window);
+  cv::Mat solid(rows, cols, CV_8U);
+  std::vector<cv::Point> frontier;
+  for (int y = 0; y < rows; ++y) {
+    const uint16_t* summed = sums.next();
+    const uint8_t* in_core = core.ptr<uint8_t>(y);
+    uint8_t* out = solid.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      out[x] = mean[summed[x]] >= min_level ? 255 : 0;
+      if (grow && out[x] && in_core[x]) frontier.emplace_back(x, y);
+    }
+  }
+  // every part of the core connected to a solid window's core: a flood from those pixels over the
+  // core (what cv::connectedComponents and a label lookup gave, without labelling the whole image)
+  while (!frontier.empty()) {
+    const cv::Point p = frontier.back();
+    frontier.pop_back();
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int y = p.y + dy;
+      if (y < 0 || y >= rows) continue;
+      const uint8_t* in_core = core.ptr<uint8_t>(y);
+      uint8_t* out = solid.ptr<uint8_t>(y);
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = p.x + dx;
+        if (x < 0 || x >= cols || !in_core[x] || out[x]) continue;
+        out[x] = 255;
+        frontier.emplace_back(x, y);
+      }
+    }
+  }
+  cv::Mat keep;
+  cv::dilate(solid, keep, cv::Mat::ones(size, size, CV_8U));
+  cv::Mat kept;
+  cv::bitwise_and(mask, keep, kept);
+  return kept;
+}
+
+}  // namespace detection
+}  // namespace wind_turbine_inspection

@@ -1,0 +1,66 @@
+// Python bindings of segmentation_filters.h: the module wind_turbine_inspection._segmentation_filters,
+// which segmentation.py calls. Inputs are borrowed (a non-contiguous view is copied once by pybind11);
+// results come back as new uint8 arrays.
+#include "wind_turbine_inspection/detection/segmentation_filters.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace py = pybind11;
+namespace detection = wind_turbine_inspection::detection;
+
+namespace {
+
+using ByteArray = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>;
+
+cv::Mat borrowMask(const ByteArray& array, const char* name) {
+  if (array.ndim() != 2) throw std::invalid_argument(std::string(name) + ": expected an H x W uint8 array");
+  return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), CV_8U,
+                 const_cast<uint8_t*>(array.data()), static_cast<size_t>(array.strides(0)));
+}
+
+cv::Mat borrowRgb(const ByteArray& array, const char* name) {
+  if (array.ndim() != 3 || array.shape(2) != 3)
+    throw std::invalid_argument(std::string(name) + ": expected an H x W x 3 uint8 array");
+  return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), CV_8UC3,
+                 const_cast<uint8_t*>(array.data()), static_cast<size_t>(array.strides(0)));
+}
+
+py::array_t<uint8_t> toArray(const cv::Mat& mask) {
+  py::array_t<uint8_t> out({static_cast<py::ssize_t>(mask.rows), static_cast<py::ssize_t>(mask.cols)});
+  for (int y = 0; y < mask.rows; ++y)
+    std::copy(mask.ptr<uint8_t>(y), mask.ptr<uint8_t>(y) + mask.cols, out.mutable_data(y, 0));
+  return out;
+}
+
+py::tuple hsvInRange(const ByteArray& rgb, int presmooth, const std::array<int, 3>& low,
+                     const std::array<int, 3>& high, int max_blue_excess) {
+  cv::Mat mask, neutral;
+  detection::hsvInRange(borrowRgb(rgb, "rgb"), presmooth, low, high, max_blue_excess, mask, neutral);
+  return py::make_tuple(toArray(mask), neutral.empty() ? py::object(py::none()) : py::object(toArray(neutral)));
+}
+
+py::array_t<uint8_t> smoothPixels(const ByteArray& rgb, int size, double max_step) {
+  return toArray(detection::smoothPixels(borrowRgb(rgb, "rgb"), size, max_step));
+}
+
+py::array_t<uint8_t> removeSpeckle(const ByteArray& mask, const ByteArray& core, int size, int min_level, bool grow) {
+  return toArray(detection::removeSpeckle(borrowMask(mask, "mask"), borrowMask(core, "core"), size, min_level, grow));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_segmentation_filters, m) {
+  m.doc() = "The colour segmentation's per-pixel filters, one pass each (segmentation_filters.h).";
+  m.def("hsv_in_range", &hsvInRange, py::arg("rgb"), py::arg("presmooth"), py::arg("low"), py::arg("high"),
+        py::arg("max_blue_excess"),
+        "(mask, neutral or None): HSV thresholds after a box filter; neutral: blue - red <= max_blue_excess.");
+  m.def("smooth_pixels", &smoothPixels, py::arg("rgb"), py::arg("size"), py::arg("max_step"),
+        "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
+  m.def("remove_speckle", &removeSpeckle, py::arg("mask"), py::arg("core"), py::arg("size"), py::arg("min_level"),
+        py::arg("grow"), "The mask kept near windows of the core at least min_level full (and, grown, what joins them).");
+}

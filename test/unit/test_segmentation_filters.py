@@ -1,0 +1,174 @@
+"""The segmentation's C++ filters (wind_turbine_inspection._segmentation_filters) against the chains of
+cv2 operations they replace, bit for bit: every 8-bit colour through the HSV test, and simulator
+views, real photographs, drawings and noise through the box filter, the texture test and the speckle
+filter. The references below are the detector's own code before the filters moved to C++."""
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from wind_turbine_inspection import _segmentation_filters as filters
+from wind_turbine_inspection.detection import segmentation
+from wind_turbine_inspection.detection.config import load_detector_config
+
+DATASET = Path(__file__).resolve().parents[3] / "shared" / "datasets" / "real_turbine"
+
+
+def reference_hsv_in_range(rgb, presmooth, low, high, max_blue_excess):
+    smoothed = cv2.blur(rgb, (presmooth, presmooth)) if presmooth > 1 else rgb
+    mask = cv2.inRange(cv2.cvtColor(smoothed, cv2.COLOR_RGB2HSV), low, high)
+    blue_excess = cv2.subtract(cv2.extractChannel(smoothed, 2), cv2.extractChannel(smoothed, 0))
+    return mask, cv2.threshold(blue_excess, max_blue_excess, 255, cv2.THRESH_BINARY_INV)[1]
+
+
+def reference_smooth_pixels(rgb, size, max_step):
+    gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+    height, width = gray.shape
+    diagonal = np.eye(size, dtype=np.float32) / size
+    best = None
+    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        step = np.zeros_like(gray)
+        x0, x1 = max(dx, 0), width + min(dx, 0)
+        step[dy:, x0:x1] = cv2.absdiff(gray[dy:, x0:x1], gray[:height - dy, x0 - dx:x1 - dx])
+        if dy == 0:
+            mean = cv2.blur(step, (size, 1))
+        elif dx == 0:
+            mean = cv2.blur(step, (1, size))
+        else:
+            mean = cv2.filter2D(step, -1, diagonal if dx == 1 else np.ascontiguousarray(diagonal[::-1]))
+        best = mean if best is None else cv2.min(best, mean)
+    return cv2.threshold(best, max_step, 255, cv2.THRESH_BINARY_INV)[1]
+
+
+def reference_remove_speckle(mask, size, fraction, core=None, grow=False):
+    density = cv2.blur(mask if core is None else core, (size, size))
+    solid = cv2.threshold(density, int(round(255 * fraction)) - 1, 255, cv2.THRESH_BINARY)[1]
+    if core is not None and grow:
+        count, labels = cv2.connectedComponents(core, connectivity=8)
+        seeds = cv2.findNonZero(cv2.bitwise_and(solid, core))
+        if count > 1 and seeds is not None:
+            chosen = np.zeros(count, np.uint8)
+            chosen[labels[seeds[:, 0, 1], seeds[:, 0, 0]]] = 255
+            chosen[0] = 0
+            solid = cv2.bitwise_or(solid, chosen[labels])
+    return cv2.bitwise_and(mask, cv2.dilate(solid, np.ones((size, size), np.uint8)))
+
+
+def every_colour() -> np.ndarray:
+    code = np.arange(256 ** 3, dtype=np.uint32)
+    return np.stack([code >> 16, (code >> 8) & 255, code & 255], axis=-1).astype(np.uint8).reshape(4096, 4096, 3)
+
+
+def sample_images():
+    """Natural and made-up content: simulator views, real photos (when beside the checkout), noise."""
+    from wind_turbine_inspection.drones import load_adapter
+    from wind_turbine_inspection.geometry import Transform
+    from wind_turbine_inspection.sim.render import SceneRenderer
+    from wind_turbine_inspection.sim.scenario import load_scenario
+    from wind_turbine_inspection.sim.simulator import scenario_camera
+    from wind_turbine_inspection.sim.trajectories import detection_pose
+    from wind_turbine_inspection.sim.world import build_world
+
+    images = []
+    adapter = load_adapter("tum_sim")
+    scenario = load_scenario("paper_sim")
+    world = build_world(scenario)
+    camera = scenario_camera(adapter.default_camera(), scenario.camera)
+    position, yaw = detection_pose(world)
+    renderer = SceneRenderer(scenario, camera, world)
+    for shift in (0.0, 6.0):  # the paper's view, and one with ground and sky beside the rotor
+        moved = np.asarray(position) + [shift, 0.0, 0.0]
+        pose = Transform.from_xyz_rpy(moved, [0.0, 0.0, yaw]) @ adapter.camera_mount()
+        images.append(renderer.render(pose))
+    if not (DATASET / "images").is_dir():
+        pytest.fail(f"the real photographs are missing: {DATASET} (the checkout must sit beside ../shared)")
+    for path in sorted((DATASET / "images").iterdir())[::9]:
+        images.append(cv2.cvtColor(cv2.imread(str(path)), cv2.COLOR_BGR2RGB))
+    rng = np.random.default_rng(7)
+    for _ in range(6):
+        height, width = int(rng.integers(9, 120)), int(rng.integers(9, 160))
+        images.append(rng.integers(0, 256, (height, width, 3), dtype=np.uint8))
+        # low-contrast noise: the steps the texture test looks at sit around its threshold
+        images.append((rng.integers(0, 24, (height, width, 3)) + 100).astype(np.uint8))
+    return images
+
+
+@pytest.fixture(scope="module")
+def images():
+    return sample_images()
+
+
+@pytest.mark.parametrize("low,high", [((0, 0, 50), (180, 10, 255)), ((10, 20, 30), (100, 200, 220)),
+                                      ((0, 0, 0), (0, 255, 255)), ((170, 0, 0), (179, 255, 255))])
+def test_every_colour_gets_opencvs_hsv_test(low, high):
+    colours = every_colour()
+    mask, neutral = filters.hsv_in_range(colours, 0, low, high, 3)
+    expected_mask, expected_neutral = reference_hsv_in_range(colours, 0, low, high, 3)
+    assert np.array_equal(mask, expected_mask)
+    assert np.array_equal(neutral, expected_neutral)
+
+
+def test_the_blue_test_is_left_out_when_off():
+    mask, neutral = filters.hsv_in_range(np.full((4, 5, 3), 200, np.uint8), 3, (0, 0, 50), (180, 10, 255), 255)
+    assert neutral is None and mask.shape == (4, 5) and mask.all()
+
+
+@pytest.mark.parametrize("presmooth", [3, 5])
+def test_the_smoothed_hsv_test_is_opencvs(images, presmooth):
+    for image in images:
+        mask, neutral = filters.hsv_in_range(image, presmooth, (0, 0, 50), (180, 10, 255), 3)
+        expected_mask, expected_neutral = reference_hsv_in_range(image, presmooth, (0, 0, 50), (180, 10, 255), 3)
+        assert np.array_equal(mask, expected_mask), image.shape
+        assert np.array_equal(neutral, expected_neutral), image.shape
+
+
+@pytest.mark.parametrize("size,max_step", [(5, 4.0), (3, 2.0), (7, 6.5)])
+def test_the_texture_test_is_opencvs(images, size, max_step):
+    for image in images:
+        expected = reference_smooth_pixels(image, size, max_step)
+        assert np.array_equal(filters.smooth_pixels(image, size, max_step), expected), image.shape
+    # a view into a larger image (the detector passes the mask's bounding box) is read as its own image
+    view = images[0][40:200, 100:420]
+    expected = reference_smooth_pixels(view, size, max_step)
+    assert np.array_equal(segmentation.smooth_pixels(view, size, max_step), expected)
+
+
+@pytest.mark.parametrize("size,fraction,grow,with_core", [(5, 0.8, True, True), (5, 0.8, False, False),
+                                                          (3, 0.5, True, True), (7, 0.9, False, True)])
+def test_the_speckle_filter_is_opencvs(images, size, fraction, grow, with_core):
+    for image in images:
+        mask = cv2.inRange(cv2.cvtColor(cv2.blur(image, (3, 3)), cv2.COLOR_RGB2HSV), (0, 0, 50), (180, 40, 255))
+        core = cv2.bitwise_and(mask, reference_smooth_pixels(image, 5, 4.0)) if with_core else None
+        expected = reference_remove_speckle(mask, size, fraction, core, grow)
+        assert np.array_equal(segmentation.remove_speckle(mask, size, fraction, core, grow), expected), image.shape
+
+
+def test_the_sim_segmentation_is_the_cv2_chains(images):
+    """The whole of segment() with sim.yaml, against the same steps composed from the references."""
+    config = load_detector_config("sim").segmentation
+    for image in images:
+        mask, neutral = reference_hsv_in_range(image, config.presmooth_px, config.low, config.high,
+                                               config.max_blue_excess)
+        core = cv2.bitwise_and(mask, neutral)
+        x0, y0, x1, y1 = segmentation.mask_roi(mask, config.texture_px + 2)
+        smooth = np.zeros_like(mask)
+        if x1 > x0 and y1 > y0:
+            smooth[y0:y1, x0:x1] = reference_smooth_pixels(image[y0:y1, x0:x1], config.texture_px, config.max_texture)
+        core = cv2.bitwise_and(core, smooth)
+        expected = reference_remove_speckle(mask, config.solid_px, config.solid_fraction, core, config.grow_core)
+        expected = segmentation.remove_horizon_band(expected, config.band_min_span, config.band_max_px)
+        assert np.array_equal(segmentation.segment(image, config), expected), image.shape
+
+
+def test_bad_arguments_are_refused_not_crashed():
+    rgb = np.zeros((8, 8, 3), np.uint8)
+    with pytest.raises(ValueError, match="H x W x 3"):
+        filters.hsv_in_range(np.zeros((8, 8), np.uint8), 3, (0, 0, 0), (180, 255, 255), 255)
+    with pytest.raises(ValueError, match="at least 1 px"):
+        filters.smooth_pixels(rgb, 0, 4.0)
+    with pytest.raises(ValueError, match="one size"):
+        filters.remove_speckle(np.zeros((8, 8), np.uint8), np.zeros((8, 9), np.uint8), 5, 204, False)
+    with pytest.raises(ValueError, match="at most 16"):
+        filters.remove_speckle(np.zeros((8, 8), np.uint8), np.zeros((8, 8), np.uint8), 17, 204, False)
