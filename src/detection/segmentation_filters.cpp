@@ -284,5 +284,32 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
   return kept;
 }
 
+void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::vector<int>& runs) {
+  if (mask.type() != CV_8U) throw std::invalid_argument("horizontalRuns: expected a uint8 mask");
+  requireSize(run, "horizontalRuns");
+  const int cols = mask.cols, before = run / 2;
+  kept.assign(mask.rows, 0);
+  runs.assign(mask.rows, 0);
+  // prefix counts: of the pixels not set (the erosion: a window is all set, beyond the image counts
+  // as set), then of the eroded pixels (the dilation: a window holds one, beyond the image none)
+  std::vector<int> unset(cols + 1), eroded(cols + 1);
+  for (int y = 0; y < mask.rows; ++y) {
+    const uint8_t* in = mask.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) unset[x + 1] = unset[x] + (in[x] == 0);
+    for (int x = 0; x < cols; ++x) {
+      const int lo = std::max(0, x - before), hi = std::min(cols - 1, x - before + run - 1);
+      eroded[x + 1] = eroded[x] + (unset[hi + 1] == unset[lo]);
+    }
+    bool previous = false;
+    for (int x = 0; x < cols; ++x) {
+      const int lo = std::max(0, x - before), hi = std::min(cols - 1, x - before + run - 1);
+      const bool opened = eroded[hi + 1] > eroded[lo];
+      kept[y] += opened;
+      runs[y] += opened && !previous;
+      previous = opened;
+    }
+  }
+}
+
 }  // namespace detection
 }  // namespace wind_turbine_inspection

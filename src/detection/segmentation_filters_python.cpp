@@ -9,6 +9,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace py = pybind11;
 namespace detection = wind_turbine_inspection::detection;
@@ -52,6 +53,13 @@ py::array_t<uint8_t> removeSpeckle(const ByteArray& mask, const ByteArray& core,
   return toArray(detection::removeSpeckle(borrowMask(mask, "mask"), borrowMask(core, "core"), size, min_level, grow));
 }
 
+py::tuple horizontalRuns(const ByteArray& mask, int run) {
+  std::vector<int> kept, runs;
+  detection::horizontalRuns(borrowMask(mask, "mask"), run, kept, runs);
+  return py::make_tuple(py::array_t<int>(static_cast<py::ssize_t>(kept.size()), kept.data()),
+                        py::array_t<int>(static_cast<py::ssize_t>(runs.size()), runs.data()));
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_segmentation_filters, m) {
@@ -63,4 +71,6 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
   m.def("remove_speckle", &removeSpeckle, py::arg("mask"), py::arg("core"), py::arg("size"), py::arg("min_level"),
         py::arg("grow"), "The mask kept near windows of the core at least min_level full (and, grown, what joins them).");
+  m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"),
+        "(kept, runs) per row of the mask opened by a 1 x run line: its pixels and its runs.");
 }

@@ -1,7 +1,8 @@
 """The segmentation's C++ filters (wind_turbine_inspection._segmentation_filters) against the chains of
-cv2 operations they replace, bit for bit: every 8-bit colour through the HSV test, and simulator
-views, real photographs, drawings and noise through the box filter, the texture test and the speckle
-filter. The references below are the detector's own code before the filters moved to C++."""
+cv2 operations they replace, bit for bit: every 8-bit colour through the HSV test; simulator views,
+real photographs and noise through the box filter, the texture test and the speckle filter; random
+masks through the horizon band's row runs. The references below are the detector's own code before
+the filters moved to C++."""
 
 from pathlib import Path
 
@@ -145,6 +146,22 @@ def test_the_speckle_filter_is_opencvs(images, size, fraction, grow, with_core):
         assert np.array_equal(segmentation.remove_speckle(mask, size, fraction, core, grow), expected), image.shape
 
 
+def test_the_rows_runs_are_those_of_opencvs_opening():
+    """horizontal_runs: per row, the pixels and runs left by cv2's opening with a 1 x run line (an even
+    run's anchor is off centre; beyond the image the erosion sees mask and the dilation none)."""
+    rng = np.random.default_rng(2)
+    for trial in range(300):
+        height, width = int(rng.integers(1, 30)), int(rng.integers(1, 200))
+        mask = (rng.random((height, width)) < rng.uniform(0.3, 0.98)).astype(np.uint8) * 255
+        if trial % 2:
+            mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, np.ones((1, int(rng.integers(2, 9))), np.uint8))
+        run = int(rng.integers(1, 70))
+        opened = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((1, run), np.uint8)) > 0
+        kept, runs = filters.horizontal_runs(mask, run)
+        assert np.array_equal(kept, opened.sum(axis=1)), (height, width, run)
+        assert np.array_equal(runs, np.count_nonzero(opened[:, 1:] & ~opened[:, :-1], axis=1) + opened[:, 0])
+
+
 def test_the_sim_segmentation_is_the_cv2_chains(images):
     """The whole of segment() with sim.yaml, against the same steps composed from the references."""
     config = load_detector_config("sim").segmentation
@@ -166,6 +183,8 @@ def test_bad_arguments_are_refused_not_crashed():
     rgb = np.zeros((8, 8, 3), np.uint8)
     with pytest.raises(ValueError, match="H x W x 3"):
         filters.hsv_in_range(np.zeros((8, 8), np.uint8), 3, (0, 0, 0), (180, 255, 255), 255)
+    with pytest.raises(ValueError, match="H x W uint8"):
+        filters.horizontal_runs(rgb, 8)
     with pytest.raises(ValueError, match="at least 1 px"):
         filters.smooth_pixels(rgb, 0, 4.0)
     with pytest.raises(ValueError, match="one size"):

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include <array>
+#include <vector>
 
 namespace wind_turbine_inspection {
 namespace detection {
@@ -38,6 +39,11 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step);
 // `min_level`; with `grow`, also where `core` is connected (8-neighbours) to such a window's core
 // pixels. (segmentation.remove_speckle; core may be the mask itself.)
 cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int min_level, bool grow);
+
+// Per row of a 0 / 255 mask opened by a 1 x `run` line (cv::morphologyEx MORPH_OPEN with its default
+// anchor and borders): how many of its pixels stay (`kept`) and in how many runs (`runs`).
+// (segmentation.remove_horizon_band: the rows a band of hazy ground covers.)
+void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::vector<int>& runs);
 
 }  // namespace detection
 }  // namespace wind_turbine_inspection

@@ -151,20 +151,17 @@ def remove_horizon_band(mask: np.ndarray, min_span: float, max_thickness: int) -
     """
     height, width = mask.shape[:2]
     run = max(8, width // 10)
-    runs = cv2.morphologyEx(mask, cv2.MORPH_OPEN, np.ones((1, run), np.uint8))
-    span = cv2.reduce(runs, 1, cv2.REDUCE_SUM, dtype=cv2.CV_32S).ravel() / (255.0 * width)
+    # per row, the pixels and the runs of the mask opened by a 1 x run line (C++: an opening with
+    # cv2 and the runs counted in numpy were a tenth of a detection)
+    kept, runs = _filters.horizontal_runs(mask, run)
+    span = kept / float(width)
     broken = span >= _BAND_BROKEN_SPAN * min_span
     if not broken.any():
         return mask
     covered = span >= min_span
     # several runs make a band too when they cover less (the turbine and trees hide parts of it):
-    # a horizontal blade is one run (counted only on the rows that may need it: a whole-image count
-    # was an eighth of a detection's time)
-    rows = np.nonzero(broken & ~covered)[0]
-    if len(rows):
-        on = runs[rows] > 0
-        starts = np.count_nonzero(on[:, 1:] & ~on[:, :-1], axis=1) + on[:, 0]
-        covered[rows[starts >= 2]] = True
+    # a horizontal blade is one run
+    covered |= broken & (runs >= 2)
     if not covered.any():
         return mask
     out = mask.copy()
