@@ -179,6 +179,7 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
 cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
   requireRgb(rgb, "smoothPixels");
   requireSize(size, "smoothPixels");
+  if (size > kSmallBoxMax) throw std::invalid_argument("smoothPixels: the window is at most 257 px");
   const int rows = rgb.rows, cols = rgb.cols;
   cv::Mat gray(rows, cols, CV_8U);
   for (int y = 0; y < rows; ++y) {
@@ -197,7 +198,6 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
   };
   const Direction directions[] = {{0, 1}, {1, 0}, {1, 1}, {1, -1}};
   const int before = size / 2;
-  if (size > kSmallBoxMax) throw std::invalid_argument("smoothPixels: the window is at most 257 px");
   cv::Mat best(rows, cols, CV_16U, cv::Scalar(65535));
   cv::Mat step(rows, cols, CV_8U);
   std::vector<uint16_t> sum(cols);
