@@ -16,6 +16,7 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_variable, "1")
 
 import argparse  # noqa: E402
+import csv  # noqa: E402
 import datetime  # noqa: E402
 import functools  # noqa: E402
 import hashlib  # noqa: E402
@@ -92,6 +93,17 @@ def write_overlay(path: Path, detector, image, detection, hub_uv) -> None:
     cv2.imwrite(str(path), cv2.cvtColor(overlay, cv2.COLOR_RGB2BGR))
 
 
+def write_per_view(path: Path, rows) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as stream:
+        writer = csv.writer(stream)
+        writer.writerow(["drone", "view", "positive", "detected", "hub_error_px", "max_angle_error_deg", "blades",
+                         "ms"])
+        for drone, view, positive, found, hub_error, angle_error, blades, ms in rows:
+            writer.writerow([drone, view, positive, found, f"{hub_error:.3f}", f"{angle_error:.3f}", blades,
+                             f"{ms:.2f}"])
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default="sim")
@@ -103,13 +115,16 @@ def main(argv=None) -> int:
     parser.add_argument("--frames", type=Path,
                         help="a folder of rendered views: read from it where it has them, written to it where not "
                              "(the same views for every detector under study; rendering is most of a run)")
+    parser.add_argument("--per-view", type=Path,
+                        help="write every view's score here (CSV: drone,view,positive,detected,hub_error_px,"
+                             "max_angle_error_deg,blades,ms), to list the misses or compare two detectors")
     args = parser.parse_args(argv)
     if args.scenarios < 0 or args.views < 1:
         print("detect_sim: --scenarios must be >= 0 and --views >= 1", file=sys.stderr)
         return 2
     detector = TurbineDetector(load_detector_config(args.config))
     rng = np.random.default_rng(4)
-    results, failures = {}, []
+    results, failures, rows = {}, [], []
     for drone in args.drones.split(","):
         adapter = load_adapter(drone)
         scores, skipped = [], 0
@@ -136,6 +151,8 @@ def main(argv=None) -> int:
                 score = score_detection(label, detection.found, detection.hub_uv, detection.blade_angles_deg,
                                         detection.elapsed_ms)
                 scores.append(score)
+                rows.append((drone, label.image, int(positive), int(detection.found), score.hub_error_px,
+                             max(score.angle_errors_deg, default=math.nan), score.blades_detected, score.ms))
                 if args.overlays and (detection.found != positive or (positive and score.hub_error_px > 5.0)):
                     write_overlay(args.overlays / f"{drone}_{name.replace(':', '')}_{k}.png", detector, image,
                                   detection, truth.hub_uv if positive else None)
@@ -158,6 +175,8 @@ def main(argv=None) -> int:
         (args.out / "detect_sim.json").write_text(json.dumps(
             {"date": datetime.date.today().isoformat(), "config": args.config, "results": results,
              "failures": failures}, indent=2))
+    if args.per_view:
+        write_per_view(args.per_view, rows)
     for failure in failures:
         print(f"detect_sim: MISSED {failure}")
     return 1 if failures else 0
