@@ -527,3 +527,36 @@ def test_two_arms_in_separate_pieces_are_no_rotor(detector, monkeypatch):
     # what makes the difference: without the test the cut pair is taken for a rotor
     monkeypatch.setattr(grouping, "most_joined_blades", lambda mask, blades: len(blades))
     assert detector.detect(_two_blades_cut_at_the_hub(3)).found
+
+
+def _rotor_of(blades, hidden):
+    """What TurbineDetector._rotor returns for a candidate: (mask, hub, blades, all_blades, hidden, residuals)."""
+    hub = np.array([300.0, 200.0])
+    arms = [_arm("blade", a, 120.0) for a in blades]
+    hidden_arm = _arm("blade", 270.0, 100.0) if hidden else None
+    return None, hub, arms, arms + ([hidden_arm] if hidden_arm else []), hidden_arm, np.zeros(len(arms))
+
+
+@pytest.mark.parametrize("first, second, winner", [
+    # the coarse favourite's fine passes keep two blades and nothing behind the tower; the other guess
+    # keeps two and infers the third: the other wins (Bebop 2 bench, random scenario 20)
+    ((2, False), (2, True), 1),
+    ((2, False), (3, False), 1),
+    # a tie keeps the coarse order
+    ((2, False), (2, False), 0),
+    # a favourite that accounts for every blade is taken without refining the others (a third "blade"
+    # that is the tower does not beat the one inferred behind it)
+    ((2, True), (3, False), 0),
+    ((3, False), (3, False), 0),
+])
+def test_the_guess_whose_fine_passes_explain_most_blades_wins(detector, monkeypatch, first, second, winner):
+    rotors = [_rotor_of([20.0, 140.0, 260.0][:first[0]], first[1]), _rotor_of([25.0, 145.0, 265.0][:second[0]],
+                                                                              second[1])]
+    refined = []
+    monkeypatch.setattr(detector, "_refine", lambda mask, hub, *rest: refined.append(int(hub[0])) or int(hub[0]))
+    monkeypatch.setattr(detector, "_rotor", lambda mask, k, segments: rotors[k])
+    candidates = [(2e6, np.array([1.0, 0.0]), 100.0, 10.0), (4e6, np.array([0.0, 0.0]), 100.0, 10.0)]
+    best = detector._best_rotor(None, candidates, np.zeros((0, 4)))
+    assert best is rotors[winner]
+    complete = first[0] + first[1] >= 3
+    assert refined == ([0] if complete else [0, 1])  # the strongest coarse support goes first

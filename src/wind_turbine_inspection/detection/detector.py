@@ -127,15 +127,8 @@ class TurbineDetector:
                 break  # every blade found and their axes meet: the other guesses cannot do better
         if not candidates:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
-        # the best-supported guess first; a guess whose full-resolution passes find too few blades, or
-        # blades that cannot be one rotor, gives way to the next (its first hub may sit where the blades
-        # read worse)
-        for _, hub, reach, root_width in sorted(candidates, key=lambda c: -c[0]):
-            refined = self._refine(mask, hub, reach, root_width, segments)
-            finished = self._rotor(mask, refined, segments) if refined is not None else None
-            if finished is not None:
-                break
-        else:
+        finished = self._best_rotor(mask, candidates, segments)
+        if finished is None:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
         mask, hub, blades, all_blades, hidden, residuals = finished
         angles = [grouping.blade_angle(b, config.angles.source, hub) for b in all_blades]
@@ -152,6 +145,31 @@ class TurbineDetector:
                                   inferred=[b.inferred for b in all_blades])
         except ValueError:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
+
+    def _best_rotor(self, mask: np.ndarray, candidates, segments: np.ndarray):
+        """The rotor of the coarse candidates (support, hub, reach, root width) whose full-resolution
+        passes explain most of its blades, or None.
+
+        The best-supported guess goes first and is taken when its passes account for every blade (seen,
+        or inferred behind the tower). Otherwise the other guesses are refined too and one that accounts
+        for more blades wins; a tie keeps the coarse order. The coarse pass can count as blades what the
+        fine one rejects: where the hazy horizon band crossed the tower it saw four "blades" round a point
+        on the tower, which kept two, while the guess at the true hub kept two and found the third
+        behind the tower (Bebop 2 bench, random scenario 20, 2026-12-22: 75 px off before). Ranking ties
+        by the blades' size and how well they meet instead moved more hubs the wrong way than the right
+        one (60 scenarios: Bebop 2 hub p95 4.46 -> 5.20 px). A guess that finds too few blades, or blades
+        that cannot be one rotor, never wins."""
+        best = None
+        for _, hub, reach, root_width in sorted(candidates, key=lambda c: -c[0]):
+            refined = self._refine(mask, hub, reach, root_width, segments)
+            finished = self._rotor(mask, refined, segments) if refined is not None else None
+            if finished is None:
+                continue
+            if best is None or len(finished[3]) > len(best[3]):  # [3]: the blades, seen and inferred
+                best = finished
+            if len(best[3]) >= self.config.grouping.n_blades:
+                break
+        return best
 
     def _rotor(self, segmented: np.ndarray, refined, segments: np.ndarray):
         """The refined blades with their tips traced and the one hidden behind the tower inferred:
