@@ -287,26 +287,28 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
 void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::vector<int>& runs) {
   if (mask.type() != CV_8U) throw std::invalid_argument("horizontalRuns: expected a uint8 mask");
   requireSize(run, "horizontalRuns");
-  const int cols = mask.cols, before = run / 2;
+  const int cols = mask.cols, before = run / 2, after = run - 1 - run / 2;
   kept.assign(mask.rows, 0);
   runs.assign(mask.rows, 0);
-  // prefix counts: of the pixels not set (the erosion: a window is all set, beyond the image counts
-  // as set), then of the eroded pixels (the dilation: a window holds one, beyond the image none)
-  std::vector<int> unset(cols + 1), eroded(cols + 1);
+  // Run by run: a window [x - before, x + after] (clipped to the image: beyond it counts as set for
+  // the erosion) lies within one run of set pixels, so the erosion of a run [a, b] is [a + before,
+  // b - after] (from 0 or to the last column where the run touches the border), and the dilation
+  // widens that by `after` and `before`. Opened runs stay apart (by b1 - a2 >= 2 - 1 pixels), so each
+  // run of the mask gives at most one of the opening.
   for (int y = 0; y < mask.rows; ++y) {
     const uint8_t* in = mask.ptr<uint8_t>(y);
-    for (int x = 0; x < cols; ++x) unset[x + 1] = unset[x] + (in[x] == 0);
-    for (int x = 0; x < cols; ++x) {
-      const int lo = std::max(0, x - before), hi = std::min(cols - 1, x - before + run - 1);
-      eroded[x + 1] = eroded[x] + (unset[hi + 1] == unset[lo]);
-    }
-    bool previous = false;
-    for (int x = 0; x < cols; ++x) {
-      const int lo = std::max(0, x - before), hi = std::min(cols - 1, x - before + run - 1);
-      const bool opened = eroded[hi + 1] > eroded[lo];
-      kept[y] += opened;
-      runs[y] += opened && !previous;
-      previous = opened;
+    int x = 0;
+    while (x < cols) {
+      while (x < cols && in[x] == 0) ++x;
+      if (x == cols) break;
+      const int a = x;
+      while (x < cols && in[x] != 0) ++x;
+      const int b = x - 1;
+      const int eroded_from = a == 0 ? 0 : a + before, eroded_to = b == cols - 1 ? cols - 1 : b - after;
+      if (eroded_from > eroded_to) continue;
+      const int from = std::max(0, eroded_from - after), to = std::min(cols - 1, eroded_to + before);
+      kept[y] += to - from + 1;
+      runs[y] += 1;
     }
   }
 }
