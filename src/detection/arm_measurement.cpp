@@ -1,6 +1,7 @@
 // Arm measurement on the polar image: a line-for-line port of what grouping.py documents, so that
 // the Python and C++ results agree to rounding (the unit tests hold the method's behaviour).
 #include "wind_turbine_inspection/detection/arm_measurement.h"
+#include "wind_turbine_inspection/detection/angles.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -8,26 +9,14 @@
 #include <cmath>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
 
 namespace wind_turbine_inspection {
 namespace detection {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kMinWidthPx = 0.3;               // a circle cutting less coverage has left the arm
 constexpr double kBulgeRatio = 1.25, kBulgePx = 1.5;  // centre points where the width bulges are not used
-
-// numpy's float remainder (the sign of the divisor), so angles wrap exactly as in Python
-double remainder(double a, double b) {
-  double r = std::fmod(a, b);
-  if (r != 0.0 && ((r < 0.0) != (b < 0.0))) r += b;
-  return r;
-}
-
-double wrapPi(double angle) { return remainder(angle + kPi, kTwoPi) - kPi; }
-
-double imageAngle(double du, double dv) { return remainder(std::atan2(-dv, du), kTwoPi); }
 
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
@@ -382,6 +371,37 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
 }
 
 }  // namespace
+
+void samplePolar(const cv::Mat& mask, const cv::Point2d& hub, double radius, int columns, int rays, int start, int gap,
+                 PolarImage& view) {
+  if (mask.type() != CV_8U || mask.empty()) throw std::invalid_argument("samplePolar: expected a uint8 mask");
+  if (columns < 1 || rays < 1 || !(radius > 0.0) || start < 0 || start >= columns || gap < 1)
+    throw std::invalid_argument("samplePolar: bad view geometry");
+  // WARP_FILL_OUTLIERS: without it warpPolar remaps with BORDER_TRANSPARENT and leaves the samples
+  // beyond the image as whatever the new buffer held
+  cv::Mat polar;
+  cv::warpPolar(mask, polar, cv::Size(columns, rays), cv::Point2f(static_cast<float>(hub.x), static_cast<float>(hub.y)),
+                radius, cv::INTER_LINEAR + cv::WARP_POLAR_LINEAR + cv::WARP_FILL_OUTLIERS);
+  // OpenCV's rows turn clockwise on the screen from +u; ours turn counter-clockwise: row k is its -k
+  view.samples.create(rays, columns, CV_8U);
+  view.binary.create(rays, columns, CV_8U);
+  view.reach.assign(rays, 0.0);
+  view.radius_step = radius / columns;
+  for (int k = 0; k < rays; ++k) {
+    const uint8_t* in = polar.ptr<uint8_t>(k == 0 ? 0 : rays - k);
+    uint8_t* samples = view.samples.ptr<uint8_t>(k);
+    uint8_t* binary = view.binary.ptr<uint8_t>(k);
+    std::copy(in, in + columns, samples);
+    for (int c = 0; c < columns; ++c) binary[c] = samples[c] >= 128 ? 1 : 0;
+    // a column starts a real gap only if the next `gap` columns (those there are) are all empty
+    int end = columns, empty_run = 0;
+    for (int c = columns - 1; c >= start; --c) {
+      empty_run = binary[c] ? 0 : empty_run + 1;
+      if (empty_run >= std::min(gap, columns - c)) end = c;
+    }
+    view.reach[k] = static_cast<double>(end) * view.radius_step;
+  }
+}
 
 int PolarImage::firstColumn() const {
   return std::min(samples.cols - 1, static_cast<int>(std::ceil(disk_radius / radius_step)));

@@ -99,6 +99,22 @@ py::list measureArms(const ByteArray& samples, const ByteArray& binary, const Do
   return out;
 }
 
+py::array_t<uint8_t> toArray(const cv::Mat& image) {
+  py::array_t<uint8_t> out({static_cast<py::ssize_t>(image.rows), static_cast<py::ssize_t>(image.cols)});
+  for (int y = 0; y < image.rows; ++y)
+    std::copy(image.ptr<uint8_t>(y), image.ptr<uint8_t>(y) + image.cols, out.mutable_data(y, 0));
+  return out;
+}
+
+py::tuple samplePolar(const ByteArray& mask, double hub_u, double hub_v, double radius, int columns, int rays, int start,
+                      int gap) {
+  PolarImage view;
+  wind_turbine_inspection::detection::samplePolar(borrow(mask, "mask"), {hub_u, hub_v}, radius, columns, rays, start,
+                                                  gap, view);
+  return py::make_tuple(toArray(view.samples), toArray(view.binary),
+                        py::array_t<double>(static_cast<py::ssize_t>(view.reach.size()), view.reach.data()));
+}
+
 py::tuple traceTip(const ByteArray& mask, double tip_u, double tip_v, double hub_u, double hub_v,
                    const py::object& full_direction, const py::object& centre_line, double far_width, double step_px,
                    int max_steps) {
@@ -127,6 +143,9 @@ PYBIND11_MODULE(_arm_measurement, m) {
         py::arg("hub_v"), py::arg("disk_radius"), py::arg("step"), py::arg("radius_step"), py::arg("image_width"),
         py::arg("image_height"), py::arg("min_ray_px"), py::arg("min_length_px"), py::arg("arm_margin_rad"),
         py::arg("width_jump"), py::arg("root_fraction"), py::arg("tip_fraction"), py::arg("scale"));
+  m.def("sample_polar", &samplePolar, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"), py::arg("radius"),
+        py::arg("columns"), py::arg("rays"), py::arg("start"), py::arg("gap"),
+        "(samples, binary, reach): the mask's polar view round the hub, rows counter-clockwise, and each ray's reach.");
   m.def("trace_tip", &traceTip, py::arg("mask"), py::arg("tip_u"), py::arg("tip_v"), py::arg("hub_u"),
         py::arg("hub_v"), py::arg("full_direction"), py::arg("centre_line"), py::arg("far_width"),
         py::arg("step_px") = 2.0, py::arg("max_steps") = 2000);

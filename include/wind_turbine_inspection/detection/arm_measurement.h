@@ -61,6 +61,14 @@ struct ArmMeasurement {
   double axis_weight = 0.0;
 };
 
+// grouping.polar_view's sampling: the mask around the hub by cv::warpPolar (bilinear, `columns`
+// radii out to `radius`, `rays` angles, samples beyond the image 0), the rows turned to our
+// counter-clockwise order, the binary (samples >= 128) and each ray's reach: the first column from
+// `start` where `gap` columns in a row (fewer at the ray's end) are empty, times radius / columns.
+// Fills samples, binary, reach and radius_step of `view`.
+void samplePolar(const cv::Mat& mask, const cv::Point2d& hub, double radius, int columns, int rays, int start, int gap,
+                 PolarImage& view);
+
 // Row indices of each arm: circular runs of rays reaching `min_ray` beyond the disk, split where
 // the reach dips between two arms (grouping.ray_runs).
 std::vector<std::vector<int>> rayRuns(const PolarImage& view, double min_ray);

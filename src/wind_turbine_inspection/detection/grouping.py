@@ -37,7 +37,7 @@ from typing import List, Optional, Tuple
 import cv2
 import numpy as np
 
-from wind_turbine_inspection import _arm_measurement
+from wind_turbine_inspection import _arm_measurement, _line_geometry
 from wind_turbine_inspection.detection.config import AnglesConfig, GroupingConfig, HubConfig, TowerConfig
 
 TWO_PI = 2.0 * math.pi
@@ -158,27 +158,15 @@ def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: Gr
         needed = float(np.hypot(*(box - hub).T).max()) + 2.0
         kept = max(4, min(columns, int(math.ceil(needed * columns / radius)) + 1))
         radius, columns = radius * kept / columns, kept
-    n = config.rays
-    # WARP_FILL_OUTLIERS: without it warpPolar remaps with BORDER_TRANSPARENT and leaves the samples
-    # beyond the image as whatever the new buffer held (results changed from run to run)
-    polar = cv2.warpPolar(mask, (columns, n), (float(hub[0]), float(hub[1])), radius,
-                          cv2.INTER_LINEAR + cv2.WARP_POLAR_LINEAR + cv2.WARP_FILL_OUTLIERS)
-    # OpenCV's rows turn clockwise on the screen from +u; ours turn counter-clockwise: row k is its -k
-    polar = np.concatenate([polar[:1], polar[:0:-1]])
     radius_step = radius / columns
     disk_radius = max(_MIN_HUB_DISK_PX * scale, float(disk_radius))
     start = min(columns - 1, int(math.ceil(disk_radius / radius_step)))
-    binary = cv2.threshold(polar, 127, 1, cv2.THRESH_BINARY)[1]  # samples >= 128
-    empty = 1 - binary[:, start:]
     gap = max(1, int(round(config.ray_gap_px * scale / radius_step)))
-    if gap > 1:
-        # a column starts a real gap only if the next `gap` columns are all empty
-        empty = cv2.erode(empty, np.ones((1, gap), np.uint8), anchor=(0, 0), borderType=cv2.BORDER_CONSTANT,
-                          borderValue=1)
-    ends = np.where(empty.any(axis=1), np.argmax(empty, axis=1), empty.shape[1])
-    return PolarView(hub=hub, disk_radius=disk_radius, step=TWO_PI / n, radius_step=radius_step, samples=polar,
-                     binary=binary,
-                     reach=(start + ends) * radius_step, image_shape=(height, width))
+    # cv2.warpPolar, the rows turned counter-clockwise, the binary and the reach in one C++ call
+    polar, binary, reach = _arm_measurement.sample_polar(mask, float(hub[0]), float(hub[1]), float(radius), columns,
+                                                         config.rays, start, gap)
+    return PolarView(hub=hub, disk_radius=disk_radius, step=TWO_PI / config.rays, radius_step=radius_step,
+                     samples=polar, binary=binary, reach=reach, image_shape=(height, width))
 
 
 def measure_arms(view: PolarView, config: GroupingConfig, hub_config: HubConfig, angles_config: AnglesConfig,
@@ -197,23 +185,6 @@ def measure_arms(view: PolarView, config: GroupingConfig, hub_config: HubConfig,
         arm_margin_rad=math.radians(config.arm_margin_deg), width_jump=config.width_jump,
         root_fraction=hub_config.root_fraction, tip_fraction=angles_config.tip_fraction, scale=scale)
     return [Arm(**fields) for fields in measured]
-
-
-def _principal_axis(xs: np.ndarray, ys: np.ndarray, w: np.ndarray):
-    """(centroid, unit major axis, major variance, minor variance) of a weighted point set."""
-    total = float(w.sum())
-    mx, my = float(xs @ w) / total, float(ys @ w) / total
-    dx, dy = xs - mx, ys - my
-    wdx, wdy = w * dx, w * dy
-    sxx, syy, sxy = float(wdx @ dx) / total, float(wdy @ dy) / total, float(wdx @ dy) / total
-    half_trace, det = 0.5 * (sxx + syy), sxx * syy - sxy * sxy
-    root = math.sqrt(max(half_trace * half_trace - det, 0.0))
-    major, minor = half_trace + root, half_trace - root
-    if abs(sxy) > 1e-12:
-        axis = np.array([major - syy, sxy])
-    else:
-        axis = np.array([1.0, 0.0]) if sxx >= syy else np.array([0.0, 1.0])
-    return np.array([mx, my]), axis / math.hypot(axis[0], axis[1]), major, max(minor, 0.0)
 
 
 def classify_arms(arms: List[Arm], config: GroupingConfig, tower_config: TowerConfig, slack_px: float = 0.0,
@@ -349,53 +320,30 @@ def blade_angle(arm: Arm, source: str, hub: np.ndarray) -> float:
 
 def assign_segments(arms: List[Arm], segments: np.ndarray, hub: np.ndarray, config: GroupingConfig) -> None:
     """Give each arm the edge segments lying along it: within its angular extent seen from the hub and
-    pointing (roughly) at the hub, as a blade's edges do."""
+    pointing (roughly) at the hub, as a blade's edges do; each segment to the longest-reaching arm
+    that takes it. (C++, src/detection/line_geometry.cpp.)"""
     if not len(segments) or not arms:
         return
-    s = segments.astype(np.float64)
-    a, b = s[:, 0:2] - hub, s[:, 2:4] - hub
-    middle = 0.5 * (a + b)
-    d = b - a
-    lengths = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-9)
-    r_mid = np.hypot(middle[:, 0], middle[:, 1])
-    offset = np.abs(a[:, 0] * d[:, 1] - a[:, 1] * d[:, 0]) / lengths  # the segment line's distance from the hub
-    theta = image_angle(middle[:, 0], middle[:, 1])
-    taken = np.zeros(len(s), bool)
-    for arm in sorted(arms, key=lambda x: -x.extent):
-        if arm.axis_direction is None:
-            continue
-        direction = float(image_angle(arm.axis_direction[0], arm.axis_direction[1]))
-        half_width = 0.5 * max(arm.root_width, 2.0) + 3.0
-        cone = np.arctan2(half_width, np.maximum(r_mid, 1.0)) + math.radians(config.arm_margin_deg)
-        along = (np.abs(wrap_pi(theta - direction)) <= cone) & (r_mid <= arm.length + 5.0)
-        radial = offset <= half_width + config.radial_tolerance * r_mid + 3.0
-        mine = along & radial & ~taken
-        taken |= mine
-        arm.segment_ids = np.nonzero(mine)[0]
-        arm.edge_length = float(lengths[mine].sum())
+    cones = np.array([(0.0, 0.0, 0.0, a.root_width, a.length, a.extent) if a.axis_direction is None else
+                      (1.0, a.axis_direction[0], a.axis_direction[1], a.root_width, a.length, a.extent)
+                      for a in arms], np.float64)
+    assigned = _line_geometry.assign_segments(np.asarray(segments, np.float64).reshape(-1, 4),
+                                              (float(hub[0]), float(hub[1])), cones,
+                                              math.radians(config.arm_margin_deg), config.radial_tolerance)
+    for arm, found in zip(arms, assigned):
+        if found is not None:
+            arm.segment_ids, arm.edge_length = found
 
 
 def edge_axis(arm: Arm, segments: np.ndarray) -> Optional[Tuple[np.ndarray, np.ndarray]]:
-    """(point, unit direction) of the bisector of the arm's two edge lines, or None without both edges."""
+    """(point, unit direction) of the bisector of the arm's two edge lines, or None without both edges:
+    the arm's segments split by the side of its centre-line axis they lie on, and through each side's
+    end points (weighted by their segment's length) the principal axis. (C++, line_geometry.cpp.)"""
     if arm.axis_point is None or len(arm.segment_ids) < 2:
         return None
-    s = segments[arm.segment_ids].astype(np.float64)
-    middle = 0.5 * (s[:, 0:2] + s[:, 2:4])
-    across = np.array([-arm.axis_direction[1], arm.axis_direction[0]])
-    side = (middle - arm.axis_point) @ across
-    lines = []
-    for chosen in (side > 0, side < 0):
-        if not chosen.any():
-            return None
-        points = np.vstack([s[chosen, 0:2], s[chosen, 2:4]])
-        w = np.tile(np.hypot(s[chosen, 2] - s[chosen, 0], s[chosen, 3] - s[chosen, 1]), 2)
-        centre, direction, _, _ = _principal_axis(points[:, 0], points[:, 1], w)
-        if direction @ arm.axis_direction < 0:
-            direction = -direction
-        lines.append((centre, direction))
-    (p1, d1), (p2, d2) = lines
-    direction = d1 + d2
-    return 0.5 * (p1 + p2), direction / np.linalg.norm(direction)
+    return _line_geometry.edge_axis(np.asarray(segments, np.float64)[arm.segment_ids],
+                                    (float(arm.axis_point[0]), float(arm.axis_point[1])),
+                                    (float(arm.axis_direction[0]), float(arm.axis_direction[1])))
 
 
 def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: GroupingConfig,

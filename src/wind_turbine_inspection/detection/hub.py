@@ -17,38 +17,11 @@ Two estimators, used at two stages:
 
 from __future__ import annotations
 
-import math
 from typing import List, Optional, Sequence, Tuple
 
-import cv2
 import numpy as np
 
-_MAX_VOTE_SEGMENTS = 120  # the hub vote is O(N^2) in segments: only the longest take part
-_VOTE_LENGTH_CAP_PX = 30.0
-
-
-def line_normals(segments: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(unit normals N x 2, offsets N, lengths N) of the segments' lines n . x = c."""
-    d = segments[:, 2:4] - segments[:, 0:2]
-    lengths = np.hypot(d[:, 0], d[:, 1])
-    safe = np.maximum(lengths, 1e-9)
-    normals = np.column_stack([-d[:, 1] / safe, d[:, 0] / safe])
-    offsets = np.einsum("ij,ij->i", normals, segments[:, 0:2])
-    return normals, offsets, lengths
-
-
-def pairwise_intersections(segments: np.ndarray, min_cross_deg: float):
-    """(points P x 2, weights P, i, j) of the pairs of segment lines crossing at >= min_cross_deg."""
-    normals, offsets, lengths = line_normals(segments.astype(np.float64))
-    n = len(segments)
-    i, j = np.triu_indices(n, k=1)
-    det = normals[i, 0] * normals[j, 1] - normals[i, 1] * normals[j, 0]  # sin of the crossing angle
-    steep = np.abs(det) >= math.sin(math.radians(min_cross_deg))
-    i, j, det = i[steep], j[steep], det[steep]
-    x = (offsets[i] * normals[j, 1] - offsets[j] * normals[i, 1]) / det
-    y = (normals[i, 0] * offsets[j] - normals[j, 0] * offsets[i]) / det
-    weights = np.sqrt(lengths[i] * lengths[j]) * np.abs(det)
-    return np.column_stack([x, y]), weights, i, j
+from wind_turbine_inspection import _line_geometry
 
 
 def vote_hubs(segments: np.ndarray, mask: np.ndarray, min_cross_deg: float, cell_px: float, count: int = 1,
@@ -56,138 +29,36 @@ def vote_hubs(segments: np.ndarray, mask: np.ndarray, min_cross_deg: float, cell
     """Hub guesses, best first: robust centroids of the segments' pairwise intersections around the
     `count` strongest peaks of their vote (at least `separation_px` apart).
 
-    Each pair's vote is min(length_i, length_j) (capped) times the sine of the crossing angle, so
-    one long edge (the tower's) crossing many short ones cannot outvote the blades; it is dropped
-    where the point lies well inside either segment (a line passing, not arms meeting) or off the
-    turbine mask, and shrinks with the distance beyond the segments' ends. The votes go into a
-    coarse accumulator; a guess is the mean-shift centroid of the intersections around a peak.
+    Each pair's vote is min(length_i, length_j) (capped at 30 px) times the sine of the crossing
+    angle, so one long edge (the tower's) crossing many short ones cannot outvote the blades; it is
+    dropped where the point lies well inside either segment (a line passing, not arms meeting) or
+    off the turbine mask (grown by `near_px`), and shrinks with the distance beyond the segments'
+    ends. The votes go into a coarse accumulator (cells of `cell_px`, smoothed); a guess is the
+    mean-shift centroid of the intersections around a peak. Only the first 120 segments vote (the
+    vote is quadratic in them).
+
+    C++ (src/detection/line_geometry.cpp), as are `intersect_lines` and grouping's segment
+    assignment and edge axes: in numpy their small array operations cost a fifth of a detection.
     """
     if len(segments) < 2:
         return []
-    segments = segments[:_MAX_VOTE_SEGMENTS].astype(np.float64)
-    points, weights, i, j = pairwise_intersections(segments, min_cross_deg)
-    if not len(points):
-        return []
-    height, width = mask.shape[:2]
-    inside = (points[:, 0] >= 0) & (points[:, 0] <= width - 1) & (points[:, 1] >= 0) & (points[:, 1] <= height - 1)
-    points, weights, i, j = points[inside], weights[inside], i[inside], j[inside]
-    if not len(points):
-        return []
-    grown = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * int(near_px) + 1,) * 2))
-    on = grown[points[:, 1].astype(np.int32), points[:, 0].astype(np.int32)] > 0
-    gap, crossing = _gap_to_segments(points, segments, i, j)
-    lengths = np.minimum(np.hypot(segments[:, 2] - segments[:, 0], segments[:, 3] - segments[:, 1]),
-                         _VOTE_LENGTH_CAP_PX)
-    pair_length = np.minimum(lengths[i], lengths[j])
-    weights = (weights / np.sqrt(np.maximum(lengths[i] * lengths[j], 1e-9))) * pair_length
-    weights = weights * (on & ~crossing) * np.exp(-gap / (2.0 * pair_length + 10.0))
-    if weights.sum() <= 0:
-        return []
-    cols, rows = int(math.ceil(width / cell_px)), int(math.ceil(height / cell_px))
-    grid = np.zeros(rows * cols, np.float64)
-    cells = np.minimum((points[:, 1] // cell_px).astype(np.int64), rows - 1) * cols + np.minimum(
-        (points[:, 0] // cell_px).astype(np.int64), cols - 1)
-    np.add.at(grid, cells, weights)
-    grid = cv2.GaussianBlur(grid.reshape(rows, cols).astype(np.float32), (0, 0), 1.5)
-    guesses: List[Tuple[float, float]] = []
-    suppress = max(1, int(round(separation_px / cell_px)))
-    for _ in range(max(1, count)):
-        peak_row, peak_col = np.unravel_index(int(np.argmax(grid)), grid.shape)
-        if grid[peak_row, peak_col] <= 0:
-            break
-        centre = np.array([(peak_col + 0.5) * cell_px, (peak_row + 0.5) * cell_px])
-        for radius in (4.0 * cell_px, 3.0 * cell_px, 2.0 * cell_px):
-            near = np.hypot(points[:, 0] - centre[0], points[:, 1] - centre[1]) <= radius
-            w = weights[near]
-            if w.sum() <= 0:
-                break
-            centre = (points[near] * w[:, None]).sum(axis=0) / w.sum()
-        guesses.append((float(centre[0]), float(centre[1])))
-        rows = slice(max(0, peak_row - suppress), peak_row + suppress + 1)
-        grid[rows, max(0, peak_col - suppress):peak_col + suppress + 1] = 0
-    return guesses
-
-
-def _gap_to_segments(points: np.ndarray, segments: np.ndarray, i: np.ndarray, j: np.ndarray):
-    """(gap, crossing): how far beyond the two segments' ends the intersection lies (summed), and
-    whether it lies well inside either segment.
-
-    Edges radiate from the hub, so the hub is beyond an end of each of them; a point in the middle
-    of a segment (the horizon crossing the tower) is where a line passes, not where arms meet.
-    """
-    total = np.zeros(len(points))
-    crossing = np.zeros(len(points), bool)
-    for index in (i, j):
-        a, b = segments[index, 0:2], segments[index, 2:4]
-        d = b - a
-        length = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-9)
-        t = np.einsum("ij,ij->i", points - a, d) / length
-        total += np.maximum(0.0, -t) + np.maximum(0.0, t - length)
-        crossing |= np.minimum(t, length - t) > 3.0 + 0.1 * length
-    return total, crossing
-
-
-def nearest_point(points: np.ndarray, directions: np.ndarray, weights: np.ndarray) -> Optional[np.ndarray]:
-    """The point minimising the weighted squared distances to the lines (point_k, direction_k);
-    None when the lines are (nearly) parallel: the normal matrix's condition number beyond 1e6."""
-    p = np.asarray(points, np.float64).reshape(-1, 2)
-    d = np.asarray(directions, np.float64).reshape(-1, 2)
-    w = np.asarray(weights, np.float64).reshape(-1)
-    d = d / np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12)[:, None]
-    # sum of w (I - d d^T), and of the same times p
-    a = np.eye(2) * w.sum() - np.einsum("k,ki,kj->ij", w, d, d)
-    b = w @ p - np.einsum("k,ki,k->i", w, d, np.einsum("ki,ki->k", d, p))
-    # the 2 x 2 symmetric matrix's eigenvalues in closed form (np.linalg.cond's SVD cost more than the rest)
-    half_trace, det = 0.5 * (a[0, 0] + a[1, 1]), a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]
-    root = math.sqrt(max(half_trace * half_trace - det, 0.0))
-    largest, smallest = half_trace + root, half_trace - root
-    if not smallest > 0.0 or largest > 1e6 * smallest:
-        return None
-    return np.array([(a[1, 1] * b[0] - a[0, 1] * b[1]) / det, (a[0, 0] * b[1] - a[1, 0] * b[0]) / det])
-
-
-def centroid_of_intersections(points: np.ndarray, directions: np.ndarray, weights: np.ndarray,
-                              min_cross_deg: float = 10.0) -> Optional[np.ndarray]:
-    """Weighted centroid of the pairwise intersections of the lines (the paper's hub)."""
-    found, total = np.zeros(2), 0.0
-    for a in range(len(points)):
-        for b in range(a + 1, len(points)):
-            da, db = directions[a], directions[b]
-            det = da[0] * db[1] - da[1] * db[0]
-            if abs(det) < math.sin(math.radians(min_cross_deg)):
-                continue
-            delta = points[b] - points[a]
-            t = (delta[0] * db[1] - delta[1] * db[0]) / det
-            w = weights[a] * weights[b] * det * det
-            found += w * (points[a] + t * da)
-            total += w
-    return found / total if total > 0 else None
+    return _line_geometry.vote_hubs(np.asarray(segments, np.float64).reshape(-1, 4), mask, float(min_cross_deg),
+                                    float(cell_px), int(count), float(separation_px), float(near_px))
 
 
 def intersect_lines(points: Sequence, directions: Sequence, weights: Sequence, method: str = "least_squares",
                     outlier_px: float = 6.0) -> Tuple[Optional[np.ndarray], np.ndarray]:
     """(hub, residuals): the lines' meeting point and each line's distance from it.
 
-    With three or more lines, the line farthest from the solution is dropped (and the rest
-    re-solved) while it misses by more than `outlier_px` and more than three times the others.
+    `method`: `least_squares`, the point nearest to all lines in the weighted least-squares sense
+    (none when they are nearly parallel: the normal matrix's condition number beyond 1e6), or
+    `intersections`, the weighted centroid of the pairwise intersections of lines crossing at 10 deg
+    or more (the paper's hub). With three or more lines, the line farthest from the solution is
+    dropped (and the rest re-solved) while it misses by more than `outlier_px` and more than three
+    times the others. Without a hub the residuals are infinite.
     """
-    p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    d = np.asarray(directions, dtype=np.float64).reshape(-1, 2)
-    w = np.asarray(weights, dtype=np.float64).reshape(-1)
-    active = np.ones(len(p), bool)
-    solve = nearest_point if method == "least_squares" else centroid_of_intersections
-    while True:
-        hub = solve(p[active], d[active], w[active]) if active.sum() >= 2 else None
-        if hub is None:
-            return None, np.full(len(p), np.inf)
-        residuals = np.abs((hub[0] - p[:, 0]) * d[:, 1] - (hub[1] - p[:, 1]) * d[:, 0]) / np.maximum(
-            np.hypot(d[:, 0], d[:, 1]), 1e-12)
-        if active.sum() < 3:
-            return hub, residuals
-        candidates = np.where(active, residuals, -1.0)
-        worst = int(np.argmax(candidates))
-        others = residuals[active & (np.arange(len(p)) != worst)]
-        if residuals[worst] > outlier_px and residuals[worst] > 3.0 * max(float(others.max()), 1.0):
-            active[worst] = False
-            continue
-        return hub, residuals
+    if method not in ("least_squares", "intersections"):
+        raise ValueError(f"unknown hub method {method!r}")
+    return _line_geometry.intersect_lines(np.asarray(points, np.float64), np.asarray(directions, np.float64),
+                                          np.asarray(weights, np.float64), method == "least_squares",
+                                          float(outlier_px))

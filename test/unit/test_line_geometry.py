@@ -1,0 +1,187 @@
+"""The detector's line geometry in C++ (wind_turbine_inspection._line_geometry, and the polar sampling
+of _arm_measurement): the hub vote, the segments along each arm, the edge axes and where the axes
+meet, against the numpy code they replaced (line_geometry_reference.py) on random and simulator
+inputs, against known geometry, and refusing bad arrays."""
+
+import copy
+import math
+
+import cv2
+import line_geometry_reference as reference  # test/unit's helper
+import numpy as np
+import pytest
+
+from wind_turbine_inspection import _arm_measurement, _line_geometry
+from wind_turbine_inspection.detection import grouping, hub, lines, segmentation
+from wind_turbine_inspection.detection.config import load_detector_config
+
+CONFIG = load_detector_config("sim")
+
+
+def _drawn_rotor(rng, size=(360, 640)):
+    """A mask of three blades round a random hub, with a tower and specks, and its Hough segments."""
+    mask = np.zeros(size, np.uint8)
+    centre = np.array([rng.uniform(150, size[1] - 150), rng.uniform(100, size[0] - 100)])
+    phase = rng.uniform(0, 2 * math.pi)
+    for k in range(3):
+        angle = phase + 2 * math.pi * k / 3
+        tip = centre + rng.uniform(70, 140) * np.array([math.cos(angle), -math.sin(angle)])
+        cv2.line(mask, tuple(int(x) for x in centre), tuple(int(x) for x in tip), 255, int(rng.integers(5, 14)))
+    cv2.line(mask, tuple(int(x) for x in centre), (int(centre[0]), size[0] - 1), 255, 12)
+    for _ in range(int(rng.integers(0, 6))):
+        cv2.circle(mask, (int(rng.integers(0, size[1])), int(rng.integers(0, size[0]))), int(rng.integers(2, 9)), 255,
+                   -1)
+    segments = lines.detect_segments(None, mask, CONFIG.edges, CONFIG.lines)
+    return mask, centre, segments
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_the_hub_vote_is_the_numpy_vote(seed):
+    mask, _, segments = _drawn_rotor(np.random.default_rng(seed))
+    for count, separation in ((1, 20.0), (3, 12.0)):
+        fast = hub.vote_hubs(segments, mask, 20.0, 4.0, count, separation_px=separation)
+        slow = reference.vote_hubs(segments, mask, 20.0, 4.0, count, separation_px=separation)
+        assert len(fast) == len(slow)
+        if fast:
+            np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-9)
+
+
+def test_the_vote_finds_a_drawn_hub_and_nothing_without_segments():
+    mask, centre, segments = _drawn_rotor(np.random.default_rng(3))
+    guesses = hub.vote_hubs(segments, mask, 20.0, 4.0, 3)
+    assert math.hypot(*(np.asarray(guesses[0]) - centre)) < 6.0
+    assert hub.vote_hubs(segments[:1], mask, 20.0, 4.0) == []
+    assert hub.vote_hubs(segments, np.zeros_like(mask), 20.0, 4.0) == []  # off the mask: no vote
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_the_lines_meet_where_numpy_has_them_meet(seed):
+    rng = np.random.default_rng(100 + seed)
+    n = int(rng.integers(2, 6))
+    target = rng.uniform(0, 600, 2)
+    angles = rng.uniform(0, math.pi, n)
+    directions = np.column_stack([np.cos(angles), np.sin(angles)]) * rng.uniform(0.5, 2.0, (n, 1))
+    points = target + directions * rng.uniform(-100, 100, (n, 1)) + rng.normal(0, 2.0, (n, 2))
+    if seed % 4 == 0:
+        points[0] += 40.0  # an outlier to drop
+    weights = rng.uniform(0.5, 3.0, n)
+    for method in ("least_squares", "intersections"):
+        fast_hub, fast_residuals = hub.intersect_lines(points, directions, weights, method)
+        slow_hub, slow_residuals = reference.intersect_lines(points, directions, weights, method)
+        assert (fast_hub is None) == (slow_hub is None)
+        if fast_hub is not None:
+            np.testing.assert_allclose(fast_hub, slow_hub, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(fast_residuals, slow_residuals, rtol=0, atol=1e-9)
+
+
+def test_lines_through_one_point_meet_there_and_parallel_lines_nowhere():
+    target = np.array([123.5, 67.25])
+    directions = np.array([[1.0, 0.2], [-0.3, 1.0], [0.7, -0.7]])
+    points = target + directions * np.array([[10.0], [-25.0], [40.0]])
+    for method in ("least_squares", "intersections"):
+        found, residuals = hub.intersect_lines(points, directions, [1.0, 2.0, 1.0], method)
+        np.testing.assert_allclose(found, target, atol=1e-9)
+        assert residuals.max() < 1e-9
+    found, residuals = hub.intersect_lines([[0.0, 0.0], [0.0, 5.0]], [[1.0, 0.0], [2.0, 0.0]], [1.0, 1.0])
+    assert found is None and np.isinf(residuals).all()
+    found, residuals = hub.intersect_lines(np.zeros((0, 2)), np.zeros((0, 2)), [])
+    assert found is None and len(residuals) == 0
+    with pytest.raises(ValueError, match="method"):
+        hub.intersect_lines(points, directions, [1.0, 1.0, 1.0], "median")
+
+
+def _arms_of(mask, centre):
+    view = grouping.polar_view(mask, centre, 12.0, CONFIG.grouping)
+    return grouping.measure_arms(view, CONFIG.grouping, CONFIG.hub, CONFIG.angles)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_the_segments_of_each_arm_and_its_edge_axis_are_numpy_s(seed):
+    mask, centre, segments = _drawn_rotor(np.random.default_rng(200 + seed))
+    arms = _arms_of(mask, centre)
+    slow_arms = copy.deepcopy(arms)
+    grouping.assign_segments(arms, segments, centre, CONFIG.grouping)
+    reference.assign_segments(slow_arms, segments, centre, CONFIG.grouping)
+    assert any(len(a.segment_ids) for a in arms)
+    for fast, slow in zip(arms, slow_arms):
+        assert list(fast.segment_ids) == list(slow.segment_ids)
+        assert fast.edge_length == pytest.approx(slow.edge_length, abs=1e-9)
+        fast_axis, slow_axis = grouping.edge_axis(fast, segments), reference.edge_axis(slow, segments)
+        assert (fast_axis is None) == (slow_axis is None)
+        if fast_axis is not None:
+            np.testing.assert_allclose(np.concatenate(fast_axis), np.concatenate(slow_axis), rtol=0, atol=1e-9)
+
+
+def test_a_blade_drawn_between_two_edges_has_its_axis_between_them():
+    arm = grouping.Arm(index=0, kind="blade", direction=0.0, length=200.0, axis_point=np.array([100.0, 50.0]),
+                       axis_direction=np.array([1.0, 0.0]))
+    segments = np.array([[20.0, 44.0, 180.0, 48.0], [20.0, 56.0, 180.0, 52.0]])  # edges converging on +u
+    arm.segment_ids = np.array([0, 1])
+    point, direction = grouping.edge_axis(arm, segments)
+    assert point[1] == pytest.approx(50.0, abs=1e-9) and direction[1] == pytest.approx(0.0, abs=1e-9)
+    assert direction[0] == pytest.approx(1.0)
+    arm.segment_ids = np.array([0])  # one edge: no bisector
+    assert grouping.edge_axis(arm, segments) is None
+
+
+@pytest.mark.parametrize("gap", [1, 3, 7])
+def test_the_polar_view_is_numpy_s_to_the_bit(gap):
+    rng = np.random.default_rng(gap)
+    for _ in range(6):
+        mask, centre, _ = _drawn_rotor(rng)
+        mask = cv2.GaussianBlur(mask, (3, 3), 0)  # grey edges: samples near the 128 threshold
+        hub_uv = centre + rng.uniform(-3, 3, 2)
+        columns, rays = int(rng.integers(50, 400)), int(rng.choice([90, 360, 361]))
+        start = int(rng.integers(0, 20))
+        fast = _arm_measurement.sample_polar(mask, float(hub_uv[0]), float(hub_uv[1]), 250.0, columns, rays, start,
+                                             gap)
+        slow = reference.polar_samples(mask, hub_uv, 250.0, columns, rays, start, gap)
+        for a, b in zip(fast, slow):
+            np.testing.assert_array_equal(a, b)
+
+
+def test_on_a_simulator_view_the_vote_and_the_axes_are_numpy_s():
+    """paper_sim from its detection pose (the mission's first detection): the whole chain's inputs."""
+    from wind_turbine_inspection.drones import load_adapter
+    from wind_turbine_inspection.geometry import Transform
+    from wind_turbine_inspection.sim.render import SceneRenderer
+    from wind_turbine_inspection.sim.scenario import load_scenario
+    from wind_turbine_inspection.sim.simulator import scenario_camera
+    from wind_turbine_inspection.sim.trajectories import detection_pose
+    from wind_turbine_inspection.sim.world import build_world
+
+    adapter = load_adapter("tum_sim")
+    scenario = load_scenario("paper_sim")
+    world = build_world(scenario)
+    camera = scenario_camera(adapter.default_camera(), scenario.camera)
+    position, yaw = detection_pose(world)
+    pose = Transform.from_xyz_rpy(position, [0.0, 0.0, yaw]) @ adapter.camera_mount()
+    image = SceneRenderer(scenario, camera, world).render(pose)
+    mask = segmentation.segment(image, CONFIG.segmentation)
+    segments = lines.detect_segments(None, mask, CONFIG.edges, CONFIG.lines)
+    fast = hub.vote_hubs(segments, mask, CONFIG.grouping.min_cross_deg, CONFIG.grouping.vote_cell_px, 3)
+    slow = reference.vote_hubs(segments, mask, CONFIG.grouping.min_cross_deg, CONFIG.grouping.vote_cell_px, 3)
+    np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-9)
+    arms = _arms_of(mask, np.asarray(fast[0]))
+    slow_arms = copy.deepcopy(arms)
+    grouping.assign_segments(arms, segments, np.asarray(fast[0]), CONFIG.grouping)
+    reference.assign_segments(slow_arms, segments, np.asarray(fast[0]), CONFIG.grouping)
+    axes = [(grouping.edge_axis(a, segments), reference.edge_axis(b, segments)) for a, b in zip(arms, slow_arms)]
+    assert sum(f is not None for f, _ in axes) >= 2  # the blades' edge axes
+    for fast_axis, slow_axis in axes:
+        assert (fast_axis is None) == (slow_axis is None)
+        if fast_axis is not None:
+            np.testing.assert_allclose(np.concatenate(fast_axis), np.concatenate(slow_axis), rtol=0, atol=1e-9)
+
+
+def test_bad_arrays_are_refused_with_a_reason():
+    with pytest.raises(ValueError, match="N x 4"):
+        _line_geometry.vote_hubs(np.zeros((3, 3)), np.zeros((10, 10), np.uint8), 20.0, 4.0, 1, 20.0, 4.0)
+    with pytest.raises(ValueError, match="cell"):
+        _line_geometry.vote_hubs(np.zeros((3, 4)), np.zeros((10, 10), np.uint8), 20.0, 0.0, 1, 20.0, 4.0)
+    with pytest.raises(ValueError, match="one point, direction and weight"):
+        _line_geometry.intersect_lines(np.zeros((3, 2)), np.zeros((2, 2)), np.ones(3), True, 6.0)
+    with pytest.raises(ValueError, match="N x 6"):
+        _line_geometry.assign_segments(np.zeros((2, 4)), (0.0, 0.0), np.zeros((2, 5)), 0.1, 0.1)
+    with pytest.raises(ValueError, match="geometry"):
+        _arm_measurement.sample_polar(np.zeros((10, 10), np.uint8), 5.0, 5.0, 8.0, 10, 36, 10, 3)
