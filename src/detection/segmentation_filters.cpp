@@ -14,8 +14,6 @@ namespace detection {
 namespace {
 
 constexpr int kHsvShift = 12;   // OpenCV's fixed point for 8-bit HSV
-constexpr int kGrayShift = 15;  // ... and for 8-bit grey: 0.299, 0.587, 0.114 in 1/32768 (OpenCV 4's)
-constexpr int kGrayR = 9798, kGrayG = 19235, kGrayB = 3735;
 
 // OpenCV's division tables for 8-bit RGB -> HSV (S = diff * 255 / V, H = diff' * 180 / (6 diff))
 struct HsvTables {
@@ -107,6 +105,40 @@ void requireSize(int size, const char* what) {
   if (size < 1) throw std::invalid_argument(std::string(what) + ": the window must be at least 1 px");
 }
 
+// hsvInRange where every hue passes: per pixel the (smoothed) channels, max and max - min, and one
+// lookup of the V's passing span; one scalar loop without branches, specialised for the smoothing
+// and the blue test (GCC's vectorised form of the lookups, built through the stack, stalled on
+// every 16 pixels: twice the time)
+template <bool kSmooth, bool kTestBlue>
+void saturationValueRows(const cv::Mat& rgb, SmallBoxSum* sums, const std::vector<uint8_t>& mean,
+                         const std::array<uint32_t, 256>& passing, int max_blue_excess, cv::Mat& mask,
+                         cv::Mat& neutral) {
+  for (int y = 0; y < rgb.rows; ++y) {
+    const uint8_t* raw = rgb.ptr<uint8_t>(y);
+    const uint16_t* summed = kSmooth ? sums->next() : nullptr;
+    uint8_t* out = mask.ptr<uint8_t>(y);
+    uint8_t* blue_ok = kTestBlue ? neutral.ptr<uint8_t>(y) : nullptr;
+#pragma GCC unroll 1
+    for (int x = 0; x < rgb.cols; ++x) {
+      unsigned r, g, b;
+      if (kSmooth) {
+        r = mean[summed[3 * x]];
+        g = mean[summed[3 * x + 1]];
+        b = mean[summed[3 * x + 2]];
+      } else {
+        r = raw[3 * x];
+        g = raw[3 * x + 1];
+        b = raw[3 * x + 2];
+      }
+      if (kTestBlue) blue_ok[x] = static_cast<uint8_t>(-static_cast<int>(std::max(b, r) - r <= static_cast<unsigned>(max_blue_excess)));
+      const unsigned v = std::max(r, std::max(g, b));
+      const unsigned diff = v - std::min(r, std::min(g, b));
+      const unsigned span = passing[v];
+      out[x] = static_cast<uint8_t>(-static_cast<int>(diff - (span & 0xffffu) <= (span >> 16)));
+    }
+  }
+}
+
 }  // namespace
 
 void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low, const std::array<int, 3>& high,
@@ -120,13 +152,21 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
   const bool test_blue = max_blue_excess < 255;
   const HsvTables& tables = hsvTables();
   const std::vector<uint8_t> mean = meanTable(window);
-  // where every hue passes (the usual case) S and V decide alone: one lookup by (V, max - min)
+  // where every hue passes (the usual case) S and V decide alone: S grows with max - min at a given
+  // V, so the pixels passing at V are those with max - min in [lowest[V], highest[V]] (two 256-entry
+  // tables that stay in the L1 cache; one 64 K table by (V, max - min) did not, and cost twice as much)
   const bool any_hue = low[0] <= 0 && high[0] >= 179;
-  std::vector<uint8_t> passes(any_hue ? 256 * 256 : 0);
+  std::array<uint8_t, 256> lowest, highest;
+  lowest.fill(255);
+  highest.fill(0);
   for (int v = 0; any_hue && v < 256; ++v) {
+    bool found = false;
     for (int diff = 0; diff <= v; ++diff) {
       const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
-      passes[256 * v + diff] = low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2];
+      if (!(low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2])) continue;
+      if (!found) lowest[v] = static_cast<uint8_t>(diff);
+      highest[v] = static_cast<uint8_t>(diff);
+      found = true;
     }
   }
   mask.create(rgb.size(), CV_8U);
@@ -134,6 +174,24 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
     neutral.create(rgb.size(), CV_8U);
   } else {
     neutral.release();
+  }
+  if (any_hue) {
+    // per V one entry: the lowest passing max - min (low half), and how many above it pass
+    std::array<uint32_t, 256> passing;
+    for (int v = 0; v < 256; ++v) {
+      passing[v] = lowest[v] <= highest[v] ? lowest[v] | static_cast<uint32_t>(highest[v] - lowest[v]) << 16
+                                           : 0xffffu;  // none: max - min never reaches 65535
+    }
+    if (smooth && test_blue) {
+      saturationValueRows<true, true>(rgb, sums.get(), mean, passing, max_blue_excess, mask, neutral);
+    } else if (smooth) {
+      saturationValueRows<true, false>(rgb, sums.get(), mean, passing, max_blue_excess, mask, neutral);
+    } else if (test_blue) {
+      saturationValueRows<false, true>(rgb, nullptr, mean, passing, max_blue_excess, mask, neutral);
+    } else {
+      saturationValueRows<false, false>(rgb, nullptr, mean, passing, max_blue_excess, mask, neutral);
+    }
+    return;
   }
   for (int y = 0; y < rgb.rows; ++y) {
     const uint8_t* raw = rgb.ptr<uint8_t>(y);
@@ -154,10 +212,6 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
       if (test_blue) blue_ok[x] = std::max(0, b - r) <= max_blue_excess ? 255 : 0;
       const int v = std::max(r, std::max(g, b));
       const int diff = v - std::min(r, std::min(g, b));
-      if (any_hue) {
-        out[x] = passes[256 * v + diff] ? 255 : 0;
-        continue;
-      }
       // cv::COLOR_RGB2HSV for 8 bits, step by step (its fixed-point tables and rounding)
       const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
       int h;
@@ -181,15 +235,8 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
   requireSize(size, "smoothPixels");
   if (size > kSmallBoxMax) throw std::invalid_argument("smoothPixels: the window is at most 257 px");
   const int rows = rgb.rows, cols = rgb.cols;
-  cv::Mat gray(rows, cols, CV_8U);
-  for (int y = 0; y < rows; ++y) {
-    const uint8_t* in = rgb.ptr<uint8_t>(y);
-    uint8_t* out = gray.ptr<uint8_t>(y);
-    for (int x = 0; x < cols; ++x) {
-      out[x] = static_cast<uint8_t>(
-          (in[3 * x] * kGrayR + in[3 * x + 1] * kGrayG + in[3 * x + 2] * kGrayB + (1 << (kGrayShift - 1))) >> kGrayShift);
-    }
-  }
+  cv::Mat gray;
+  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);  // OpenCV's own (SIMD): 3 x faster than a plain loop
   // the absolute step to the previous neighbour in each direction (0 where there is none), then its
   // sum over `size` pixels along that direction, the windows centred and the steps' image reflected
   // at its borders (as cv::blur and cv::filter2D would)

@@ -6,8 +6,8 @@
 // for results one comparison later reduced to a bit. Here each chain is one or two passes with the
 // same arithmetic, so the masks are those of the OpenCV composition bit for bit (the unit tests
 // hold both side by side on simulator views, real photographs and random images): OpenCV's 8-bit
-// HSV and grey conversions (fixed point, 12 and 15 bits), box means rounded to nearest, borders
-// reflected as BORDER_REFLECT_101. Box sizes are odd in every configuration, where a mean is never
+// HSV conversion (fixed point, 12 bits; the grey one is cv::cvtColor itself), box means rounded to
+// nearest, borders reflected as BORDER_REFLECT_101. Box sizes are odd in every configuration, where a mean is never
 // half-way; an even size rounds halves up.
 //
 // Knows nothing of ROS or Python (the bindings are in segmentation_filters_python.cpp).
