@@ -331,6 +331,41 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
   return kept;
 }
 
+cv::Mat removeSmallComponents(const cv::Mat& mask, int min_area) {
+  if (mask.type() != CV_8U) throw std::invalid_argument("removeSmallComponents: expected a uint8 mask");
+  cv::Mat kept = mask.clone();
+  if (min_area <= 1 || mask.empty()) return kept;
+  const int rows = mask.rows, cols = mask.cols;
+  // a flood from each pixel not yet reached; a piece too small is cleared from the copy
+  cv::Mat reached(rows, cols, CV_8U, cv::Scalar(0));
+  std::vector<cv::Point> piece;
+  for (int y0 = 0; y0 < rows; ++y0) {
+    const uint8_t* in = mask.ptr<uint8_t>(y0);
+    uint8_t* seen = reached.ptr<uint8_t>(y0);
+    for (int x0 = 0; x0 < cols; ++x0) {
+      if (!in[x0] || seen[x0]) continue;
+      piece.clear();
+      piece.emplace_back(x0, y0);
+      seen[x0] = 1;
+      for (size_t next = 0; next < piece.size(); ++next) {
+        const cv::Point p = piece[next];
+        for (int y = std::max(0, p.y - 1); y <= std::min(rows - 1, p.y + 1); ++y) {
+          const uint8_t* row = mask.ptr<uint8_t>(y);
+          uint8_t* row_seen = reached.ptr<uint8_t>(y);
+          for (int x = std::max(0, p.x - 1); x <= std::min(cols - 1, p.x + 1); ++x) {
+            if (!row[x] || row_seen[x]) continue;
+            row_seen[x] = 1;
+            piece.emplace_back(x, y);
+          }
+        }
+      }
+      if (static_cast<int>(piece.size()) < min_area)
+        for (const cv::Point& p : piece) kept.at<uint8_t>(p.y, p.x) = 0;
+    }
+  }
+  return kept;
+}
+
 void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::vector<int>& runs) {
   if (mask.type() != CV_8U) throw std::invalid_argument("horizontalRuns: expected a uint8 mask");
   requireSize(run, "horizontalRuns");

@@ -53,6 +53,10 @@ py::array_t<uint8_t> removeSpeckle(const ByteArray& mask, const ByteArray& core,
   return toArray(detection::removeSpeckle(borrowMask(mask, "mask"), borrowMask(core, "core"), size, min_level, grow));
 }
 
+py::array_t<uint8_t> removeSmallComponents(const ByteArray& mask, int min_area) {
+  return toArray(detection::removeSmallComponents(borrowMask(mask, "mask"), min_area));
+}
+
 py::tuple horizontalRuns(const ByteArray& mask, int run) {
   std::vector<int> kept, runs;
   detection::horizontalRuns(borrowMask(mask, "mask"), run, kept, runs);
@@ -71,6 +75,8 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
   m.def("remove_speckle", &removeSpeckle, py::arg("mask"), py::arg("core"), py::arg("size"), py::arg("min_level"),
         py::arg("grow"), "The mask kept near windows of the core at least min_level full (and, grown, what joins them).");
+  m.def("remove_small_components", &removeSmallComponents, py::arg("mask"), py::arg("min_area"),
+        "The mask without its 8-connected pieces of fewer than min_area pixels.");
   m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"),
         "(kept, runs) per row of the mask opened by a 1 x run line: its pixels and its runs.");
 }

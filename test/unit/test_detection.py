@@ -363,8 +363,8 @@ def test_a_tip_lost_in_the_mask_is_found_at_the_end_of_its_edges(reach, expected
 
 
 def test_the_time_savers_change_nothing():
-    """The texture test on the mask's box only, the seeded components picked by comparison or by
-    lookup, and a polar view cut at the mask's box give what the whole-image versions give."""
+    """The texture test on the mask's box only and a polar view cut at the mask's box give what the
+    whole-image versions give."""
     from wind_turbine_inspection.detection import segmentation
 
     rng = np.random.default_rng(5)
@@ -379,13 +379,6 @@ def test_the_time_savers_change_nothing():
     assert 0.05 < whole[inside].mean() / 255 < 0.95  # rough and smooth parts: the test has work to do
     assert np.array_equal(whole[inside], boxed[inside])
     assert whole[-1, -1] == 255 and boxed[-1, -1] == 0  # the sky far from the turbine was not looked at
-
-    specks = np.where(rng.random((120, 160)) > 0.7, 255, 0).astype(np.uint8)
-    count, labels = cv2.connectedComponents(specks, connectivity=8)
-    assert count > 2 * segmentation._MAX_COMPARED_LABELS
-    for chosen in (np.array([1, 1, 2]), np.arange(1, count, 2)):  # compared, then looked up
-        expected = np.where(np.isin(labels, chosen), 255, 0).astype(np.uint8)
-        assert np.array_equal(segmentation._labels_in(labels, count, np.append(chosen, 0)), expected)
 
     mask = np.zeros((360, 640), np.uint8)
     cv2.line(mask, (300, 200), (420, 120), 255, 9)

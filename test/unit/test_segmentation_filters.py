@@ -1,9 +1,10 @@
 """The segmentation's C++ filters (wind_turbine_inspection._segmentation_filters) against the chains of
 cv2 operations they replace, bit for bit: every 8-bit colour through the HSV test; simulator views,
 real photographs and noise through the box filter, the texture test and the speckle filter; random
-masks through the horizon band's row runs. The references below are the detector's own code before
-the filters moved to C++."""
+masks through the horizon band's row runs and the removal of small pieces. The references below are
+the detector's own code before the filters moved to C++."""
 
+import dataclasses
 from pathlib import Path
 
 import cv2
@@ -55,6 +56,13 @@ def reference_remove_speckle(mask, size, fraction, core=None, grow=False):
             chosen[0] = 0
             solid = cv2.bitwise_or(solid, chosen[labels])
     return cv2.bitwise_and(mask, cv2.dilate(solid, np.ones((size, size), np.uint8)))
+
+
+def reference_remove_small_components(mask, min_area):
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    large = stats[:, cv2.CC_STAT_AREA] >= min_area
+    large[0] = False  # the background
+    return np.where(large[labels], 255, 0).astype(np.uint8)
 
 
 def every_colour() -> np.ndarray:
@@ -162,6 +170,25 @@ def test_the_rows_runs_are_those_of_opencvs_opening():
         assert np.array_equal(runs, np.count_nonzero(opened[:, 1:] & ~opened[:, :-1], axis=1) + opened[:, 0])
 
 
+def test_small_pieces_go_as_opencvs_components_say(images):
+    """remove_small_components: 8-connected pieces below the area go, on random specks (pieces touching
+    at corners, at the borders) and on the outdoor segmentation of the photos."""
+    rng = np.random.default_rng(4)
+    masks = [(rng.random((int(rng.integers(1, 90)), int(rng.integers(1, 120)))) < rng.uniform(0.1, 0.6)).astype(
+        np.uint8) * 255 for _ in range(60)]
+    outdoor = load_detector_config("outdoor").segmentation
+    raw = dataclasses.replace(outdoor, min_component_px=0)
+    masks += [segmentation.segment(image, raw) for image in images]
+    removed = 0
+    for mask in masks:
+        for min_area in (2, 5, 40):
+            expected = reference_remove_small_components(mask, min_area)
+            assert np.array_equal(filters.remove_small_components(mask, min_area), expected), (mask.shape, min_area)
+            removed += int(np.count_nonzero(mask) - np.count_nonzero(expected))
+    assert removed > 1000  # there were pieces to remove
+    assert np.array_equal(filters.remove_small_components(masks[0], 1), masks[0])
+
+
 def test_the_sim_segmentation_is_the_cv2_chains(images):
     """The whole of segment() with sim.yaml, against the same steps composed from the references."""
     config = load_detector_config("sim").segmentation
@@ -191,3 +218,5 @@ def test_bad_arguments_are_refused_not_crashed():
         filters.remove_speckle(np.zeros((8, 8), np.uint8), np.zeros((8, 9), np.uint8), 5, 204, False)
     with pytest.raises(ValueError, match="at most 16"):
         filters.remove_speckle(np.zeros((8, 8), np.uint8), np.zeros((8, 8), np.uint8), 17, 204, False)
+    with pytest.raises(ValueError, match="H x W uint8"):
+        filters.remove_small_components(rgb, 40)

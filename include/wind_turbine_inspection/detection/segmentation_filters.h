@@ -40,6 +40,10 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step);
 // pixels. (segmentation.remove_speckle; core may be the mask itself.)
 cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int min_level, bool grow);
 
+// The mask without its 8-connected pieces of fewer than `min_area` pixels (what
+// cv::connectedComponentsWithStats and the areas gave; its statistics were most of its time).
+cv::Mat removeSmallComponents(const cv::Mat& mask, int min_area);
+
 // Per row of a 0 / 255 mask opened by a 1 x `run` line (cv::morphologyEx MORPH_OPEN with its default
 // anchor and borders): how many of its pixels stay (`kept`) and in how many runs (`runs`).
 // (segmentation.remove_horizon_band: the rows a band of hazy ground covers.)

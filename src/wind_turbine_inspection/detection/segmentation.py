@@ -230,12 +230,9 @@ def clean(mask: np.ndarray, config: SegmentationConfig, core: Optional[np.ndarra
     if config.fill_holes_px > 0:
         mask = fill_holes(mask, config.fill_holes_px)
     if config.min_component_px > 1:
-        count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-        if count > 1:
-            small = stats[:, cv2.CC_STAT_AREA] < config.min_component_px
-            small[0] = True  # the background
-            if small[1:].any():
-                mask = _labels_in(labels, count, np.nonzero(~small)[0])
+        # C++: a flood per piece (cv2's components with their statistics were a tenth of an outdoor
+        # detection)
+        mask = _filters.remove_small_components(mask, config.min_component_px)
     return mask
 
 
@@ -277,27 +274,6 @@ def remove_speckle(mask: np.ndarray, size: int, fraction: float, core: Optional[
     min_level = int(round(255 * fraction))
     return _filters.remove_speckle(mask, mask if core is None else core, size, min_level,
                                    grow and core is not None)
-
-
-def _labels_in(labels: np.ndarray, count: int, chosen: np.ndarray) -> np.ndarray:
-    """255 where `labels` (int32, 0 = background) is one of `chosen`, else 0.
-
-    Few labels are chosen as a rule (the turbine, a cloud): one comparison each is cheaper than a
-    lookup through the whole label image (numpy converts its indices to 64 bits first).
-    """
-    chosen = np.unique(chosen)
-    chosen = chosen[chosen > 0]
-    if len(chosen) > _MAX_COMPARED_LABELS:
-        lookup = np.zeros(count, np.uint8)
-        lookup[chosen] = 255
-        return np.take(lookup, labels)
-    out = np.zeros(labels.shape, np.uint8)
-    for label in chosen:
-        out = cv2.bitwise_or(out, cv2.compare(labels, float(label), cv2.CMP_EQ))
-    return out
-
-
-_MAX_COMPARED_LABELS = 6
 
 
 def _disk(diameter: int) -> np.ndarray:
