@@ -94,11 +94,11 @@ add_library(${PROJECT_NAME}_slam
 target_link_libraries(${PROJECT_NAME}_slam ${OpenCV_LIBS} Ceres::ceres Threads::Threads)
 target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 
-# --- Detection: the arm measurement on the polar image, the line geometry and the segmentation filters (ROS-free C++), and their Python modules ---
+# --- Detection: the arm measurement, edge segments, line geometry and segmentation filters (ROS-free C++), and their Python modules ---
 # grouping.py imports wind_turbine_inspection._arm_measurement: it is built into the devel
 # space's package folder, beside the generated msg and srv modules.
-add_library(${PROJECT_NAME}_detection STATIC src/detection/arm_measurement.cpp src/detection/line_geometry.cpp
-  src/detection/segmentation_filters.cpp)
+add_library(${PROJECT_NAME}_detection STATIC src/detection/arm_measurement.cpp src/detection/edge_segments.cpp
+  src/detection/line_geometry.cpp src/detection/segmentation_filters.cpp)
 set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_detection PRIVATE -Wall -Wextra)
@@ -124,6 +124,14 @@ target_link_libraries(_line_geometry PRIVATE pybind11::module ${PROJECT_NAME}_de
 target_compile_options(_line_geometry PRIVATE -Wall -Wextra)
 pybind11_extension(_line_geometry)
 set_target_properties(_line_geometry PROPERTIES CXX_VISIBILITY_PRESET hidden
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+# lines.py's Hough runs and segment fits: wind_turbine_inspection._edge_segments
+add_library(_edge_segments MODULE src/detection/edge_segments_python.cpp)
+target_link_libraries(_edge_segments PRIVATE pybind11::module ${PROJECT_NAME}_detection)
+target_compile_options(_edge_segments PRIVATE -Wall -Wextra)
+pybind11_extension(_edge_segments)
+set_target_properties(_edge_segments PROPERTIES CXX_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
 
 # the offline runner: bags through the core (rosbag, cv_bridge; not part of the core)
@@ -159,7 +167,7 @@ install(TARGETS ${PROJECT_NAME}_slam
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS _arm_measurement _line_geometry _segmentation_filters
+install(TARGETS _arm_measurement _edge_segments _line_geometry _segmentation_filters
   LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION}
 )
 install(TARGETS slam_node slam_offline

@@ -269,3 +269,78 @@ def polar_samples(mask: np.ndarray, hub, radius: float, columns: int, rays: int,
                           borderValue=1)
     ends = np.where(empty.any(axis=1), np.argmax(empty, axis=1), empty.shape[1])
     return polar, binary, (start + ends) * radius_step
+
+
+# lines.py's standard Hough runs and segment fits as numpy had them
+_EMPTY = np.zeros((0, 4), np.float32)
+
+
+def standard_hough_runs(edges: np.ndarray, found: np.ndarray, config) -> np.ndarray:
+    """The strongest rho-theta lines, each cut into the runs of edge pixels within 1 px of it."""
+    lines = found.reshape(-1, 2)[: config.max_lines]
+    ys, xs = np.nonzero(edges)
+    points = np.column_stack([xs, ys]).astype(np.float32)
+    out = []
+    for rho, theta in _distinct_lines(lines, config):
+        c, s = math.cos(theta), math.sin(theta)
+        distance = points[:, 0] * c + points[:, 1] * s - rho
+        on = np.abs(distance) <= 1.0
+        if on.sum() < 2:
+            continue
+        along = points[on, 0] * -s + points[on, 1] * c
+        along.sort()
+        # runs of pixels along the line, split where the gap exceeds max_gap_px
+        breaks = np.nonzero(np.diff(along) > config.max_gap_px + 1.0)[0]
+        starts = np.concatenate([[0], breaks + 1])
+        ends = np.concatenate([breaks, [len(along) - 1]])
+        for a, b in zip(along[starts], along[ends]):
+            if b - a >= config.min_length_px:
+                out.append([rho * c - a * s, rho * s + a * c, rho * c - b * s, rho * s + b * c])
+    return np.asarray(out, np.float32) if out else _EMPTY
+
+
+def _distinct_lines(lines: np.ndarray, config):
+    """Drop near-duplicates of stronger lines (HoughLines returns a ridge of neighbours per edge)."""
+    kept = []
+    for rho, theta in lines:
+        duplicate = False
+        for r, t in kept:
+            dt = abs(theta - t)
+            if dt < math.radians(2.0) and abs(rho - r) < 2.0:
+                duplicate = True
+                break
+            if abs(dt - math.pi) < math.radians(2.0) and abs(rho + r) < 2.0:
+                duplicate = True
+                break
+        if not duplicate:
+            kept.append((float(rho), float(theta)))
+    return kept
+
+
+def refine_segments(edges: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Re-fit each segment to the edge pixels within 1.5 px of it (total least squares), keeping its extent."""
+    ys, xs = np.nonzero(edges)
+    if len(xs) < 2:
+        return segments
+    points = np.column_stack([xs, ys]).astype(np.float64)
+    out = segments.astype(np.float64).copy()
+    for i, (u1, v1, u2, v2) in enumerate(segments.astype(np.float64)):
+        d = np.array([u2 - u1, v2 - v1])
+        length = float(np.hypot(*d))
+        if length < 1e-6:
+            continue
+        d /= length
+        rel = points - (u1, v1)
+        along = rel @ d
+        across = rel[:, 0] * -d[1] + rel[:, 1] * d[0]
+        near = (np.abs(across) <= 1.5) & (along >= -1.0) & (along <= length + 1.0)
+        if near.sum() < 4:
+            continue
+        p = points[near]
+        centre = p.mean(axis=0)
+        cov = np.cov((p - centre).T)
+        w, v = np.linalg.eigh(cov)
+        direction = v[:, 1] if v[:, 1] @ d >= 0 else -v[:, 1]
+        t = (p - centre) @ direction
+        out[i] = [*(centre + direction * t.min()), *(centre + direction * t.max())]
+    return out.astype(np.float32)

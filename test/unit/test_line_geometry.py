@@ -11,7 +11,7 @@ import line_geometry_reference as reference  # test/unit's helper
 import numpy as np
 import pytest
 
-from wind_turbine_inspection import _arm_measurement, _line_geometry
+from wind_turbine_inspection import _arm_measurement, _edge_segments, _line_geometry
 from wind_turbine_inspection.detection import grouping, hub, lines, segmentation
 from wind_turbine_inspection.detection.config import load_detector_config
 
@@ -185,3 +185,44 @@ def test_bad_arrays_are_refused_with_a_reason():
         _line_geometry.assign_segments(np.zeros((2, 4)), (0.0, 0.0), np.zeros((2, 5)), 0.1, 0.1)
     with pytest.raises(ValueError, match="geometry"):
         _arm_measurement.sample_polar(np.zeros((10, 10), np.uint8), 5.0, 5.0, 8.0, 10, 36, 10, 3)
+
+
+def _edges_of_a_rotor(seed):
+    mask, _, _ = _drawn_rotor(np.random.default_rng(seed))
+    return cv2.Canny(cv2.GaussianBlur(mask, (5, 5), 1.0), 40, 120)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_the_hough_runs_and_the_fits_are_numpy_s(seed):
+    """lines._standard_hough's runs and lines._refine against their numpy code: the runs exactly (the
+    same float32 arithmetic), the fits to 1e-4 px (a closed-form eigenvector where numpy used LAPACK)."""
+    from wind_turbine_inspection.detection import lines as line_module
+
+    config = load_detector_config("outdoor_hough").lines
+    edges = _edges_of_a_rotor(300 + seed)
+    found = cv2.HoughLines(edges, config.rho_px, math.radians(config.theta_deg), config.threshold)
+    runs = line_module._standard_hough(edges, config)
+    expected = reference.standard_hough_runs(edges, found, config)
+    assert len(runs) >= 6
+    np.testing.assert_array_equal(runs, expected)
+    probabilistic = cv2.HoughLinesP(edges, 1.0, math.radians(0.5), 12, minLineLength=10, maxLineGap=3)
+    for segments in (runs, probabilistic.reshape(-1, 4).astype(np.float32)):
+        fitted = line_module._refine(edges, segments)
+        np.testing.assert_allclose(fitted, reference.refine_segments(edges, segments), rtol=0, atol=1e-4)
+        assert np.abs(fitted - segments).max() > 0.01  # the fits moved something
+
+
+def test_a_fit_lands_on_its_edge_and_lone_segments_stay():
+    from wind_turbine_inspection.detection import lines as line_module
+
+    edges = np.zeros((100, 200), np.uint8)
+    cv2.line(edges, (20, 50), (180, 58), 255, 1)
+    fitted = line_module._refine(edges, np.array([[20.0, 51.5, 180.0, 56.5], [5.0, 5.0, 5.0, 5.0]], np.float32))
+    slope = (fitted[0, 3] - fitted[0, 1]) / (fitted[0, 2] - fitted[0, 0])
+    assert slope == pytest.approx(8.0 / 160.0, abs=0.003)
+    np.testing.assert_array_equal(fitted[1], [5.0, 5.0, 5.0, 5.0])  # no length: left as it was
+    assert line_module._refine(np.zeros_like(edges), fitted).shape == (2, 4)
+    with pytest.raises(ValueError, match="N x 2"):
+        _edge_segments.hough_runs(edges, np.zeros((3, 3), np.float32), 60, 3.0, 10.0)
+    with pytest.raises(ValueError, match="N x 4"):
+        _edge_segments.refine_segments(edges, np.zeros((3, 3), np.float32))

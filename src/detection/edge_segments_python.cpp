@@ -1,0 +1,67 @@
+// Python bindings of edge_segments.h: the module wind_turbine_inspection._edge_segments, which lines.py
+// calls. Segments are N x 4 float32 arrays (u1, v1, u2, v2), lines N x 2 (rho, theta).
+#include "wind_turbine_inspection/detection/edge_segments.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <stdexcept>
+#include <vector>
+
+namespace py = pybind11;
+namespace detection = wind_turbine_inspection::detection;
+
+namespace {
+
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+using ByteArray = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>;
+
+cv::Mat borrowEdges(const ByteArray& edges) {
+  if (edges.ndim() != 2) throw std::invalid_argument("edges: expected an H x W uint8 array");
+  return cv::Mat(static_cast<int>(edges.shape(0)), static_cast<int>(edges.shape(1)), CV_8U,
+                 const_cast<uint8_t*>(edges.data()), static_cast<size_t>(edges.strides(0)));
+}
+
+template <int N>
+std::vector<cv::Vec<float, N>> rowsOf(const FloatArray& array, const char* what) {
+  if (array.size() == 0) return {};
+  if (array.ndim() != 2 || array.shape(1) != N) throw std::invalid_argument(what);
+  std::vector<cv::Vec<float, N>> rows(static_cast<size_t>(array.shape(0)));
+  const float* data = array.data();
+  for (size_t k = 0; k < rows.size(); ++k)
+    for (int j = 0; j < N; ++j) rows[k][j] = data[N * k + j];
+  return rows;
+}
+
+py::array_t<float> segmentsArray(const std::vector<cv::Vec4f>& segments) {
+  py::array_t<float> out({static_cast<py::ssize_t>(segments.size()), static_cast<py::ssize_t>(4)});
+  float* data = out.mutable_data();
+  for (size_t k = 0; k < segments.size(); ++k)
+    for (int j = 0; j < 4; ++j) data[4 * k + j] = segments[k][j];
+  return out;
+}
+
+py::array_t<float> houghRuns(const ByteArray& edges, const FloatArray& lines, int max_lines, double max_gap_px,
+                             double min_length_px) {
+  detection::HoughRunParameters parameters;
+  parameters.max_lines = max_lines;
+  parameters.max_gap_px = max_gap_px;
+  parameters.min_length_px = min_length_px;
+  return segmentsArray(
+      detection::houghRuns(borrowEdges(edges), rowsOf<2>(lines, "lines: expected an N x 2 array"), parameters));
+}
+
+py::array_t<float> refineSegments(const ByteArray& edges, const FloatArray& segments) {
+  return segmentsArray(
+      detection::refineSegments(borrowEdges(edges), rowsOf<4>(segments, "segments: expected an N x 4 array")));
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_edge_segments, m) {
+  m.doc() = "Segments from an edge image: Hough lines cut into runs, segments re-fitted (edge_segments.h).";
+  m.def("hough_runs", &houghRuns, py::arg("edges"), py::arg("lines"), py::arg("max_lines"), py::arg("max_gap_px"),
+        py::arg("min_length_px"), "Segments (N x 4 float32): the runs of edge pixels along the distinct lines.");
+  m.def("refine_segments", &refineSegments, py::arg("edges"), py::arg("segments"),
+        "The segments re-fitted to the edge pixels near them (N x 4 float32).");
+}
