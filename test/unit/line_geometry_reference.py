@@ -1,5 +1,6 @@
-"""The line geometry as numpy had it (hub.py and grouping.py before src/detection/line_geometry.cpp):
-the references test_line_geometry.py compares the C++ with."""
+"""The detector's geometry as numpy had it (hub.py, grouping.py and lines.py before
+src/detection/line_geometry.cpp, arm_measurement.cpp's polar sampling and edge_segments.cpp): the
+references test_line_geometry.py compares the C++ with."""
 
 from __future__ import annotations
 

@@ -1,7 +1,8 @@
-"""The detector's line geometry in C++ (wind_turbine_inspection._line_geometry, and the polar sampling
-of _arm_measurement): the hub vote, the segments along each arm, the edge axes and where the axes
-meet, against the numpy code they replaced (line_geometry_reference.py) on random and simulator
-inputs, against known geometry, and refusing bad arrays."""
+"""The detector's geometry in C++ (wind_turbine_inspection._line_geometry, _edge_segments, and the
+polar sampling of _arm_measurement): the hub vote, the segments along each arm, the edge axes and
+where the axes meet, the standard Hough's runs and the segment fits, against the numpy code they
+replaced (line_geometry_reference.py) on random and simulator inputs, against known geometry, and
+refusing bad arrays."""
 
 import copy
 import math
