@@ -403,6 +403,22 @@ void samplePolar(const cv::Mat& mask, const cv::Point2d& hub, double radius, int
   }
 }
 
+double hubBlobRadius(const cv::Mat& mask, const cv::Point2d& hub, int window) {
+  if (mask.type() != CV_8U) throw std::invalid_argument("hubBlobRadius: expected a uint8 mask");
+  if (!std::isfinite(hub.x) || !std::isfinite(hub.y) || std::abs(hub.x) > 1e9 || std::abs(hub.y) > 1e9) return 0.0;
+  const int u = static_cast<int>(std::nearbyint(hub.x)), v = static_cast<int>(std::nearbyint(hub.y));
+  if (u < 0 || u >= mask.cols || v < 0 || v >= mask.rows || mask.at<uint8_t>(v, u) < 128) return 0.0;
+  const int x0 = std::max(0, u - window), y0 = std::max(0, v - window);
+  const int x1 = std::min(mask.cols, u + window + 1), y1 = std::min(mask.rows, v + window + 1);
+  cv::Mat patch;
+  cv::threshold(mask(cv::Range(y0, y1), cv::Range(x0, x1)), patch, 127, 255, cv::THRESH_BINARY);  // >= 128
+  // the image border counts as background only where the mask does not run into it
+  cv::Mat padded, distance;
+  cv::copyMakeBorder(patch, padded, 1, 1, 1, 1, cv::BORDER_REPLICATE);
+  cv::distanceTransform(padded, distance, cv::DIST_L2, 5);
+  return distance.at<float>(v - y0 + 1, u - x0 + 1);
+}
+
 int PolarImage::firstColumn() const {
   return std::min(samples.cols - 1, static_cast<int>(std::ceil(disk_radius / radius_step)));
 }

@@ -115,6 +115,10 @@ py::tuple samplePolar(const ByteArray& mask, double hub_u, double hub_v, double 
                         py::array_t<double>(static_cast<py::ssize_t>(view.reach.size()), view.reach.data()));
 }
 
+double hubBlobRadius(const ByteArray& mask, double hub_u, double hub_v, int window) {
+  return wind_turbine_inspection::detection::hubBlobRadius(borrow(mask, "mask"), {hub_u, hub_v}, window);
+}
+
 py::tuple traceTip(const ByteArray& mask, double tip_u, double tip_v, double hub_u, double hub_v,
                    const py::object& full_direction, const py::object& centre_line, double far_width, double step_px,
                    int max_steps) {
@@ -146,6 +150,8 @@ PYBIND11_MODULE(_arm_measurement, m) {
   m.def("sample_polar", &samplePolar, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"), py::arg("radius"),
         py::arg("columns"), py::arg("rays"), py::arg("start"), py::arg("gap"),
         "(samples, binary, reach): the mask's polar view round the hub, rows counter-clockwise, and each ray's reach.");
+  m.def("hub_blob_radius", &hubBlobRadius, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"), py::arg("window") = 48,
+        "The distance from the hub to the nearest background pixel of its blob (0 off the mask).");
   m.def("trace_tip", &traceTip, py::arg("mask"), py::arg("tip_u"), py::arg("tip_v"), py::arg("hub_u"),
         py::arg("hub_v"), py::arg("full_direction"), py::arg("centre_line"), py::arg("far_width"),
         py::arg("step_px") = 2.0, py::arg("max_steps") = 2000);

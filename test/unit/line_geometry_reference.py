@@ -345,3 +345,19 @@ def refine_segments(edges: np.ndarray, segments: np.ndarray) -> np.ndarray:
         t = (p - centre) @ direction
         out[i] = [*(centre + direction * t.min()), *(centre + direction * t.max())]
     return out.astype(np.float32)
+
+
+def hub_blob_radius(mask: np.ndarray, hub: np.ndarray, window: int = 48) -> float:
+    """Radius of the mask's blob at the hub (the spinner, the nacelle): distance to the nearest background."""
+    height, width = mask.shape[:2]
+    u, v = int(round(hub[0])), int(round(hub[1]))
+    if not (0 <= u < width and 0 <= v < height) or mask[v, u] < 128:
+        return 0.0
+    x0, y0 = max(0, u - window), max(0, v - window)
+    x1, y1 = min(width, u + window + 1), min(height, v + window + 1)
+    patch = np.where(mask[y0:y1, x0:x1] >= 128, 255, 0).astype(np.uint8)
+    # the image border counts as background only where the mask does not run into it
+    padded = cv2.copyMakeBorder(patch, 1, 1, 1, 1, cv2.BORDER_REPLICATE)
+    distance = cv2.distanceTransform(padded, cv2.DIST_L2, 5)
+    return float(distance[v - y0 + 1, u - x0 + 1])
+

@@ -227,3 +227,20 @@ def test_a_fit_lands_on_its_edge_and_lone_segments_stay():
         _edge_segments.hough_runs(edges, np.zeros((3, 3), np.float32), 60, 3.0, 10.0)
     with pytest.raises(ValueError, match="N x 4"):
         _edge_segments.refine_segments(edges, np.zeros((3, 3), np.float32))
+
+
+def test_the_hub_blob_radius_is_numpy_s():
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(8):
+        mask, centre, _ = _drawn_rotor(rng)
+        cv2.circle(mask, tuple(int(x) for x in centre), int(rng.integers(4, 20)), 255, -1)
+        for hub_uv in [centre, centre + rng.uniform(-15, 15, 2), np.array([2.0, 3.0]), np.array([-5.0, 10.0]),
+                       np.array([639.4, 359.5]), np.array([np.nan, 1.0])]:
+            if not np.isfinite(hub_uv).all():
+                assert grouping.hub_blob_radius(mask, hub_uv) == 0.0
+                continue
+            expected = reference.hub_blob_radius(mask, hub_uv)
+            assert grouping.hub_blob_radius(mask, hub_uv) == expected
+            checked += expected > 0
+    assert checked >= 8

@@ -69,6 +69,12 @@ struct ArmMeasurement {
 void samplePolar(const cv::Mat& mask, const cv::Point2d& hub, double radius, int columns, int rays, int start, int gap,
                  PolarImage& view);
 
+// The radius of the mask's blob at the hub (the spinner, the nacelle): the distance from the hub's
+// pixel (rounded half to even, as Python's round) to the nearest background pixel (cv::distanceTransform,
+// L2, 5 x 5) within `window` pixels, the image border counting as background only where the mask does
+// not run into it; 0 off the image or off the mask (grouping.hub_blob_radius).
+double hubBlobRadius(const cv::Mat& mask, const cv::Point2d& hub, int window = 48);
+
 // Row indices of each arm: circular runs of rays reaching `min_ray` beyond the disk, split where
 // the reach dips between two arms (grouping.ray_runs).
 std::vector<std::vector<int>> rayRuns(const PolarImage& view, double min_ray);
