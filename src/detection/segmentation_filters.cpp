@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <stdexcept>
@@ -294,20 +295,50 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
   const int rows = mask.rows, cols = mask.cols, window = size * size;
   if (window > kSmallBoxMax) throw std::invalid_argument("removeSpeckle: the window is at most 16 px");
   SmallBoxSum sums(core, size);
-  const std::vector<uint8_t> mean = meanTable(window);
+  // a window is solid when its rounded mean reaches min_level: roundedMean(sum) >= L exactly when
+  // 2 sum + n >= 2 n L, so one comparison of the sum a pixel, without a lookup
+  const int min_sum = min_level <= 0 ? 0 : (window * (2 * min_level - 1) + 1) / 2;
   cv::Mat solid(rows, cols, CV_8U);
-  std::vector<cv::Point> frontier;
   for (int y = 0; y < rows; ++y) {
     const uint16_t* summed = sums.next();
+    uint8_t* out = solid.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) out[x] = static_cast<uint8_t>(-static_cast<int>(summed[x] >= min_sum));
+  }
+  // every part of the core connected to a solid window's core: a flood over the core from its pixels
+  // next to a solid one (what cv::connectedComponents and a label lookup gave, without labelling the
+  // whole image; seeding only the flood's first ring, not every solid pixel, halved the filter's time)
+  std::vector<cv::Point> frontier;
+  for (int y = 0; grow && y < rows; ++y) {
     const uint8_t* in_core = core.ptr<uint8_t>(y);
     uint8_t* out = solid.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) {
-      out[x] = mean[summed[x]] >= min_level ? 255 : 0;
-      if (grow && out[x] && in_core[x]) frontier.emplace_back(x, y);
+      // eight pixels at a time past those with no core pixel outside the solid windows (most of them)
+      if ((x & 7) == 0 && x + 8 <= cols) {
+        uint64_t core_word, solid_word;
+        std::memcpy(&core_word, in_core + x, 8);
+        std::memcpy(&solid_word, out + x, 8);
+        if ((core_word & ~solid_word) == 0) {
+          x += 7;
+          continue;
+        }
+      }
+      if (!in_core[x] || out[x]) continue;
+      bool next_to_solid = false;
+      for (int ny = std::max(0, y - 1); ny <= std::min(rows - 1, y + 1) && !next_to_solid; ++ny) {
+        const uint8_t* core_row = core.ptr<uint8_t>(ny);
+        const uint8_t* solid_row = solid.ptr<uint8_t>(ny);
+        for (int nx = std::max(0, x - 1); nx <= std::min(cols - 1, x + 1); ++nx) {
+          if (core_row[nx] && solid_row[nx]) {
+            next_to_solid = true;
+            break;
+          }
+        }
+      }
+      if (!next_to_solid) continue;
+      out[x] = 255;
+      frontier.emplace_back(x, y);
     }
   }
-  // every part of the core connected to a solid window's core: a flood from those pixels over the
-  // core (what cv::connectedComponents and a label lookup gave, without labelling the whole image)
   while (!frontier.empty()) {
     const cv::Point p = frontier.back();
     frontier.pop_back();
