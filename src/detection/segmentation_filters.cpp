@@ -248,7 +248,7 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
   const int before = size / 2;
   cv::Mat best(rows, cols, CV_16U, cv::Scalar(65535));
   cv::Mat step(rows, cols, CV_8U);
-  std::vector<uint16_t> sum(cols);
+  std::vector<uint16_t> sum(cols), previous_sum(cols);
   for (const Direction& d : directions) {
     step.setTo(0);
     for (int y = d.dy; y < rows; ++y) {
@@ -259,16 +259,44 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
       for (int x = x0; x < x1; ++x) out[x] = static_cast<uint8_t>(std::abs(here[x] - previous[x - d.dx]));
     }
     const cv::Mat padded = reflected(step, size);
+    // The window of output (y, x) holds padded pixels (y + i, x + column(i)), i < size. Along the row
+    // the sums are `size` vector passes; down the column and the diagonals each row's sums are the
+    // previous row's (shifted by one column on the diagonals) with one pixel in and one out.
+    auto at = [&](int row, int column) { return static_cast<uint16_t>(padded.at<uint8_t>(row, column)); };
+    auto column_of = [&](int i) { return d.dx == 0 ? before : (d.dx == 1 ? i : size - 1 - i); };
     for (int y = 0; y < rows; ++y) {
-      std::fill(sum.begin(), sum.end(), 0);
-      for (int i = 0; i < size; ++i) {
-        // the i-th pixel of each output pixel's window, in padded coordinates
-        int row = y + before, column = i;             // along the row
-        if (d.dy == 1 && d.dx == 0) row = y + i, column = before;  // along the column
-        if (d.dy == 1 && d.dx == 1) row = y + i, column = i;       // the main diagonal
-        if (d.dy == 1 && d.dx == -1) row = y + i, column = size - 1 - i;  // the other diagonal
-        const uint8_t* in = padded.ptr<uint8_t>(row) + column;
-        for (int x = 0; x < cols; ++x) sum[x] += in[x];
+      if (d.dy == 0) {
+        std::fill(sum.begin(), sum.end(), 0);
+        for (int i = 0; i < size; ++i) {
+          const uint8_t* in = padded.ptr<uint8_t>(y + before) + i;
+          for (int x = 0; x < cols; ++x) sum[x] += in[x];
+        }
+      } else if (y == 0) {
+        std::fill(sum.begin(), sum.end(), 0);
+        for (int i = 0; i < size; ++i) {
+          const uint8_t* in = padded.ptr<uint8_t>(i) + column_of(i);
+          for (int x = 0; x < cols; ++x) sum[x] += in[x];
+        }
+      } else {
+        std::swap(sum, previous_sum);
+        const uint8_t* entering = padded.ptr<uint8_t>(y + size - 1);  // i = size - 1 of row y
+        const uint8_t* leaving = padded.ptr<uint8_t>(y - 1);          // i = 0 of row y - 1
+        if (d.dx == 0) {
+          for (int x = 0; x < cols; ++x)
+            sum[x] = static_cast<uint16_t>(previous_sum[x] + entering[x + before] - leaving[x + before]);
+        } else if (d.dx == 1) {
+          // S(y, x) = S(y - 1, x - 1) + P(y + size - 1, x + size - 1) - P(y - 1, x - 1)
+          for (int x = 1; x < cols; ++x)
+            sum[x] = static_cast<uint16_t>(previous_sum[x - 1] + entering[x + size - 1] - leaving[x - 1]);
+          sum[0] = 0;
+          for (int i = 0; i < size; ++i) sum[0] += at(y + i, i);
+        } else {
+          // S(y, x) = S(y - 1, x + 1) + P(y + size - 1, x) - P(y - 1, x + size)
+          for (int x = 0; x + 1 < cols; ++x)
+            sum[x] = static_cast<uint16_t>(previous_sum[x + 1] + entering[x] - leaving[x + size]);
+          sum[cols - 1] = 0;
+          for (int i = 0; i < size; ++i) sum[cols - 1] += at(y + i, cols - 1 + size - 1 - i);
+        }
       }
       uint16_t* kept = best.ptr<uint16_t>(y);
       for (int x = 0; x < cols; ++x) kept[x] = std::min(kept[x], sum[x]);
@@ -359,6 +387,40 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
   cv::dilate(solid, keep, cv::Mat::ones(size, size, CV_8U));
   cv::Mat kept;
   cv::bitwise_and(mask, keep, kept);
+  return kept;
+}
+
+std::vector<int> channelHistogram(const cv::Mat& image, int channel) {
+  if (image.type() != CV_8UC3) throw std::invalid_argument("channelHistogram: expected an H x W x 3 uint8 image");
+  if (channel < 0 || channel > 2) throw std::invalid_argument("channelHistogram: the channel is 0, 1 or 2");
+  std::vector<int> counts(256, 0);
+  for (int y = 0; y < image.rows; ++y) {
+    const uint8_t* row = image.ptr<uint8_t>(y) + channel;
+    for (int x = 0; x < image.cols; ++x) ++counts[row[3 * x]];
+  }
+  return counts;
+}
+
+cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction) {
+  requireRgb(rgb, "removeClippedGlow");
+  if (mask.type() != CV_8U || mask.size() != rgb.size())
+    throw std::invalid_argument("removeClippedGlow: expected a uint8 mask of the image's size");
+  cv::Mat glow(rgb.size(), CV_8U);
+  long glowing = 0, masked = 0;
+  for (int y = 0; y < rgb.rows; ++y) {
+    const uint8_t* in = rgb.ptr<uint8_t>(y);
+    const uint8_t* inside = mask.ptr<uint8_t>(y);
+    uint8_t* out = glow.ptr<uint8_t>(y);
+    for (int x = 0; x < rgb.cols; ++x) {
+      const int red = in[3 * x], blue = in[3 * x + 2];
+      const bool clipped = blue >= 250 && std::max(blue - red, 0) > max_excess && inside[x] != 0;
+      out[x] = clipped ? 255 : 0;
+      glowing += clipped;
+      masked += inside[x] != 0;
+    }
+  }
+  cv::Mat kept = mask.clone();
+  if (glowing > min_fraction * std::max(1L, masked)) kept.setTo(0, glow);
   return kept;
 }
 

@@ -53,6 +53,16 @@ py::array_t<uint8_t> removeSpeckle(const ByteArray& mask, const ByteArray& core,
   return toArray(detection::removeSpeckle(borrowMask(mask, "mask"), borrowMask(core, "core"), size, min_level, grow));
 }
 
+py::array_t<int> channelHistogram(const ByteArray& image, int channel) {
+  const std::vector<int> counts = detection::channelHistogram(borrowRgb(image, "image"), channel);
+  return py::array_t<int>(static_cast<py::ssize_t>(counts.size()), counts.data());
+}
+
+py::array_t<uint8_t> removeClippedGlow(const ByteArray& rgb, const ByteArray& mask, int max_excess,
+                                       double min_fraction) {
+  return toArray(detection::removeClippedGlow(borrowRgb(rgb, "rgb"), borrowMask(mask, "mask"), max_excess, min_fraction));
+}
+
 py::array_t<uint8_t> removeSmallComponents(const ByteArray& mask, int min_area) {
   return toArray(detection::removeSmallComponents(borrowMask(mask, "mask"), min_area));
 }
@@ -75,6 +85,10 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
   m.def("remove_speckle", &removeSpeckle, py::arg("mask"), py::arg("core"), py::arg("size"), py::arg("min_level"),
         py::arg("grow"), "The mask kept near windows of the core at least min_level full (and, grown, what joins them).");
+  m.def("channel_histogram", &channelHistogram, py::arg("image"), py::arg("channel"),
+        "How many pixels of an H x W x 3 uint8 image take each level (256 counts) in the channel.");
+  m.def("remove_clipped_glow", &removeClippedGlow, py::arg("rgb"), py::arg("mask"), py::arg("max_excess"),
+        py::arg("min_fraction"), "The mask without the clipped blue glow when it is more than min_fraction of it.");
   m.def("remove_small_components", &removeSmallComponents, py::arg("mask"), py::arg("min_area"),
         "The mask without its 8-connected pieces of fewer than min_area pixels.");
   m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"),

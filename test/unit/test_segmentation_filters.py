@@ -65,6 +65,16 @@ def reference_remove_small_components(mask, min_area):
     return np.where(large[labels], 255, 0).astype(np.uint8)
 
 
+def reference_remove_clipped_glow(rgb, mask, max_excess, min_fraction):
+    blue, red = cv2.extractChannel(rgb, 2), cv2.extractChannel(rgb, 0)
+    clipped = cv2.bitwise_and(cv2.compare(blue, 250, cv2.CMP_GE),
+                              cv2.compare(cv2.subtract(blue, red), max_excess, cv2.CMP_GT))
+    clipped = cv2.bitwise_and(clipped, mask)
+    if cv2.countNonZero(clipped) > min_fraction * max(1, cv2.countNonZero(mask)):
+        return cv2.bitwise_and(mask, cv2.bitwise_not(clipped))
+    return mask
+
+
 def every_colour() -> np.ndarray:
     code = np.arange(256 ** 3, dtype=np.uint32)
     return np.stack([code >> 16, (code >> 8) & 255, code & 255], axis=-1).astype(np.uint8).reshape(4096, 4096, 3)
@@ -191,6 +201,32 @@ def test_small_pieces_go_as_opencvs_components_say(images):
     assert np.array_equal(filters.remove_small_components(masks[0], 1), masks[0])
 
 
+def test_the_channel_histogram_and_the_glow_are_opencvs(images):
+    """channel_histogram against cv2.calcHist of the extracted channel; remove_clipped_glow against the
+    cv2 chain, on the photos and on images with a clipped, bluish patch (the glow), both sides of the
+    fraction that decides."""
+    rng = np.random.default_rng(9)
+    for image in images:
+        for channel in range(3):
+            expected = cv2.calcHist([np.ascontiguousarray(image[:, :, channel])], [0], None, [256], [0, 256]).ravel()
+            np.testing.assert_array_equal(filters.channel_histogram(image, channel), expected)
+    glowing = []
+    for image in images:
+        glow = image.copy()
+        h, w = glow.shape[:2]
+        glow[: h // 2 + 2, : w // 2 + 2, 2] = 255
+        glow[: h // 2, : w // 2, 0] = rng.integers(150, 256, (h // 2, w // 2))
+        glowing.append(glow)
+    for image in list(images) + glowing:
+        mask = np.where(rng.random(image.shape[:2]) < 0.6, 255, 0).astype(np.uint8)
+        for excess, fraction in ((20, 0.2), (20, 0.0), (5, 0.6), (254, 0.2)):
+            expected = reference_remove_clipped_glow(image, mask, excess, fraction)
+            assert np.array_equal(filters.remove_clipped_glow(image, mask, excess, fraction), expected)
+    removed = [np.count_nonzero(m := np.full(g.shape[:2], 255, np.uint8)) - np.count_nonzero(
+        filters.remove_clipped_glow(g, m, 20, 0.2)) for g in glowing]
+    assert max(removed) > 0  # the glow went somewhere
+
+
 def test_the_sim_segmentation_is_the_cv2_chains(images):
     """The whole of segment() with sim.yaml, against the same steps composed from the references."""
     config = load_detector_config("sim").segmentation
@@ -222,3 +258,7 @@ def test_bad_arguments_are_refused_not_crashed():
         filters.remove_speckle(np.zeros((8, 8), np.uint8), np.zeros((8, 8), np.uint8), 17, 204, False)
     with pytest.raises(ValueError, match="H x W uint8"):
         filters.remove_small_components(rgb, 40)
+    with pytest.raises(ValueError, match="0, 1 or 2"):
+        filters.channel_histogram(rgb, 3)
+    with pytest.raises(ValueError, match="image's size"):
+        filters.remove_clipped_glow(rgb, np.zeros((8, 9), np.uint8), 20, 0.2)

@@ -40,6 +40,17 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step);
 // pixels. (segmentation.remove_speckle; core may be the mask itself.)
 cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int min_level, bool grow);
 
+// How many pixels of a CV_8UC3 image take each level (0..255) in `channel` (0, 1 or 2): the
+// histogram Otsu's threshold is chosen from (cv::calcHist of the channel, without extracting it).
+std::vector<int> channelHistogram(const cv::Mat& image, int channel);
+
+// Where the blue channel of an RGB image is clipped (>= 250) and blue minus red (saturated at 0) is
+// above `max_excess`, within the mask: the over-exposed glow of the sky round the sun, grey in
+// colour though bluer than it reads. Returns the mask without those pixels when they are more than
+// `min_fraction` of the mask's pixels (a well exposed frame has a few along the blades' edges, and
+// they belong there), else the mask as it is (a copy).
+cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction);
+
 // The mask without its 8-connected pieces of fewer than `min_area` pixels (what
 // cv::connectedComponentsWithStats and the areas gave; its statistics were most of its time).
 cv::Mat removeSmallComponents(const cv::Mat& mask, int min_area);

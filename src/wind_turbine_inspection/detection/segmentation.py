@@ -49,7 +49,12 @@ def convert(rgb: np.ndarray, colour_space: str) -> np.ndarray:
 
 def otsu_threshold(channel: np.ndarray) -> Tuple[float, float]:
     """(threshold, separation): Otsu's threshold of a uint8 image and the distance of its class means."""
-    hist = cv2.calcHist([channel], [0], None, [256], [0, 256]).ravel().astype(np.float64)
+    return otsu_of_histogram(cv2.calcHist([channel], [0], None, [256], [0, 256]).ravel())
+
+
+def otsu_of_histogram(hist: np.ndarray) -> Tuple[float, float]:
+    """Otsu's (threshold, separation) from a 256-level histogram."""
+    hist = np.asarray(hist, np.float64)
     total = hist.sum()
     if total <= 0:
         return 0.0, 0.0
@@ -73,8 +78,9 @@ def thresholds_for(converted: np.ndarray, config: SegmentationConfig) -> Optiona
     low = np.array(config.low, dtype=np.int32)
     high = np.array(config.high, dtype=np.int32)
     if config.thresholds == "otsu":
-        channel = np.ascontiguousarray(converted[:, :, config.otsu_channel])
-        threshold, separation = otsu_threshold(channel)
+        # the channel's histogram straight from the converted image (C++; extracting the channel first
+        # and cv2.calcHist cost 0.8 ms a photo)
+        threshold, separation = otsu_of_histogram(_filters.channel_histogram(converted, config.otsu_channel))
         if separation < config.otsu_min_separation:
             return None
         lo_limit, hi_limit = config.otsu_limits
@@ -108,15 +114,9 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     if config.clipped_blue_excess < 255:
         # where the blue channel is clipped its colour is lost: the glow of the sky around the sun,
         # over-exposed, turns grey in b* though it is bluer than it reads; a clipped white turbine
-        # clips red as much as blue
-        blue, red = cv2.extractChannel(rgb, 2), cv2.extractChannel(rgb, 0)
-        clipped = cv2.bitwise_and(cv2.compare(blue, 250, cv2.CMP_GE),
-                                  cv2.compare(cv2.subtract(blue, red), config.clipped_blue_excess, cv2.CMP_GT))
-        clipped = cv2.bitwise_and(clipped, mask)
-        # only a glow that took much of the mask: a well exposed frame has a few such pixels along the
-        # blades' edges, and they belong there
-        if cv2.countNonZero(clipped) > config.clipped_min_fraction * max(1, cv2.countNonZero(mask)):
-            mask = cv2.bitwise_and(mask, cv2.bitwise_not(clipped))
+        # clips red as much as blue. Only a glow that took much of the mask goes: a well exposed frame
+        # has a few such pixels along the blades' edges, and they belong there. (C++, one pass.)
+        mask = _filters.remove_clipped_glow(rgb, mask, config.clipped_blue_excess, config.clipped_min_fraction)
     # The two tests below decide which pixels may seed the turbine (the core); the colour mask keeps
     # the outline, so a blade's edge pixels, mixed with the sky, stay where they touch the core.
     # Clouds and haze are white lit by the blue sky: grey in saturation, but bluer than the turbine
