@@ -235,73 +235,53 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
   requireRgb(rgb, "smoothPixels");
   requireSize(size, "smoothPixels");
   if (size > kSmallBoxMax) throw std::invalid_argument("smoothPixels: the window is at most 257 px");
-  const int rows = rgb.rows, cols = rgb.cols;
+  const int rows = rgb.rows, cols = rgb.cols, before = size / 2;
   cv::Mat gray;
   cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);  // OpenCV's own (SIMD): 3 x faster than a plain loop
-  // the absolute step to the previous neighbour in each direction (0 where there is none), then its
-  // sum over `size` pixels along that direction, the windows centred and the steps' image reflected
-  // at its borders (as cv::blur and cv::filter2D would)
-  struct Direction {
-    int dy, dx;
+  // The absolute step to the previous neighbour in each direction (0 where there is none), summed
+  // over `size` pixels along that direction, the windows centred and the steps' image reflected at
+  // its borders (BORDER_REFLECT_101, as cv::blur and cv::filter2D would). One output row at a time:
+  // along the row the window's steps are added up; down the column and the diagonals each row's
+  // sums are the last row's (a column over on the diagonals) with the step entering the window
+  // added and the one leaving it taken off, the step rows made as they are needed. Whole images of
+  // steps and sums, padded copies and four passes over them were memory traffic, not arithmetic.
+  const cv::Point directions[] = {{1, 0}, {0, 1}, {1, 1}, {-1, 1}};  // (dx, dy): row, column, diagonals
+  auto reflect = [](int p, int length) { return cv::borderInterpolate(p, length, cv::BORDER_REFLECT_101); };
+  std::vector<int> padded_column(cols + size - 1);
+  for (int px = 0; px < cols + size - 1; ++px) padded_column[px] = reflect(px - before, cols);
+  // the step of direction d at image pixel (y, x)
+  auto step = [&](const cv::Point& d, int y, int x) -> int {
+    const int y0 = y - d.y, x0 = x - d.x;
+    if (y0 < 0 || x0 < 0 || x0 >= cols) return 0;
+    return std::abs(gray.at<uint8_t>(y, x) - gray.at<uint8_t>(y0, x0));
   };
-  const Direction directions[] = {{0, 1}, {1, 0}, {1, 1}, {1, -1}};
-  const int before = size / 2;
-  cv::Mat best(rows, cols, CV_16U, cv::Scalar(65535));
-  cv::Mat step(rows, cols, CV_8U);
-  std::vector<uint16_t> sum(cols), previous_sum(cols);
-  for (const Direction& d : directions) {
-    step.setTo(0);
-    for (int y = d.dy; y < rows; ++y) {
-      const uint8_t* here = gray.ptr<uint8_t>(y);
-      const uint8_t* previous = gray.ptr<uint8_t>(y - d.dy);
-      uint8_t* out = step.ptr<uint8_t>(y);
-      const int x0 = std::max(d.dx, 0), x1 = cols + std::min(d.dx, 0);
-      for (int x = x0; x < x1; ++x) out[x] = static_cast<uint8_t>(std::abs(here[x] - previous[x - d.dx]));
+  // the steps of image row y (reflected into the image) along the padded columns
+  std::vector<uint8_t> step_row(cols), padded_row(cols + size - 1);
+  auto paddedSteps = [&](const cv::Point& d, int padded_y, std::vector<uint8_t>& out) {
+    const int y = reflect(padded_y - before, rows), y0 = y - d.y;
+    const uint8_t* __restrict here = gray.ptr<uint8_t>(y);
+    uint8_t* __restrict steps = step_row.data();
+    std::fill(step_row.begin(), step_row.end(), 0);
+    if (y0 >= 0) {
+      const uint8_t* __restrict previous = gray.ptr<uint8_t>(y0);
+      const int x0 = std::max(d.x, 0), x1 = cols + std::min(d.x, 0);
+      for (int x = x0; x < x1; ++x) steps[x] = static_cast<uint8_t>(std::abs(here[x] - previous[x - d.x]));
     }
-    const cv::Mat padded = reflected(step, size);
-    // The window of output (y, x) holds padded pixels (y + i, x + column(i)), i < size. Along the row
-    // the sums are `size` vector passes; down the column and the diagonals each row's sums are the
-    // previous row's (shifted by one column on the diagonals) with one pixel in and one out.
-    auto at = [&](int row, int column) { return static_cast<uint16_t>(padded.at<uint8_t>(row, column)); };
-    auto column_of = [&](int i) { return d.dx == 0 ? before : (d.dx == 1 ? i : size - 1 - i); };
-    for (int y = 0; y < rows; ++y) {
-      if (d.dy == 0) {
-        std::fill(sum.begin(), sum.end(), 0);
-        for (int i = 0; i < size; ++i) {
-          const uint8_t* in = padded.ptr<uint8_t>(y + before) + i;
-          for (int x = 0; x < cols; ++x) sum[x] += in[x];
-        }
-      } else if (y == 0) {
-        std::fill(sum.begin(), sum.end(), 0);
-        for (int i = 0; i < size; ++i) {
-          const uint8_t* in = padded.ptr<uint8_t>(i) + column_of(i);
-          for (int x = 0; x < cols; ++x) sum[x] += in[x];
-        }
-      } else {
-        std::swap(sum, previous_sum);
-        const uint8_t* entering = padded.ptr<uint8_t>(y + size - 1);  // i = size - 1 of row y
-        const uint8_t* leaving = padded.ptr<uint8_t>(y - 1);          // i = 0 of row y - 1
-        if (d.dx == 0) {
-          for (int x = 0; x < cols; ++x)
-            sum[x] = static_cast<uint16_t>(previous_sum[x] + entering[x + before] - leaving[x + before]);
-        } else if (d.dx == 1) {
-          // S(y, x) = S(y - 1, x - 1) + P(y + size - 1, x + size - 1) - P(y - 1, x - 1)
-          for (int x = 1; x < cols; ++x)
-            sum[x] = static_cast<uint16_t>(previous_sum[x - 1] + entering[x + size - 1] - leaving[x - 1]);
-          sum[0] = 0;
-          for (int i = 0; i < size; ++i) sum[0] += at(y + i, i);
-        } else {
-          // S(y, x) = S(y - 1, x + 1) + P(y + size - 1, x) - P(y - 1, x + size)
-          for (int x = 0; x + 1 < cols; ++x)
-            sum[x] = static_cast<uint16_t>(previous_sum[x + 1] + entering[x] - leaving[x + size]);
-          sum[cols - 1] = 0;
-          for (int i = 0; i < size; ++i) sum[cols - 1] += at(y + i, cols - 1 + size - 1 - i);
-        }
-      }
-      uint16_t* kept = best.ptr<uint16_t>(y);
-      for (int x = 0; x < cols; ++x) kept[x] = std::min(kept[x], sum[x]);
-    }
-  }
+    std::copy(step_row.begin(), step_row.end(), out.begin() + before);
+    for (int px = 0; px < before; ++px) out[px] = step_row[padded_column[px]];  // the reflected borders
+    for (int px = before + cols; px < cols + size - 1; ++px) out[px] = step_row[padded_column[px]];
+  };
+  // the window of output (y, x) in direction d: padded pixels (y + i, x + column(i)), i < size
+  auto windowColumn = [&](const cv::Point& d, int i) { return d.x == 0 ? before : (d.x == 1 ? i : size - 1 - i); };
+  auto windowSum = [&](const cv::Point& d, int y, int x) {
+    int sum = 0;
+    for (int i = 0; i < size; ++i)
+      sum += step(d, reflect(y + i - before, rows), padded_column[x + windowColumn(d, i)]);
+    return static_cast<uint16_t>(sum);
+  };
+  std::vector<std::vector<uint16_t>> sums(4, std::vector<uint16_t>(cols, 0));
+  std::vector<uint16_t> previous(cols), best(cols);
+  std::vector<uint8_t> entering(cols + size - 1), leaving(cols + size - 1);
   // the smallest mean is the mean of the smallest sum (rounding keeps the order): smooth up to the
   // largest sum whose mean is within max_step
   const std::vector<uint8_t> mean = meanTable(size);
@@ -309,9 +289,48 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
   while (largest + 1 < static_cast<int>(mean.size()) && mean[largest + 1] <= max_step) ++largest;
   cv::Mat smooth(rows, cols, CV_8U);
   for (int y = 0; y < rows; ++y) {
-    const uint16_t* kept = best.ptr<uint16_t>(y);
-    uint8_t* out = smooth.ptr<uint8_t>(y);
-    for (int x = 0; x < cols; ++x) out[x] = static_cast<int>(kept[x]) <= largest ? 255 : 0;
+    for (int k = 0; k < 4; ++k) {
+      const cv::Point& d = directions[k];
+      std::vector<uint16_t>& sum = sums[k];
+      if (d.y == 0) {  // along the row
+        paddedSteps(d, y + before, padded_row);
+        uint16_t* __restrict total = sum.data();
+        std::fill(sum.begin(), sum.end(), 0);
+        for (int i = 0; i < size; ++i) {
+          const uint8_t* __restrict in = padded_row.data() + i;
+          for (int x = 0; x < cols; ++x) total[x] += in[x];
+        }
+        continue;
+      }
+      if (y == 0) {
+        for (int x = 0; x < cols; ++x) sum[x] = windowSum(d, 0, x);
+        continue;
+      }
+      std::swap(sum, previous);
+      paddedSteps(d, y + size - 1, entering);  // i = size - 1 of output row y
+      paddedSteps(d, y - 1, leaving);          // i = 0 of output row y - 1
+      uint16_t* __restrict now = sum.data();
+      const uint16_t* __restrict last = previous.data();
+      const uint8_t *__restrict in = entering.data(), *__restrict out = leaving.data();
+      if (d.x == 0) {
+        for (int x = 0; x < cols; ++x) now[x] = static_cast<uint16_t>(last[x] + in[x + before] - out[x + before]);
+      } else if (d.x == 1) {  // S(y, x) = S(y - 1, x - 1) + P(y + size - 1, x + size - 1) - P(y - 1, x - 1)
+        for (int x = 1; x < cols; ++x) now[x] = static_cast<uint16_t>(last[x - 1] + in[x + size - 1] - out[x - 1]);
+        now[0] = windowSum(d, y, 0);
+      } else {  // S(y, x) = S(y - 1, x + 1) + P(y + size - 1, x) - P(y - 1, x + size)
+        for (int x = 0; x + 1 < cols; ++x) now[x] = static_cast<uint16_t>(last[x + 1] + in[x] - out[x + size]);
+        now[cols - 1] = windowSum(d, y, cols - 1);
+      }
+    }
+    // raw pointers: through the vectors, every uint8_t store might move their data (aliasing), and
+    // the loops were not vectorised
+    uint8_t* __restrict out = smooth.ptr<uint8_t>(y);
+    const uint16_t *__restrict s0 = sums[0].data(), *__restrict s1 = sums[1].data();
+    const uint16_t *__restrict s2 = sums[2].data(), *__restrict s3 = sums[3].data();
+    for (int x = 0; x < cols; ++x) {
+      const int smallest = std::min(std::min(s0[x], s1[x]), std::min(s2[x], s3[x]));
+      out[x] = static_cast<uint8_t>(-static_cast<int>(smallest <= largest));
+    }
   }
   return smooth;
 }
