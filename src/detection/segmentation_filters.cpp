@@ -412,11 +412,23 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
 std::vector<int> channelHistogram(const cv::Mat& image, int channel) {
   if (image.type() != CV_8UC3) throw std::invalid_argument("channelHistogram: expected an H x W x 3 uint8 image");
   if (channel < 0 || channel > 2) throw std::invalid_argument("channelHistogram: the channel is 0, 1 or 2");
-  std::vector<int> counts(256, 0);
+  // four partial histograms: consecutive pixels of one level would otherwise wait on each other's
+  // increment of the same counter
+  std::vector<int> partial(4 * 256, 0);
   for (int y = 0; y < image.rows; ++y) {
     const uint8_t* row = image.ptr<uint8_t>(y) + channel;
-    for (int x = 0; x < image.cols; ++x) ++counts[row[3 * x]];
+    int x = 0;
+    for (; x + 4 <= image.cols; x += 4) {
+      ++partial[row[3 * x]];
+      ++partial[256 + row[3 * x + 3]];
+      ++partial[512 + row[3 * x + 6]];
+      ++partial[768 + row[3 * x + 9]];
+    }
+    for (; x < image.cols; ++x) ++partial[row[3 * x]];
   }
+  std::vector<int> counts(256);
+  for (int level = 0; level < 256; ++level)
+    counts[level] = partial[level] + partial[256 + level] + partial[512 + level] + partial[768 + level];
   return counts;
 }
 
@@ -455,10 +467,20 @@ cv::Mat removeSmallComponents(const cv::Mat& mask, int min_area) {
     const uint8_t* in = mask.ptr<uint8_t>(y0);
     uint8_t* seen = reached.ptr<uint8_t>(y0);
     for (int x0 = 0; x0 < cols; ++x0) {
+      // eight pixels at a time past those with no mask pixel not yet reached (most of them)
+      if ((x0 & 7) == 0 && x0 + 8 <= cols) {
+        uint64_t in_word, seen_word;
+        std::memcpy(&in_word, in + x0, 8);
+        std::memcpy(&seen_word, seen + x0, 8);
+        if ((in_word & ~seen_word) == 0) {
+          x0 += 7;
+          continue;
+        }
+      }
       if (!in[x0] || seen[x0]) continue;
       piece.clear();
       piece.emplace_back(x0, y0);
-      seen[x0] = 1;
+      seen[x0] = 255;
       for (size_t next = 0; next < piece.size(); ++next) {
         const cv::Point p = piece[next];
         for (int y = std::max(0, p.y - 1); y <= std::min(rows - 1, p.y + 1); ++y) {
@@ -466,7 +488,7 @@ cv::Mat removeSmallComponents(const cv::Mat& mask, int min_area) {
           uint8_t* row_seen = reached.ptr<uint8_t>(y);
           for (int x = std::max(0, p.x - 1); x <= std::min(cols - 1, p.x + 1); ++x) {
             if (!row[x] || row_seen[x]) continue;
-            row_seen[x] = 1;
+            row_seen[x] = 255;
             piece.emplace_back(x, y);
           }
         }
