@@ -280,7 +280,7 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
     return static_cast<uint16_t>(sum);
   };
   std::vector<std::vector<uint16_t>> sums(4, std::vector<uint16_t>(cols, 0));
-  std::vector<uint16_t> previous(cols), best(cols);
+  std::vector<uint16_t> previous(cols);
   std::vector<uint8_t> entering(cols + size - 1), leaving(cols + size - 1);
   // the smallest mean is the mean of the smallest sum (rounding keeps the order): smooth up to the
   // largest sum whose mean is within max_step
