@@ -1,4 +1,5 @@
 #include "wind_turbine_inspection/detection/edge_segments.h"
+#include "wind_turbine_inspection/detection/angles.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +9,6 @@
 namespace wind_turbine_inspection {
 namespace detection {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // the edge pixels (x, y) in row-major order (numpy.nonzero's)
 std::vector<cv::Point> edgePixels(const cv::Mat& edges) {
