@@ -2,6 +2,7 @@
 // the Python and C++ results agree to rounding (the unit tests hold the method's behaviour).
 #include "wind_turbine_inspection/detection/arm_measurement.h"
 #include "wind_turbine_inspection/detection/angles.h"
+#include "wind_turbine_inspection/detection/principal_axis.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -90,40 +91,6 @@ struct Line {
   double rms = 0.0;
   int used = 0;
 };
-
-// (centroid, unit major axis) of a weighted point set
-void principalAxis(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& w,
-                   const std::vector<char>& keep, cv::Point2d& centre, cv::Point2d& axis) {
-  double total = 0.0, sx = 0.0, sy = 0.0;
-  for (size_t i = 0; i < xs.size(); ++i) {
-    if (!keep[i]) continue;
-    total += w[i];
-    sx += xs[i] * w[i];
-    sy += ys[i] * w[i];
-  }
-  const double mx = sx / total, my = sy / total;
-  double sxx = 0.0, syy = 0.0, sxy = 0.0;
-  for (size_t i = 0; i < xs.size(); ++i) {
-    if (!keep[i]) continue;
-    const double dx = xs[i] - mx, dy = ys[i] - my;
-    sxx += w[i] * dx * dx;
-    syy += w[i] * dy * dy;
-    sxy += w[i] * dx * dy;
-  }
-  sxx /= total;
-  syy /= total;
-  sxy /= total;
-  const double half_trace = 0.5 * (sxx + syy), det = sxx * syy - sxy * sxy;
-  const double major = half_trace + std::sqrt(std::max(half_trace * half_trace - det, 0.0));
-  cv::Point2d a;
-  if (std::abs(sxy) > 1e-12) {
-    a = {major - syy, sxy};
-  } else {
-    a = sxx >= syy ? cv::Point2d(1.0, 0.0) : cv::Point2d(0.0, 1.0);
-  }
-  centre = {mx, my};
-  axis = a / std::hypot(a.x, a.y);
-}
 
 // a weighted total-least-squares line, re-fitted without the points beyond 3 robust sigmas
 std::optional<Line> robustLine(const std::vector<double>& xs, const std::vector<double>& ys,

@@ -1,5 +1,6 @@
 #include "wind_turbine_inspection/detection/line_geometry.h"
 #include "wind_turbine_inspection/detection/angles.h"
+#include "wind_turbine_inspection/detection/principal_axis.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -73,37 +74,6 @@ void gapToSegment(const cv::Point2d& p, const SegmentPx& s, double& gap, bool& c
   const double t = ((p.x - s[0]) * dx + (p.y - s[1]) * dy) / len;
   gap += std::max(0.0, -t) + std::max(0.0, t - len);
   crossing = crossing || std::min(t, len - t) > 3.0 + 0.1 * len;
-}
-
-// (centroid, unit major axis) of a weighted point set (grouping._principal_axis)
-Line principalAxis(const std::vector<cv::Point2d>& points, const std::vector<double>& w) {
-  double total = 0.0, sx = 0.0, sy = 0.0;
-  for (size_t k = 0; k < points.size(); ++k) {
-    total += w[k];
-    sx += points[k].x * w[k];
-    sy += points[k].y * w[k];
-  }
-  const double mx = sx / total, my = sy / total;
-  double sxx = 0.0, syy = 0.0, sxy = 0.0;
-  for (size_t k = 0; k < points.size(); ++k) {
-    const double dx = points[k].x - mx, dy = points[k].y - my;
-    sxx += w[k] * dx * dx;
-    syy += w[k] * dy * dy;
-    sxy += w[k] * dx * dy;
-  }
-  sxx /= total;
-  syy /= total;
-  sxy /= total;
-  const double half_trace = 0.5 * (sxx + syy), det = sxx * syy - sxy * sxy;
-  const double root = std::sqrt(std::max(half_trace * half_trace - det, 0.0));
-  const double major = half_trace + root;
-  cv::Point2d axis;
-  if (std::abs(sxy) > 1e-12) {
-    axis = {major - syy, sxy};
-  } else {
-    axis = sxx >= syy ? cv::Point2d(1.0, 0.0) : cv::Point2d(0.0, 1.0);
-  }
-  return {{mx, my}, axis / std::hypot(axis.x, axis.y)};
 }
 
 // the point nearest to the lines in the weighted least-squares sense; none when they are (nearly)
@@ -243,22 +213,20 @@ std::optional<Line> edgeAxis(const std::vector<SegmentPx>& segments, const cv::P
   const cv::Point2d across(-axis_direction.y, axis_direction.x);
   Line sides[2];
   for (int side = 0; side < 2; ++side) {
-    std::vector<cv::Point2d> starts, ends;
-    std::vector<double> lengths;
-    for (const SegmentPx& s : segments) {
-      const cv::Point2d middle(0.5 * (s[0] + s[2]), 0.5 * (s[1] + s[3]));
-      const double offset = (middle - axis_point).dot(across);
-      if (side == 0 ? !(offset > 0.0) : !(offset < 0.0)) continue;
-      starts.emplace_back(s[0], s[1]);
-      ends.emplace_back(s[2], s[3]);
-      lengths.push_back(length(s));
-    }
-    if (starts.empty()) return std::nullopt;
     // every start point, then every end point, each weighted by its segment's length
-    starts.insert(starts.end(), ends.begin(), ends.end());
-    std::vector<double> weights(lengths);
-    weights.insert(weights.end(), lengths.begin(), lengths.end());
-    sides[side] = principalAxis(starts, weights);
+    std::vector<double> xs, ys, weights;
+    for (int end = 0; end < 2; ++end) {
+      for (const SegmentPx& s : segments) {
+        const cv::Point2d middle(0.5 * (s[0] + s[2]), 0.5 * (s[1] + s[3]));
+        const double offset = (middle - axis_point).dot(across);
+        if (side == 0 ? !(offset > 0.0) : !(offset < 0.0)) continue;
+        xs.push_back(s[2 * end]);
+        ys.push_back(s[2 * end + 1]);
+        weights.push_back(length(s));
+      }
+    }
+    if (xs.empty()) return std::nullopt;
+    principalAxis(xs, ys, weights, std::vector<char>(xs.size(), 1), sides[side].point, sides[side].direction);
     if (sides[side].direction.dot(axis_direction) < 0.0) sides[side].direction = -sides[side].direction;
   }
   const cv::Point2d direction = sides[0].direction + sides[1].direction;
