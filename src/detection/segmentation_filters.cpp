@@ -106,14 +106,13 @@ void requireSize(int size, const char* what) {
   if (size < 1) throw std::invalid_argument(std::string(what) + ": the window must be at least 1 px");
 }
 
-// hsvInRange where every hue passes: per pixel the (smoothed) channels, max and max - min, and one
-// lookup of the V's passing span; one scalar loop without branches, specialised for the smoothing
-// and the blue test (GCC's vectorised form of the lookups, built through the stack, stalled on
-// every 16 pixels: twice the time)
-template <bool kSmooth, bool kTestBlue>
-void saturationValueRows(const cv::Mat& rgb, SmallBoxSum* sums, const std::vector<uint8_t>& mean,
-                         const std::array<uint32_t, 256>& passing, int max_blue_excess, cv::Mat& mask,
-                         cv::Mat& neutral) {
+// hsvInRange's pass over the pixels: per pixel the (smoothed) channels, the blue test and
+// inside(r, g, b); one scalar loop without branches, specialised for the smoothing and the blue test
+// (GCC's vectorised form of the table lookups, built through the stack, stalled on every 16 pixels:
+// twice the time)
+template <bool kSmooth, bool kTestBlue, typename Inside>
+void thresholdRows(const cv::Mat& rgb, SmallBoxSum* sums, const std::vector<uint8_t>& mean, int max_blue_excess,
+                   cv::Mat& mask, cv::Mat& neutral, const Inside& inside) {
   for (int y = 0; y < rgb.rows; ++y) {
     const uint8_t* raw = rgb.ptr<uint8_t>(y);
     const uint16_t* summed = kSmooth ? sums->next() : nullptr;
@@ -131,12 +130,24 @@ void saturationValueRows(const cv::Mat& rgb, SmallBoxSum* sums, const std::vecto
         g = raw[3 * x + 1];
         b = raw[3 * x + 2];
       }
-      if (kTestBlue) blue_ok[x] = static_cast<uint8_t>(-static_cast<int>(std::max(b, r) - r <= static_cast<unsigned>(max_blue_excess)));
-      const unsigned v = std::max(r, std::max(g, b));
-      const unsigned diff = v - std::min(r, std::min(g, b));
-      const unsigned span = passing[v];
-      out[x] = static_cast<uint8_t>(-static_cast<int>(diff - (span & 0xffffu) <= (span >> 16)));
+      // blue - red saturated at 0, compared as an int (max_blue_excess may be any int)
+      if (kTestBlue) blue_ok[x] = static_cast<uint8_t>(-static_cast<int>(static_cast<int>(std::max(b, r) - r) <= max_blue_excess));
+      out[x] = static_cast<uint8_t>(-static_cast<int>(inside(r, g, b)));
     }
+  }
+}
+
+template <typename Inside>
+void thresholdRows(bool smooth, bool test_blue, const cv::Mat& rgb, SmallBoxSum* sums, const std::vector<uint8_t>& mean,
+                   int max_blue_excess, cv::Mat& mask, cv::Mat& neutral, const Inside& inside) {
+  if (smooth && test_blue) {
+    thresholdRows<true, true>(rgb, sums, mean, max_blue_excess, mask, neutral, inside);
+  } else if (smooth) {
+    thresholdRows<true, false>(rgb, sums, mean, max_blue_excess, mask, neutral, inside);
+  } else if (test_blue) {
+    thresholdRows<false, true>(rgb, sums, mean, max_blue_excess, mask, neutral, inside);
+  } else {
+    thresholdRows<false, false>(rgb, sums, mean, max_blue_excess, mask, neutral, inside);
   }
 }
 
@@ -183,52 +194,33 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
       passing[v] = lowest[v] <= highest[v] ? lowest[v] | static_cast<uint32_t>(highest[v] - lowest[v]) << 16
                                            : 0xffffu;  // none: max - min never reaches 65535
     }
-    if (smooth && test_blue) {
-      saturationValueRows<true, true>(rgb, sums.get(), mean, passing, max_blue_excess, mask, neutral);
-    } else if (smooth) {
-      saturationValueRows<true, false>(rgb, sums.get(), mean, passing, max_blue_excess, mask, neutral);
-    } else if (test_blue) {
-      saturationValueRows<false, true>(rgb, nullptr, mean, passing, max_blue_excess, mask, neutral);
-    } else {
-      saturationValueRows<false, false>(rgb, nullptr, mean, passing, max_blue_excess, mask, neutral);
-    }
+    thresholdRows(smooth, test_blue, rgb, sums.get(), mean, max_blue_excess, mask, neutral, [&](unsigned r, unsigned g,
+                                                                                                unsigned b) {
+      const unsigned v = std::max(r, std::max(g, b));
+      const unsigned diff = v - std::min(r, std::min(g, b));
+      const unsigned span = passing[v];
+      return diff - (span & 0xffffu) <= (span >> 16);
+    });
     return;
   }
-  for (int y = 0; y < rgb.rows; ++y) {
-    const uint8_t* raw = rgb.ptr<uint8_t>(y);
-    const uint16_t* summed = smooth ? sums->next() : nullptr;
-    uint8_t* out = mask.ptr<uint8_t>(y);
-    uint8_t* blue_ok = test_blue ? neutral.ptr<uint8_t>(y) : nullptr;
-    for (int x = 0; x < rgb.cols; ++x) {
-      int r, g, b;
-      if (smooth) {
-        r = mean[summed[3 * x]];
-        g = mean[summed[3 * x + 1]];
-        b = mean[summed[3 * x + 2]];
-      } else {
-        r = raw[3 * x];
-        g = raw[3 * x + 1];
-        b = raw[3 * x + 2];
-      }
-      if (test_blue) blue_ok[x] = std::max(0, b - r) <= max_blue_excess ? 255 : 0;
-      const int v = std::max(r, std::max(g, b));
-      const int diff = v - std::min(r, std::min(g, b));
-      // cv::COLOR_RGB2HSV for 8 bits, step by step (its fixed-point tables and rounding)
-      const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
-      int h;
-      if (v == r) {
-        h = g - b;
-      } else if (v == g) {
-        h = b - r + 2 * diff;
-      } else {
-        h = r - g + 4 * diff;
-      }
-      h = (h * tables.hue[diff] + (1 << (kHsvShift - 1))) >> kHsvShift;
-      if (h < 0) h += 180;
-      const bool inside = low[0] <= h && h <= high[0] && low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2];
-      out[x] = inside ? 255 : 0;
+  thresholdRows(smooth, test_blue, rgb, sums.get(), mean, max_blue_excess, mask, neutral, [&](int r, int g, int b) {
+    // (called with the unsigned channels, taken as ints: the hue's differences are signed)
+    const int v = std::max(r, std::max(g, b));
+    const int diff = v - std::min(r, std::min(g, b));
+    // cv::COLOR_RGB2HSV for 8 bits, step by step (its fixed-point tables and rounding)
+    const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
+    int h;
+    if (v == r) {
+      h = g - b;
+    } else if (v == g) {
+      h = b - r + 2 * diff;
+    } else {
+      h = r - g + 4 * diff;
     }
-  }
+    h = (h * tables.hue[diff] + (1 << (kHsvShift - 1))) >> kHsvShift;
+    if (h < 0) h += 180;
+    return low[0] <= h && h <= high[0] && low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2];
+  });
 }
 
 cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
