@@ -2,6 +2,8 @@
 // grouping.py calls with its PolarView's arrays. Arrays are borrowed, never copied in.
 #include "wind_turbine_inspection/detection/arm_measurement.h"
 
+#include "python_arrays.h"
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -15,14 +17,10 @@ using wind_turbine_inspection::detection::PolarImage;
 
 namespace {
 
-using ByteArray = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>;
+using wind_turbine_inspection::detection::python::borrowMask;
+using wind_turbine_inspection::detection::python::ByteArray;
+using wind_turbine_inspection::detection::python::toArray;
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-cv::Mat borrow(const ByteArray& array, const char* name) {
-  if (array.ndim() != 2) throw std::invalid_argument(std::string(name) + ": expected a 2-D uint8 array");
-  return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), CV_8U,
-                 const_cast<uint8_t*>(array.data()), static_cast<size_t>(array.strides(0)));
-}
 
 py::array_t<double> points(const std::vector<cv::Point2d>& line) {
   py::array_t<double> out({static_cast<py::ssize_t>(line.size()), static_cast<py::ssize_t>(2)});
@@ -72,8 +70,8 @@ py::list measureArms(const ByteArray& samples, const ByteArray& binary, const Do
                      int image_height, double min_ray_px, double min_length_px, double arm_margin_rad,
                      double width_jump, double root_fraction, double tip_fraction, double scale) {
   PolarImage view;
-  view.samples = borrow(samples, "samples");
-  view.binary = borrow(binary, "binary");
+  view.samples = borrowMask(samples, "samples");
+  view.binary = borrowMask(binary, "binary");
   if (view.samples.size() != view.binary.size()) throw std::invalid_argument("samples and binary differ in shape");
   if (reach.ndim() != 1 || reach.shape(0) != view.samples.rows)
     throw std::invalid_argument("reach: expected one value per ray (row)");
@@ -99,24 +97,17 @@ py::list measureArms(const ByteArray& samples, const ByteArray& binary, const Do
   return out;
 }
 
-py::array_t<uint8_t> toArray(const cv::Mat& image) {
-  py::array_t<uint8_t> out({static_cast<py::ssize_t>(image.rows), static_cast<py::ssize_t>(image.cols)});
-  for (int y = 0; y < image.rows; ++y)
-    std::copy(image.ptr<uint8_t>(y), image.ptr<uint8_t>(y) + image.cols, out.mutable_data(y, 0));
-  return out;
-}
-
 py::tuple samplePolar(const ByteArray& mask, double hub_u, double hub_v, double radius, int columns, int rays, int start,
                       int gap) {
   PolarImage view;
-  wind_turbine_inspection::detection::samplePolar(borrow(mask, "mask"), {hub_u, hub_v}, radius, columns, rays, start,
+  wind_turbine_inspection::detection::samplePolar(borrowMask(mask, "mask"), {hub_u, hub_v}, radius, columns, rays, start,
                                                   gap, view);
   return py::make_tuple(toArray(view.samples), toArray(view.binary),
                         py::array_t<double>(static_cast<py::ssize_t>(view.reach.size()), view.reach.data()));
 }
 
 double hubBlobRadius(const ByteArray& mask, double hub_u, double hub_v, int window) {
-  return wind_turbine_inspection::detection::hubBlobRadius(borrow(mask, "mask"), {hub_u, hub_v}, window);
+  return wind_turbine_inspection::detection::hubBlobRadius(borrowMask(mask, "mask"), {hub_u, hub_v}, window);
 }
 
 py::tuple traceTip(const ByteArray& mask, double tip_u, double tip_v, double hub_u, double hub_v,
@@ -135,7 +126,7 @@ py::tuple traceTip(const ByteArray& mask, double tip_u, double tip_v, double hub
     for (py::ssize_t i = 0; i < c.shape(0); ++i) line.emplace_back(c.at(i, 0), c.at(i, 1));
   }
   const cv::Point2d tip = wind_turbine_inspection::detection::traceTip(
-      borrow(mask, "mask"), {tip_u, tip_v}, {hub_u, hub_v}, full, line, far_width, step_px, max_steps);
+      borrowMask(mask, "mask"), {tip_u, tip_v}, {hub_u, hub_v}, full, line, far_width, step_px, max_steps);
   return py::make_tuple(tip.x, tip.y);
 }
 

@@ -2,6 +2,8 @@
 // calls. Segments are N x 4 float32 arrays (u1, v1, u2, v2), lines N x 2 (rho, theta).
 #include "wind_turbine_inspection/detection/edge_segments.h"
 
+#include "python_arrays.h"
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
@@ -14,13 +16,8 @@ namespace detection = wind_turbine_inspection::detection;
 namespace {
 
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
-using ByteArray = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>;
-
-cv::Mat borrowEdges(const ByteArray& edges) {
-  if (edges.ndim() != 2) throw std::invalid_argument("edges: expected an H x W uint8 array");
-  return cv::Mat(static_cast<int>(edges.shape(0)), static_cast<int>(edges.shape(1)), CV_8U,
-                 const_cast<uint8_t*>(edges.data()), static_cast<size_t>(edges.strides(0)));
-}
+using detection::python::borrowMask;
+using detection::python::ByteArray;
 
 template <int N>
 std::vector<cv::Vec<float, N>> rowsOf(const FloatArray& array, const char* what) {
@@ -48,12 +45,12 @@ py::array_t<float> houghRuns(const ByteArray& edges, const FloatArray& lines, in
   parameters.max_gap_px = max_gap_px;
   parameters.min_length_px = min_length_px;
   return segmentsArray(
-      detection::houghRuns(borrowEdges(edges), rowsOf<2>(lines, "lines: expected an N x 2 array"), parameters));
+      detection::houghRuns(borrowMask(edges, "edges"), rowsOf<2>(lines, "lines: expected an N x 2 array"), parameters));
 }
 
 py::array_t<float> refineSegments(const ByteArray& edges, const FloatArray& segments) {
   return segmentsArray(
-      detection::refineSegments(borrowEdges(edges), rowsOf<4>(segments, "segments: expected an N x 4 array")));
+      detection::refineSegments(borrowMask(edges, "edges"), rowsOf<4>(segments, "segments: expected an N x 4 array")));
 }
 
 }  // namespace

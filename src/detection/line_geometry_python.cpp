@@ -2,6 +2,8 @@
 // and grouping.py call. Segments come as N x 4 float arrays (u1, v1, u2, v2), points as pairs.
 #include "wind_turbine_inspection/detection/line_geometry.h"
 
+#include "python_arrays.h"
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -17,7 +19,7 @@ namespace detection = wind_turbine_inspection::detection;
 namespace {
 
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-using ByteArray = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>;
+using detection::python::ByteArray;
 
 std::vector<detection::SegmentPx> segmentsOf(const DoubleArray& array) {
   if (array.size() == 0) return {};
@@ -48,9 +50,7 @@ py::array_t<double> pair(const cv::Point2d& p) {
 
 py::list voteHubs(const DoubleArray& segments, const ByteArray& mask, double min_cross_deg, double cell_px, int count,
                   double separation_px, double near_px) {
-  if (mask.ndim() != 2) throw std::invalid_argument("mask: expected an H x W uint8 array");
-  const cv::Mat borrowed(static_cast<int>(mask.shape(0)), static_cast<int>(mask.shape(1)), CV_8U,
-                         const_cast<uint8_t*>(mask.data()), static_cast<size_t>(mask.strides(0)));
+  const cv::Mat borrowed = detection::python::borrowMask(mask, "mask");
   detection::HubVoteParameters parameters;
   parameters.min_cross_deg = min_cross_deg;
   parameters.cell_px = cell_px;

@@ -3,6 +3,8 @@
 // results come back as new uint8 arrays.
 #include "wind_turbine_inspection/detection/segmentation_filters.h"
 
+#include "python_arrays.h"
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -16,27 +18,10 @@ namespace detection = wind_turbine_inspection::detection;
 
 namespace {
 
-using ByteArray = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>;
-
-cv::Mat borrowMask(const ByteArray& array, const char* name) {
-  if (array.ndim() != 2) throw std::invalid_argument(std::string(name) + ": expected an H x W uint8 array");
-  return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), CV_8U,
-                 const_cast<uint8_t*>(array.data()), static_cast<size_t>(array.strides(0)));
-}
-
-cv::Mat borrowRgb(const ByteArray& array, const char* name) {
-  if (array.ndim() != 3 || array.shape(2) != 3)
-    throw std::invalid_argument(std::string(name) + ": expected an H x W x 3 uint8 array");
-  return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), CV_8UC3,
-                 const_cast<uint8_t*>(array.data()), static_cast<size_t>(array.strides(0)));
-}
-
-py::array_t<uint8_t> toArray(const cv::Mat& mask) {
-  py::array_t<uint8_t> out({static_cast<py::ssize_t>(mask.rows), static_cast<py::ssize_t>(mask.cols)});
-  for (int y = 0; y < mask.rows; ++y)
-    std::copy(mask.ptr<uint8_t>(y), mask.ptr<uint8_t>(y) + mask.cols, out.mutable_data(y, 0));
-  return out;
-}
+using detection::python::borrowMask;
+using detection::python::borrowRgb;
+using detection::python::ByteArray;
+using detection::python::toArray;
 
 py::tuple hsvInRange(const ByteArray& rgb, int presmooth, const std::array<int, 3>& low,
                      const std::array<int, 3>& high, int max_blue_excess) {

@@ -1,0 +1,44 @@
+// numpy arrays as cv::Mat and back, for the detection modules' pybind11 bindings (*_python.cpp).
+// Arrays are borrowed, not copied in (a non-contiguous or other-typed array is converted once by
+// pybind11's forcecast); results are copied out into new numpy arrays.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <pybind11/numpy.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace wind_turbine_inspection {
+namespace detection {
+namespace python {
+
+using ByteArray = pybind11::array_t<uint8_t, pybind11::array::c_style | pybind11::array::forcecast>;
+
+// an H x W uint8 array as a CV_8U Mat over its data
+inline cv::Mat borrowMask(const ByteArray& array, const char* name) {
+  if (array.ndim() != 2) throw std::invalid_argument(std::string(name) + ": expected an H x W uint8 array (2-D)");
+  return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), CV_8U,
+                 const_cast<uint8_t*>(array.data()), static_cast<size_t>(array.strides(0)));
+}
+
+// an H x W x 3 uint8 array as a CV_8UC3 Mat over its data
+inline cv::Mat borrowRgb(const ByteArray& array, const char* name) {
+  if (array.ndim() != 3 || array.shape(2) != 3)
+    throw std::invalid_argument(std::string(name) + ": expected an H x W x 3 uint8 array");
+  return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), CV_8UC3,
+                 const_cast<uint8_t*>(array.data()), static_cast<size_t>(array.strides(0)));
+}
+
+// a CV_8U Mat copied into a new H x W uint8 array
+inline pybind11::array_t<uint8_t> toArray(const cv::Mat& image) {
+  pybind11::array_t<uint8_t> out({static_cast<pybind11::ssize_t>(image.rows), static_cast<pybind11::ssize_t>(image.cols)});
+  for (int y = 0; y < image.rows; ++y)
+    std::copy(image.ptr<uint8_t>(y), image.ptr<uint8_t>(y) + image.cols, out.mutable_data(y, 0));
+  return out;
+}
+
+}  // namespace python
+}  // namespace detection
+}  // namespace wind_turbine_inspection
