@@ -103,36 +103,19 @@ set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_
 target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_detection PRIVATE -Wall -Wextra)
 
-# a plain add_library (not pybind11_add_module) so that catkin_lint sees the target
-add_library(_arm_measurement MODULE src/detection/arm_measurement_python.cpp)
-target_link_libraries(_arm_measurement PRIVATE pybind11::module ${PROJECT_NAME}_detection)
-target_compile_options(_arm_measurement PRIVATE -Wall -Wextra)
-pybind11_extension(_arm_measurement)  # the module's file name: no lib prefix, Python's own suffix
-set_target_properties(_arm_measurement PROPERTIES CXX_VISIBILITY_PRESET hidden
-  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-# segmentation.py's filters, the same way: wind_turbine_inspection._segmentation_filters
-add_library(_segmentation_filters MODULE src/detection/segmentation_filters_python.cpp)
-target_link_libraries(_segmentation_filters PRIVATE pybind11::module ${PROJECT_NAME}_detection)
-target_compile_options(_segmentation_filters PRIVATE -Wall -Wextra)
-pybind11_extension(_segmentation_filters)
-set_target_properties(_segmentation_filters PROPERTIES CXX_VISIBILITY_PRESET hidden
-  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-
-# hub.py's and grouping.py's line geometry: wind_turbine_inspection._line_geometry
-add_library(_line_geometry MODULE src/detection/line_geometry_python.cpp)
-target_link_libraries(_line_geometry PRIVATE pybind11::module ${PROJECT_NAME}_detection)
-target_compile_options(_line_geometry PRIVATE -Wall -Wextra)
-pybind11_extension(_line_geometry)
-set_target_properties(_line_geometry PROPERTIES CXX_VISIBILITY_PRESET hidden
-  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
-
-# lines.py's Hough runs and segment fits: wind_turbine_inspection._edge_segments
-add_library(_edge_segments MODULE src/detection/edge_segments_python.cpp)
-target_link_libraries(_edge_segments PRIVATE pybind11::module ${PROJECT_NAME}_detection)
-target_compile_options(_edge_segments PRIVATE -Wall -Wextra)
-pybind11_extension(_edge_segments)
-set_target_properties(_edge_segments PROPERTIES CXX_VISIBILITY_PRESET hidden
-  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+# The Python modules wind_turbine_inspection._<name> (grouping.py: arm_measurement, line_geometry;
+# hub.py: line_geometry; lines.py: edge_segments; segmentation.py: segmentation_filters), each from
+# src/detection/<name>_python.cpp; a plain add_library (not pybind11_add_module) so that catkin_lint
+# sees the targets
+foreach(stem arm_measurement edge_segments line_geometry segmentation_filters)
+  add_library(_${stem} MODULE src/detection/${stem}_python.cpp)
+  target_link_libraries(_${stem} PRIVATE pybind11::module ${PROJECT_NAME}_detection)
+  target_compile_options(_${stem} PRIVATE -Wall -Wextra)
+  pybind11_extension(_${stem})  # the module's file name: no lib prefix, Python's own suffix
+  set_target_properties(_${stem} PROPERTIES CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  install(TARGETS _${stem} LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+endforeach()
 
 # the offline runner: bags through the core (rosbag, cv_bridge; not part of the core)
 add_executable(slam_offline src/slam_offline.cpp)
@@ -166,9 +149,6 @@ install(TARGETS ${PROJECT_NAME}_slam
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
-)
-install(TARGETS _arm_measurement _edge_segments _line_geometry _segmentation_filters
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION}
 )
 install(TARGETS slam_node slam_offline
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
