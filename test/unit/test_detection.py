@@ -8,6 +8,7 @@ import blade_drawing  # test/unit's helper
 import cv2
 import numpy as np
 import pytest
+import sim_views  # test/unit's helper
 
 from wind_turbine_inspection.detection import (
     TurbineDetector,
@@ -141,24 +142,8 @@ def test_shipped_configurations_load():
 
 def test_paper_sim_frame_from_the_simulator():
     """The mission's first detection: paper_sim from its detection pose, against the simulator's truth."""
-    from wind_turbine_inspection.drones import load_adapter
-    from wind_turbine_inspection.geometry import Transform
-    from wind_turbine_inspection.sim.detection_truth import detection_truth
-    from wind_turbine_inspection.sim.render import SceneRenderer
-    from wind_turbine_inspection.sim.scenario import load_scenario
-    from wind_turbine_inspection.sim.simulator import scenario_camera
-    from wind_turbine_inspection.sim.trajectories import detection_pose
-    from wind_turbine_inspection.sim.world import build_world
-
     for drone in ("tum_sim", "bebop2"):
-        adapter = load_adapter(drone)
-        scenario = load_scenario("paper_sim")
-        world = build_world(scenario)
-        camera = scenario_camera(adapter.default_camera(), scenario.camera)
-        position, yaw = detection_pose(world)
-        pose = Transform.from_xyz_rpy(position, [0.0, 0.0, yaw]) @ adapter.camera_mount()
-        image = SceneRenderer(scenario, camera, world).render(pose)
-        truth = detection_truth(world.turbine, camera, pose)
+        [(image, truth)] = sim_views.detection_views(drone)
         detection = TurbineDetector(load_detector_config("sim")).detect(image)
         assert detection.found, drone
         assert math.hypot(*(np.asarray(detection.hub_uv) - truth.hub_uv)) < 2.0, drone

@@ -11,6 +11,7 @@ import cv2
 import line_geometry_reference as reference  # test/unit's helper
 import numpy as np
 import pytest
+import sim_views  # test/unit's helper
 
 from wind_turbine_inspection import _arm_measurement, _edge_segments, _line_geometry
 from wind_turbine_inspection.detection import grouping, hub, lines, segmentation
@@ -143,21 +144,7 @@ def test_the_polar_view_is_numpy_s_to_the_bit(gap):
 
 def test_on_a_simulator_view_the_vote_and_the_axes_are_numpy_s():
     """paper_sim from its detection pose (the mission's first detection): the whole chain's inputs."""
-    from wind_turbine_inspection.drones import load_adapter
-    from wind_turbine_inspection.geometry import Transform
-    from wind_turbine_inspection.sim.render import SceneRenderer
-    from wind_turbine_inspection.sim.scenario import load_scenario
-    from wind_turbine_inspection.sim.simulator import scenario_camera
-    from wind_turbine_inspection.sim.trajectories import detection_pose
-    from wind_turbine_inspection.sim.world import build_world
-
-    adapter = load_adapter("tum_sim")
-    scenario = load_scenario("paper_sim")
-    world = build_world(scenario)
-    camera = scenario_camera(adapter.default_camera(), scenario.camera)
-    position, yaw = detection_pose(world)
-    pose = Transform.from_xyz_rpy(position, [0.0, 0.0, yaw]) @ adapter.camera_mount()
-    image = SceneRenderer(scenario, camera, world).render(pose)
+    [(image, _)] = sim_views.detection_views("tum_sim")
     mask = segmentation.segment(image, CONFIG.segmentation)
     segments = lines.detect_segments(None, mask, CONFIG.edges, CONFIG.lines)
     fast = hub.vote_hubs(segments, mask, CONFIG.grouping.min_cross_deg, CONFIG.grouping.vote_cell_px, 3)

@@ -10,6 +10,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
+import sim_views  # test/unit's helper
 
 from wind_turbine_inspection import _segmentation_filters as filters
 from wind_turbine_inspection.detection import segmentation
@@ -82,25 +83,8 @@ def every_colour() -> np.ndarray:
 
 def sample_images():
     """Natural and made-up content: simulator views, real photos (when beside the checkout), noise."""
-    from wind_turbine_inspection.drones import load_adapter
-    from wind_turbine_inspection.geometry import Transform
-    from wind_turbine_inspection.sim.render import SceneRenderer
-    from wind_turbine_inspection.sim.scenario import load_scenario
-    from wind_turbine_inspection.sim.simulator import scenario_camera
-    from wind_turbine_inspection.sim.trajectories import detection_pose
-    from wind_turbine_inspection.sim.world import build_world
-
-    images = []
-    adapter = load_adapter("tum_sim")
-    scenario = load_scenario("paper_sim")
-    world = build_world(scenario)
-    camera = scenario_camera(adapter.default_camera(), scenario.camera)
-    position, yaw = detection_pose(world)
-    renderer = SceneRenderer(scenario, camera, world)
-    for shift in (0.0, 6.0):  # the paper's view, and one with ground and sky beside the rotor
-        moved = np.asarray(position) + [shift, 0.0, 0.0]
-        pose = Transform.from_xyz_rpy(moved, [0.0, 0.0, yaw]) @ adapter.camera_mount()
-        images.append(renderer.render(pose))
+    # the paper's view, and one with ground and sky beside the rotor
+    images = [image for image, _ in sim_views.detection_views("tum_sim", shifts_m=(0.0, 6.0))]
     if not (DATASET / "images").is_dir():
         pytest.fail(f"the real photographs are missing: {DATASET} (the checkout must sit beside ../shared)")
     for path in sorted((DATASET / "images").iterdir())[::9]:
