@@ -339,37 +339,6 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
 
 }  // namespace
 
-void samplePolar(const cv::Mat& mask, const cv::Point2d& hub, double radius, int columns, int rays, int start, int gap,
-                 PolarImage& view) {
-  if (mask.type() != CV_8U || mask.empty()) throw std::invalid_argument("samplePolar: expected a uint8 mask");
-  if (columns < 1 || rays < 1 || !(radius > 0.0) || start < 0 || start >= columns || gap < 1)
-    throw std::invalid_argument("samplePolar: bad view geometry");
-  // WARP_FILL_OUTLIERS: without it warpPolar remaps with BORDER_TRANSPARENT and leaves the samples
-  // beyond the image as whatever the new buffer held
-  cv::Mat polar;
-  cv::warpPolar(mask, polar, cv::Size(columns, rays), cv::Point2f(static_cast<float>(hub.x), static_cast<float>(hub.y)),
-                radius, cv::INTER_LINEAR + cv::WARP_POLAR_LINEAR + cv::WARP_FILL_OUTLIERS);
-  // OpenCV's rows turn clockwise on the screen from +u; ours turn counter-clockwise: row k is its -k
-  view.samples.create(rays, columns, CV_8U);
-  view.binary.create(rays, columns, CV_8U);
-  view.reach.assign(rays, 0.0);
-  view.radius_step = radius / columns;
-  for (int k = 0; k < rays; ++k) {
-    const uint8_t* in = polar.ptr<uint8_t>(k == 0 ? 0 : rays - k);
-    uint8_t* samples = view.samples.ptr<uint8_t>(k);
-    uint8_t* binary = view.binary.ptr<uint8_t>(k);
-    std::copy(in, in + columns, samples);
-    for (int c = 0; c < columns; ++c) binary[c] = samples[c] >= 128 ? 1 : 0;
-    // a column starts a real gap only if the next `gap` columns (those there are) are all empty
-    int end = columns, empty_run = 0;
-    for (int c = columns - 1; c >= start; --c) {
-      empty_run = binary[c] ? 0 : empty_run + 1;
-      if (empty_run >= std::min(gap, columns - c)) end = c;
-    }
-    view.reach[k] = static_cast<double>(end) * view.radius_step;
-  }
-}
-
 double hubBlobRadius(const cv::Mat& mask, const cv::Point2d& hub, int window) {
   if (mask.type() != CV_8U) throw std::invalid_argument("hubBlobRadius: expected a uint8 mask");
   if (!std::isfinite(hub.x) || !std::isfinite(hub.y) || std::abs(hub.x) > 1e9 || std::abs(hub.y) > 1e9) return 0.0;

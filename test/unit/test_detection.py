@@ -370,8 +370,8 @@ def test_the_time_savers_change_nothing():
     bounds = cv2.boundingRect(cv2.findNonZero(mask))
     bounds = (bounds[0], bounds[1], bounds[0] + bounds[2], bounds[1] + bounds[3])
     group = load_detector_config("sim").grouping
-    full = grouping.polar_view(mask, np.array([300.0, 200.0]), 6.0, group)
-    cut = grouping.polar_view(mask, np.array([300.0, 200.0]), 6.0, group, bounds=bounds)
+    full = grouping.polar_view(mask, np.array([300.0, 200.0]), 6.0, group, full=True)
+    cut = grouping.polar_view(mask, np.array([300.0, 200.0]), 6.0, group, bounds=bounds, full=True)
     assert cut.samples.shape[1] < full.samples.shape[1] / 2
     assert cut.radius_step == pytest.approx(full.radius_step, rel=1e-9)
     assert np.allclose(cut.reach, full.reach)

@@ -142,6 +142,35 @@ def test_the_polar_view_is_numpy_s_to_the_bit(gap):
             np.testing.assert_array_equal(a, b)
 
 
+@pytest.mark.parametrize("seed", range(8))
+def test_the_view_sampled_for_the_arms_measures_the_arms_of_the_full_view(seed):
+    """polar_view samples only what measure_arms reads (each ray out to its reach, each arm's rays out to
+    its longest): the same reach and the same arms, every field to the bit, from far fewer samples,
+    and every sample it took is warpPolar's. Hubs on and off the drawn rotor (off it: short rays, arms
+    that wrap round ray 0)."""
+    rng = np.random.default_rng(500 + seed)
+    mask, centre, _ = _drawn_rotor(rng)
+    mask = cv2.GaussianBlur(mask, (3, 3), 0)
+    skipped, total = 0, 0  # the full view's non-empty samples, and those the other did not take
+    for hub_uv in (centre, centre + rng.uniform(-15, 15, 2)):
+        for scale in (1.0, 0.5):
+            full = grouping.polar_view(mask, hub_uv, 12.0 * scale, CONFIG.grouping, scale=scale, full=True)
+            lazy = grouping.polar_view(mask, hub_uv, 12.0 * scale, CONFIG.grouping, scale=scale)
+            np.testing.assert_array_equal(lazy.reach, full.reach)
+            width = lazy.samples.shape[1]
+            assert lazy.binary.shape == lazy.samples.shape and width <= full.samples.shape[1]
+            sampled = lazy.samples > 0
+            np.testing.assert_array_equal(lazy.samples[sampled], full.samples[:, :width][sampled])
+            np.testing.assert_array_equal(lazy.binary, (lazy.samples >= 128).astype(np.uint8))
+            arms = [grouping.measure_arms(v, CONFIG.grouping, CONFIG.hub, CONFIG.angles, scale=scale)
+                    for v in (full, lazy)]
+            assert len(arms[0]) >= 2 and repr(arms[0]) == repr(arms[1])
+            non_empty = int(np.count_nonzero(full.samples))
+            total += non_empty
+            skipped += non_empty - int(np.count_nonzero(sampled))
+    assert skipped > 0.1 * total  # the mask beyond the arms' reach (the tower's foot, specks) is not sampled
+
+
 def test_on_a_simulator_view_the_vote_and_the_axes_are_numpy_s():
     """paper_sim from its detection pose (the mission's first detection): the whole chain's inputs."""
     [(image, _)] = sim_views.detection_views("tum_sim")

@@ -69,6 +69,14 @@ struct ArmMeasurement {
 void samplePolar(const cv::Mat& mask, const cv::Point2d& hub, double radius, int columns, int rays, int start, int gap,
                  PolarImage& view);
 
+// samplePolar's view with only the samples measureArms(view, p) reads, the rest 0: each ray out to its
+// reach (and `gap` beyond), and the rays of each of its runs, with their margins, out to the run's
+// longest reach; the columns past the last of them dropped (the same radius_step). The same reach,
+// and the same measured arms, at a third of the samples or less (the sky round a turbine is most of
+// a full view). Sets disk_radius and step too (step = 2 pi / rays).
+void samplePolarForArms(const cv::Mat& mask, const cv::Point2d& hub, double radius, int columns, int rays, int start,
+                        int gap, double disk_radius, const ArmParameters& p, PolarImage& view);
+
 // The radius of the mask's blob at the hub (the spinner, the nacelle): the distance from the hub's
 // pixel (rounded half to even, as Python's round) to the nearest background pixel (cv::distanceTransform,
 // L2, 5 x 5) within `window` pixels, the image border counting as background only where the mask does

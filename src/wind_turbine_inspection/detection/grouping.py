@@ -108,6 +108,9 @@ class PolarView:
 
     `samples` is the interpolated mask (0..255), so a blade's edge pixels keep their sub-pixel share
     (its coverage); `reach` is, per ray, where it leaves the mask for good (gaps up to `ray_gap_px` crossed).
+    Unless made `full`, it holds only the samples `measure_arms` reads for the arms of rays reaching
+    `min_ray_px` beyond the disk, with `arm_margin_rad` either side (the rest 0, and the columns past
+    the last of them dropped).
     """
 
     hub: np.ndarray
@@ -118,6 +121,8 @@ class PolarView:
     binary: np.ndarray  # uint8, samples >= 128
     reach: np.ndarray  # px from the hub, per ray
     image_shape: Tuple[int, int]
+    min_ray_px: float  # in the view's pixels
+    arm_margin_rad: float
 
 
 def hub_blob_radius(mask: np.ndarray, hub: np.ndarray, window: int = 48) -> float:
@@ -128,13 +133,16 @@ def hub_blob_radius(mask: np.ndarray, hub: np.ndarray, window: int = 48) -> floa
 
 
 def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: GroupingConfig, scale: float = 1.0,
-               max_radius: Optional[float] = None, bounds: Optional[Tuple[int, int, int, int]] = None) -> PolarView:
-    """Resample the mask around the hub (one cv2.warpPolar) and find each ray's reach.
+               max_radius: Optional[float] = None, bounds: Optional[Tuple[int, int, int, int]] = None,
+               full: bool = False) -> PolarView:
+    """Resample the mask around the hub (cv2.warpPolar's samples) and find each ray's reach.
 
     `scale` is the mask's size relative to the full image (pixel parameters are converted);
     `max_radius` limits the rays (default: to the farthest image corner). `bounds` (x0, y0, x1, y1),
     the mask's bounding box, only saves time: the rays are sampled where they would be without it,
-    but not beyond the box, where the mask is empty.
+    but not beyond the box, where the mask is empty. Only what `measure_arms` reads is sampled (each ray
+    out to its reach, the arms' rays out to their longest: a third of the full view or less, the same
+    arms), unless `full`.
     """
     height, width = mask.shape[:2]
     hub = np.asarray(hub, np.float64)
@@ -154,11 +162,14 @@ def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: Gr
     disk_radius = max(_MIN_HUB_DISK_PX * scale, float(disk_radius))
     start = min(columns - 1, int(math.ceil(disk_radius / radius_step)))
     gap = max(1, int(round(config.ray_gap_px * scale / radius_step)))
-    # cv2.warpPolar, the rows turned counter-clockwise, the binary and the reach in one C++ call
+    min_ray_px, arm_margin_rad = config.min_ray_px * scale, math.radians(config.arm_margin_deg)
+    # warpPolar's samples, the rows turned counter-clockwise, the binary and the reach in one C++ call
+    needs = {} if full else dict(disk_radius=disk_radius, min_ray_px=min_ray_px, arm_margin_rad=arm_margin_rad)
     polar, binary, reach = _arm_measurement.sample_polar(mask, float(hub[0]), float(hub[1]), float(radius), columns,
-                                                         config.rays, start, gap)
+                                                         config.rays, start, gap, **needs)
     return PolarView(hub=hub, disk_radius=disk_radius, step=TWO_PI / config.rays, radius_step=radius_step,
-                     samples=polar, binary=binary, reach=reach, image_shape=(height, width))
+                     samples=polar, binary=binary, reach=reach, image_shape=(height, width), min_ray_px=min_ray_px,
+                     arm_margin_rad=arm_margin_rad)
 
 
 def measure_arms(view: PolarView, config: GroupingConfig, hub_config: HubConfig, angles_config: AnglesConfig,
@@ -173,8 +184,8 @@ def measure_arms(view: PolarView, config: GroupingConfig, hub_config: HubConfig,
     measured = _arm_measurement.measure_arms(
         view.samples, view.binary, np.asarray(view.reach, np.float64), float(view.hub[0]), float(view.hub[1]),
         float(view.disk_radius), float(view.step), float(view.radius_step), int(width), int(height),
-        min_ray_px=config.min_ray_px * scale, min_length_px=config.min_blade_length_px * scale,
-        arm_margin_rad=math.radians(config.arm_margin_deg), width_jump=config.width_jump,
+        min_ray_px=view.min_ray_px, min_length_px=config.min_blade_length_px * scale,
+        arm_margin_rad=view.arm_margin_rad, width_jump=config.width_jump,
         root_fraction=hub_config.root_fraction, tip_fraction=angles_config.tip_fraction, scale=scale)
     return [Arm(**fields) for fields in measured]
 
