@@ -492,10 +492,9 @@ cv::Mat removeSmallComponents(const cv::Mat& mask, int min_area) {
   return kept;
 }
 
-void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::vector<int>& runs, int bridge) {
+void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::vector<int>& runs) {
   if (mask.type() != CV_8U) throw std::invalid_argument("horizontalRuns: expected a uint8 mask");
   requireSize(run, "horizontalRuns");
-  if (bridge < 0) throw std::invalid_argument("horizontalRuns: bridge must be >= 0");
   const int cols = mask.cols, before = run / 2, after = run - 1 - run / 2;
   kept.assign(mask.rows, 0);
   runs.assign(mask.rows, 0);
@@ -511,16 +510,8 @@ void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::v
       while (x < cols && in[x] == 0) ++x;
       if (x == cols) break;
       const int a = x;
-      int b = a;
-      // a gap of up to `bridge` empty pixels between two set ones joins them into one run
-      while (x < cols) {
-        while (x < cols && in[x] != 0) ++x;
-        b = x - 1;
-        int next = x;
-        while (next < cols && next - x < bridge && in[next] == 0) ++next;
-        if (next == x || next >= cols || in[next] == 0) break;
-        x = next;
-      }
+      while (x < cols && in[x] != 0) ++x;
+      const int b = x - 1;
       const int eroded_from = a == 0 ? 0 : a + before, eroded_to = b == cols - 1 ? cols - 1 : b - after;
       if (eroded_from > eroded_to) continue;
       const int from = std::max(0, eroded_from - after), to = std::min(cols - 1, eroded_to + before);

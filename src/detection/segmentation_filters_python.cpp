@@ -52,9 +52,9 @@ py::array_t<uint8_t> removeSmallComponents(const ByteArray& mask, int min_area) 
   return toArray(detection::removeSmallComponents(borrowMask(mask, "mask"), min_area));
 }
 
-py::tuple horizontalRuns(const ByteArray& mask, int run, int bridge) {
+py::tuple horizontalRuns(const ByteArray& mask, int run) {
   std::vector<int> kept, runs;
-  detection::horizontalRuns(borrowMask(mask, "mask"), run, kept, runs, bridge);
+  detection::horizontalRuns(borrowMask(mask, "mask"), run, kept, runs);
   return py::make_tuple(py::array_t<int>(static_cast<py::ssize_t>(kept.size()), kept.data()),
                         py::array_t<int>(static_cast<py::ssize_t>(runs.size()), runs.data()));
 }
@@ -76,7 +76,6 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         py::arg("min_fraction"), "The mask without the clipped blue glow when it is more than min_fraction of it.");
   m.def("remove_small_components", &removeSmallComponents, py::arg("mask"), py::arg("min_area"),
         "The mask without its 8-connected pieces of fewer than min_area pixels.");
-  m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"), py::arg("bridge") = 0,
-        "(kept, runs) per row of the mask, its gaps up to bridge px filled, opened by a 1 x run line: its pixels "
-        "and its runs.");
+  m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"),
+        "(kept, runs) per row of the mask opened by a 1 x run line: its pixels and its runs.");
 }

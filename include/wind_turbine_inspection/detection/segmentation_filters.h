@@ -56,11 +56,9 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
 cv::Mat removeSmallComponents(const cv::Mat& mask, int min_area);
 
 // Per row of a 0 / 255 mask opened by a 1 x `run` line (cv::morphologyEx MORPH_OPEN with its default
-// anchor and borders): how many of its pixels stay (`kept`) and in how many runs (`runs`). With
-// `bridge` > 0 the gaps of up to `bridge` empty pixels within a row are filled first (a closing by a
-// 1 x (bridge + 1) line that leaves the row's ends as they are).
+// anchor and borders): how many of its pixels stay (`kept`) and in how many runs (`runs`).
 // (segmentation.remove_horizon_band: the rows a band of hazy ground covers.)
-void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::vector<int>& runs, int bridge = 0);
+void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::vector<int>& runs);
 
 }  // namespace detection
 }  // namespace wind_turbine_inspection

@@ -62,7 +62,6 @@ class SegmentationConfig:
     # in bands at most band_max_px thick, are cleared where nothing crosses them (0 = off)
     band_min_span: float = 0.0
     band_max_px: int = 12
-    band_bridge_px: int = 0  # gaps up to this long within a row join the band's runs (its haze breaks up)
 
     def validate(self) -> None:
         _check_range("low", self.low, self.high)
@@ -82,7 +81,6 @@ class SegmentationConfig:
         require(2 <= self.texture_px <= 255, "texture_px", "must be within 2..255")
         require(0.0 <= self.band_min_span <= 1.0, "band_min_span", "must be within 0..1")
         require(self.band_max_px >= 1, "band_max_px", "must be >= 1")
-        require(self.band_bridge_px >= 0, "band_bridge_px", "must be >= 0")
         for name in ("median_px", "open_px", "close_px", "min_component_px"):
             require(getattr(self, name) >= 0, name, "must be >= 0")
 

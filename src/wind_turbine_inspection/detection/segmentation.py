@@ -129,7 +129,7 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
         core = cv2.bitwise_and(mask if core is None else core, smooth)
     mask = clean(mask, config, core)
     if config.band_min_span > 0:
-        mask = remove_horizon_band(mask, config.band_min_span, config.band_max_px, config.band_bridge_px)
+        mask = remove_horizon_band(mask, config.band_min_span, config.band_max_px)
     return mask
 
 
@@ -138,7 +138,7 @@ _BAND_PAD_PX = 2  # rows either side of the band's covered rows cleared with it
 _BAND_GAP_PX = 3  # rows above and below where a structure crossing the band must have mask
 
 
-def remove_horizon_band(mask: np.ndarray, min_span: float, max_thickness: int, bridge: int = 0) -> np.ndarray:
+def remove_horizon_band(mask: np.ndarray, min_span: float, max_thickness: int) -> np.ndarray:
     """The mask without the band of hazy ground along the horizon, kept where the turbine crosses it.
 
     Far off, the ground fades into the haze and takes the turbine's grey: a thin band across the
@@ -153,7 +153,7 @@ def remove_horizon_band(mask: np.ndarray, min_span: float, max_thickness: int, b
     run = max(8, width // 10)
     # per row, the pixels and the runs of the mask opened by a 1 x run line (C++: an opening with
     # cv2 and the runs counted in numpy were a tenth of a detection)
-    kept, runs = _filters.horizontal_runs(mask, run, bridge)
+    kept, runs = _filters.horizontal_runs(mask, run)
     span = kept / float(width)
     broken = span >= _BAND_BROKEN_SPAN * min_span
     if not broken.any():
