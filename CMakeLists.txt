@@ -99,7 +99,7 @@ target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 # space's package folder, beside the generated msg and srv modules.
 add_library(${PROJECT_NAME}_detection STATIC src/detection/arm_measurement.cpp src/detection/polar_sampling.cpp
   src/detection/edge_segments.cpp
-  src/detection/line_geometry.cpp src/detection/segmentation_filters.cpp)
+  src/detection/line_geometry.cpp src/detection/noise_estimate.cpp src/detection/segmentation_filters.cpp)
 set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_detection PRIVATE -Wall -Wextra)

@@ -8,6 +8,7 @@ core). The exit status is 1 if a target is missed.
 
     .build/ws/devel/env.sh .build/venv/bin/python bench/detect_sim.py --scenarios 40 --out .build/bench
     ... bench/detect_sim.py --scenarios 10 --overlays .build/bench/sim   (overlays of the misses)
+    ... bench/detect_sim.py --noise 8   (every view with 8 grey levels of extra sensor noise)
 """
 
 import os
@@ -104,6 +105,14 @@ def write_per_view(path: Path, rows) -> None:
                              f"{ms:.2f}"])
 
 
+def with_noise(image: np.ndarray, sigma: float, key: str) -> np.ndarray:
+    """The view with Gaussian noise added the way the simulator's image_noise fault adds it, drawn
+    from a generator seeded by the view's name (every detector under study sees the same noise)."""
+    seed = int.from_bytes(hashlib.sha256(key.encode()).digest()[:8], "little")
+    noisy = image.astype(np.float32) + np.random.default_rng(seed).normal(0.0, sigma, image.shape).astype(np.float32)
+    return np.clip(noisy, 0, 255).astype(np.uint8)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--config", default="sim")
@@ -115,12 +124,15 @@ def main(argv=None) -> int:
     parser.add_argument("--frames", type=Path,
                         help="a folder of rendered views: read from it where it has them, written to it where not "
                              "(the same views for every detector under study; rendering is most of a run)")
+    parser.add_argument("--noise", type=float, default=0.0,
+                        help="extra Gaussian noise on every view, sigma in grey levels (as sim/faults.py's "
+                             "image_noise)")
     parser.add_argument("--per-view", type=Path,
                         help="write every view's score here (CSV: drone,view,positive,detected,hub_error_px,"
                              "max_angle_error_deg,blades,ms), to list the misses or compare two detectors")
     args = parser.parse_args(argv)
-    if args.scenarios < 0 or args.views < 1:
-        print("detect_sim: --scenarios must be >= 0 and --views >= 1", file=sys.stderr)
+    if args.scenarios < 0 or args.views < 1 or not 0.0 <= args.noise <= 100.0:
+        print("detect_sim: --scenarios must be >= 0, --views >= 1 and --noise within 0..100", file=sys.stderr)
         return 2
     detector = TurbineDetector(load_detector_config(args.config))
     rng = np.random.default_rng(4)
@@ -145,6 +157,8 @@ def main(argv=None) -> int:
                     continue
                 cached = args.frames / view_file_name(drone, name, k, pose) if args.frames else None
                 image = rendered_view(renderer, pose, k, cached)
+                if args.noise > 0:
+                    image = with_noise(image, args.noise, f"{drone}/{name}/{k}")
                 detection = detector.detect(image)
                 label = Label(f"{name}#{k}", tuple(truth.hub_uv) if positive else None,
                               tuple(math.degrees(a) for a in truth.blade_angles) if positive else ())

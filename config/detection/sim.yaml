@@ -16,6 +16,11 @@ segmentation:
   # the hazy ground along the horizon takes the turbine's grey (segmentation.remove_horizon_band);
   # removed, the Bebop 2's hub p95 over bench/detect_sim.py's 60 scenarios 5.49 -> 4.46 px (2026-12-21)
   band_min_span: 0.5
+  # heavier sensor noise than the scenarios' 1-4 grey levels loosens the saturation and texture tests
+  # (detection/noise.py; bench/detect_sim.py --noise 6: 59 -> 98 % of the tum_sim views detected)
+  noise_reference: 3.5
+  noise_saturation_gain: 3.0
+  noise_max: 12.0
 grouping:
   accept_residual_px: 3.0
 lines:

@@ -1,6 +1,7 @@
 // Python bindings of segmentation_filters.h: the module wind_turbine_inspection._segmentation_filters,
 // which segmentation.py calls. Inputs are borrowed (a non-contiguous view is copied once by pybind11);
 // results come back as new uint8 arrays.
+#include "wind_turbine_inspection/detection/noise_estimate.h"
 #include "wind_turbine_inspection/detection/segmentation_filters.h"
 
 #include "python_arrays.h"
@@ -59,6 +60,10 @@ py::tuple horizontalRuns(const ByteArray& mask, int run) {
                         py::array_t<int>(static_cast<py::ssize_t>(runs.size()), runs.data()));
 }
 
+double noiseSigma(const ByteArray& rgb, int step, int block, double quantile) {
+  return detection::noiseSigma(borrowRgb(rgb, "rgb"), step, block, quantile);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_segmentation_filters, m) {
@@ -76,6 +81,8 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         py::arg("min_fraction"), "The mask without the clipped blue glow when it is more than min_fraction of it.");
   m.def("remove_small_components", &removeSmallComponents, py::arg("mask"), py::arg("min_area"),
         "The mask without its 8-connected pieces of fewer than min_area pixels.");
+  m.def("noise_sigma", &noiseSigma, py::arg("rgb"), py::arg("step"), py::arg("block"),
+        py::arg("quantile"), "The per-channel noise sigma of an RGB uint8 image in grey levels (noise_estimate.h).");
   m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"),
         "(kept, runs) per row of the mask opened by a 1 x run line: its pixels and its runs.");
 }

@@ -13,7 +13,7 @@ import pytest
 import sim_views  # test/unit's helper
 
 from wind_turbine_inspection import _segmentation_filters as filters
-from wind_turbine_inspection.detection import segmentation
+from wind_turbine_inspection.detection import noise, segmentation
 from wind_turbine_inspection.detection.config import load_detector_config
 
 DATASET = Path(__file__).resolve().parents[3] / "shared" / "datasets" / "real_turbine"
@@ -212,9 +212,17 @@ def test_the_channel_histogram_and_the_glow_are_opencvs(images):
 
 
 def test_the_sim_segmentation_is_the_cv2_chains(images):
-    """The whole of segment() with sim.yaml, against the same steps composed from the references."""
-    config = load_detector_config("sim").segmentation
+    """The whole of segment() with sim.yaml, against the same steps composed from the references (with
+    the bounds the image's noise estimate sets: the random-noise images are refused or loosened)."""
+    sim = load_detector_config("sim").segmentation
+    refused = 0
     for image in images:
+        sigma = noise.noise_sigma(image)
+        if sigma > sim.noise_max:
+            refused += 1
+            assert not segmentation.segment(image, sim).any()
+            continue
+        config = noise.adapted_to_noise(sim, sigma)
         mask, neutral = reference_hsv_in_range(image, config.presmooth_px, config.low, config.high,
                                                config.max_blue_excess)
         core = cv2.bitwise_and(mask, neutral)
@@ -225,7 +233,8 @@ def test_the_sim_segmentation_is_the_cv2_chains(images):
         core = cv2.bitwise_and(core, smooth)
         expected = reference_remove_speckle(mask, config.solid_px, config.solid_fraction, core, config.grow_core)
         expected = segmentation.remove_horizon_band(expected, config.band_min_span, config.band_max_px)
-        assert np.array_equal(segmentation.segment(image, config), expected), image.shape
+        assert np.array_equal(segmentation.segment(image, sim), expected), image.shape
+    assert 0 < refused < len(images)
 
 
 def test_bad_arguments_are_refused_not_crashed():

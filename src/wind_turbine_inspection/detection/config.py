@@ -62,6 +62,11 @@ class SegmentationConfig:
     # in bands at most band_max_px thick, are cleared where nothing crosses them (0 = off)
     band_min_span: float = 0.0
     band_max_px: int = 12
+    # noise above this per-channel sigma (grey levels, estimated per image) loosens the saturation
+    # bound and the texture test (detection/noise.py); 0 = off
+    noise_reference: float = 0.0
+    noise_saturation_gain: float = 3.0  # saturation levels per grey level of noise above the reference
+    noise_max: float = 0.0  # with noise_reference: above this estimate nothing is segmented (0 = no limit)
 
     def validate(self) -> None:
         _check_range("low", self.low, self.high)
@@ -81,6 +86,10 @@ class SegmentationConfig:
         require(2 <= self.texture_px <= 255, "texture_px", "must be within 2..255")
         require(0.0 <= self.band_min_span <= 1.0, "band_min_span", "must be within 0..1")
         require(self.band_max_px >= 1, "band_max_px", "must be >= 1")
+        require(self.noise_reference >= 0, "noise_reference", "must be >= 0 (0 = off)")
+        require(self.noise_saturation_gain >= 0, "noise_saturation_gain", "must be >= 0")
+        require(self.noise_max == 0 or self.noise_max > self.noise_reference, "noise_max",
+                "must be 0 (no limit) or above noise_reference")
         for name in ("median_px", "open_px", "close_px", "min_component_px"):
             require(getattr(self, name) >= 0, name, "must be >= 0")
 

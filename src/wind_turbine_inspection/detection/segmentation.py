@@ -39,6 +39,7 @@ import numpy as np
 from wind_turbine_inspection import _segmentation_filters as _filters
 from wind_turbine_inspection.detection.config import SegmentationConfig
 from wind_turbine_inspection.detection.lines import mask_roi
+from wind_turbine_inspection.detection.noise import adapted_to_noise, noise_sigma
 
 _CONVERSIONS = {"hsv": cv2.COLOR_RGB2HSV, "lab": cv2.COLOR_RGB2LAB}
 
@@ -95,6 +96,12 @@ def thresholds_for(converted: np.ndarray, config: SegmentationConfig) -> Optiona
 
 def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     """The turbine mask of an RGB uint8 image: H x W uint8, 255 = turbine-coloured."""
+    if config.noise_reference > 0:
+        sigma = noise_sigma(rgb)
+        if 0 < config.noise_max < sigma:
+            # too noisy to tell a turbine from the clouds and the ground: nothing, rather than a guess
+            return np.zeros(rgb.shape[:2], np.uint8)
+        config = adapted_to_noise(config, sigma)
     if config.colour_space == "hsv" and config.thresholds == "fixed":
         # the box filter, the conversion and both thresholds in one pass (the same bits as below)
         mask, neutral = _filters.hsv_in_range(rgb, config.presmooth_px, tuple(int(x) for x in config.low),
