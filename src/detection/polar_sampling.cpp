@@ -21,7 +21,6 @@ class ReachScan {
  public:
   ReachScan(int start, int gap, int columns) : next_(start), gap_(gap), columns_(columns) {}
   bool done() const { return done_; }
-  int next() const { return next_; }
   int end() const { return end_; }
   // `binary` holds the ray's samples up to column `filled` (exclusive)
   void advance(const uint8_t* binary, int filled) {
@@ -50,9 +49,15 @@ class ReachScan {
 class PolarMap {
  public:
   PolarMap(const cv::Point2d& hub, double radius, int columns, int rays)
-      : centre_(static_cast<float>(hub.x), static_cast<float>(hub.y)), rays_(rays), radii_(columns) {
+      : centre_(static_cast<float>(hub.x), static_cast<float>(hub.y)), radii_(columns), cos_(rays), sin_(rays) {
     const double radius_step = radius / columns;
     for (int c = 0; c < columns; ++c) radii_[c] = static_cast<float>(c * radius_step);
+    const double angle_step = CV_2PI / rays;
+    for (int k = 0; k < rays; ++k) {
+      const int phi = k == 0 ? 0 : rays - k;  // our row k is OpenCV's row -k
+      cos_[k] = std::cos(angle_step * phi);
+      sin_[k] = std::sin(angle_step * phi);
+    }
   }
 
   // samples of our rows `rows` (counter-clockwise; OpenCV's row -k) over columns [from[i], to[i]),
@@ -68,10 +73,8 @@ class PolarMap {
     const int height = static_cast<int>(rows.size()), width = hi - lo;
     map_x_.create(height, width, CV_32F);
     map_y_.create(height, width, CV_32F);
-    const double angle_step = CV_2PI / rays_;
     for (int i = 0; i < height; ++i) {
-      const int k = rows[i], phi = k == 0 ? 0 : rays_ - k;
-      const double cp = std::cos(angle_step * phi), sp = std::sin(angle_step * phi);
+      const double cp = cos_[rows[i]], sp = sin_[rows[i]];
       float* mx = map_x_.ptr<float>(i);
       float* my = map_y_.ptr<float>(i);
       for (int c = lo; c < hi; ++c) {
@@ -97,8 +100,8 @@ class PolarMap {
 
  private:
   cv::Point2f centre_;
-  int rays_;
   std::vector<float> radii_;
+  std::vector<double> cos_, sin_;
   cv::Mat map_x_, map_y_, out_;
 };
 
