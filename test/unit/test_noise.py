@@ -7,7 +7,14 @@ import pytest
 import sim_views  # test/unit's helper
 
 from wind_turbine_inspection import _segmentation_filters as filters
-from wind_turbine_inspection.detection import TurbineDetector, load_detector_config, noise, segmentation
+from wind_turbine_inspection.detection import (
+    TurbineDetector,
+    detector_config_from_mapping,
+    load_detector_config,
+    noise,
+    segmentation,
+)
+from wind_turbine_inspection.schema import ConfigError
 
 
 def _noisy(image, sigma, seed=0):
@@ -51,6 +58,13 @@ def test_the_tests_loosen_only_above_the_reference():
     assert loose.high[0] == config.high[0] and loose.high[2] == config.high[2] and loose.low == config.low
     # the texture bound grows by the noise's own mean grey step: 2 / sqrt(pi) x 0.668 per grey level
     assert loose.max_texture == pytest.approx(config.max_texture + 4.0 * 0.754, abs=0.01)
+
+
+def test_the_adaptation_is_refused_where_it_has_no_meaning():
+    with pytest.raises(ConfigError, match="noise_reference"):
+        detector_config_from_mapping({"segmentation": {"colour_space": "lab", "noise_reference": 3.0}})
+    with pytest.raises(ConfigError, match="noise_max"):
+        detector_config_from_mapping({"segmentation": {"noise_reference": 5.0, "noise_max": 4.0}})
 
 
 def test_beyond_the_limit_nothing_is_segmented():

@@ -87,6 +87,8 @@ class SegmentationConfig:
         require(0.0 <= self.band_min_span <= 1.0, "band_min_span", "must be within 0..1")
         require(self.band_max_px >= 1, "band_max_px", "must be >= 1")
         require(self.noise_reference >= 0, "noise_reference", "must be >= 0 (0 = off)")
+        require(self.noise_reference == 0 or self.colour_space == "hsv", "noise_reference",
+                "loosens the HSV saturation bound: only with colour_space hsv")
         require(self.noise_saturation_gain >= 0, "noise_saturation_gain", "must be >= 0")
         require(self.noise_max == 0 or self.noise_max > self.noise_reference, "noise_max",
                 "must be 0 (no limit) or above noise_reference")
