@@ -37,6 +37,7 @@ CASES = {
                           [{"kind": "camera_dropout", "start_s": 70, "duration_s": 3}], {}, {}, []),
     "frame_drop_20": ("20 % of the frames dropped", [{"kind": "frame_drop", "value": 0.2}], {}, {}, []),
     "brightness_step": ("exposure halves at 50 s", [{"kind": "brightness", "start_s": 50, "value": 0.5}], {}, {}, []),
+    "image_noise_8": ("image noise (sigma 8)", [{"kind": "image_noise", "value": 8}], {}, {}, []),
     "image_noise": ("heavy image noise (sigma 20)", [{"kind": "image_noise", "value": 20}], {}, {}, []),
     "slam_lost": ("SLAM loses its map mid-blade", [{"kind": "slam_lost", "start_s": 80, "duration_s": 3}], {}, {},
                   ["--localisation", "slam"]),
