@@ -8,8 +8,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cmath>
-#include <limits>
 #include <stdexcept>
 
 namespace py = pybind11;
@@ -99,24 +97,28 @@ py::list measureArms(const ByteArray& samples, const ByteArray& binary, const Do
   return out;
 }
 
-py::tuple samplePolar(const ByteArray& mask, double hub_u, double hub_v, double radius, int columns, int rays, int start,
-                      int gap, double disk_radius, double min_ray_px, double arm_margin_rad) {
-  PolarImage view;
-  const int given = std::isnan(disk_radius) + std::isnan(min_ray_px) + std::isnan(arm_margin_rad);
-  if (given == 3) {
-    wind_turbine_inspection::detection::samplePolar(borrowMask(mask, "mask"), {hub_u, hub_v}, radius, columns, rays,
-                                                    start, gap, view);
-  } else if (given == 0) {
-    ArmParameters p;
-    p.min_ray_px = min_ray_px;
-    p.arm_margin_rad = arm_margin_rad;
-    wind_turbine_inspection::detection::samplePolarForArms(borrowMask(mask, "mask"), {hub_u, hub_v}, radius, columns,
-                                                           rays, start, gap, disk_radius, p, view);
-  } else {
-    throw std::invalid_argument("sample_polar: give disk_radius, min_ray_px and arm_margin_rad together, or none");
-  }
+py::tuple viewArrays(const PolarImage& view) {
   return py::make_tuple(toArray(view.samples), toArray(view.binary),
                         py::array_t<double>(static_cast<py::ssize_t>(view.reach.size()), view.reach.data()));
+}
+
+py::tuple samplePolar(const ByteArray& mask, double hub_u, double hub_v, double radius, int columns, int rays, int start,
+                      int gap) {
+  PolarImage view;
+  wind_turbine_inspection::detection::samplePolar(borrowMask(mask, "mask"), {hub_u, hub_v}, radius, columns, rays, start,
+                                                  gap, view);
+  return viewArrays(view);
+}
+
+py::tuple samplePolarForArms(const ByteArray& mask, double hub_u, double hub_v, double radius, int columns, int rays,
+                             int start, int gap, double disk_radius, double min_ray_px, double arm_margin_rad) {
+  PolarImage view;
+  ArmParameters p;
+  p.min_ray_px = min_ray_px;
+  p.arm_margin_rad = arm_margin_rad;
+  wind_turbine_inspection::detection::samplePolarForArms(borrowMask(mask, "mask"), {hub_u, hub_v}, radius, columns, rays,
+                                                         start, gap, disk_radius, p, view);
+  return viewArrays(view);
 }
 
 double hubBlobRadius(const ByteArray& mask, double hub_u, double hub_v, int window) {
@@ -145,8 +147,6 @@ py::tuple traceTip(const ByteArray& mask, double tip_u, double tip_v, double hub
 
 }  // namespace
 
-constexpr double kNone = std::numeric_limits<double>::quiet_NaN();  // an argument not given
-
 PYBIND11_MODULE(_arm_measurement, m) {
   m.doc() = "The detector's arm measurement on the polar image and its tip walk (arm_measurement.h).";
   m.def("measure_arms", &measureArms, py::arg("samples"), py::arg("binary"), py::arg("reach"), py::arg("hub_u"),
@@ -154,10 +154,13 @@ PYBIND11_MODULE(_arm_measurement, m) {
         py::arg("image_height"), py::arg("min_ray_px"), py::arg("min_length_px"), py::arg("arm_margin_rad"),
         py::arg("width_jump"), py::arg("root_fraction"), py::arg("tip_fraction"), py::arg("scale"));
   m.def("sample_polar", &samplePolar, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"), py::arg("radius"),
-        py::arg("columns"), py::arg("rays"), py::arg("start"), py::arg("gap"), py::arg("disk_radius") = kNone,
-        py::arg("min_ray_px") = kNone, py::arg("arm_margin_rad") = kNone,
-        "(samples, binary, reach): the mask's polar view round the hub, rows counter-clockwise, and each ray's reach; "
-        "with disk_radius, min_ray_px and arm_margin_rad, only the samples measure_arms reads with them (the rest 0).");
+        py::arg("columns"), py::arg("rays"), py::arg("start"), py::arg("gap"),
+        "(samples, binary, reach): the mask's polar view round the hub, rows counter-clockwise, and each ray's reach.");
+  m.def("sample_polar_for_arms", &samplePolarForArms, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"),
+        py::arg("radius"), py::arg("columns"), py::arg("rays"), py::arg("start"), py::arg("gap"), py::arg("disk_radius"),
+        py::arg("min_ray_px"), py::arg("arm_margin_rad"),
+        "sample_polar's (samples, binary, reach) with only the samples measure_arms reads with these parameters "
+        "(the rest 0, the columns past the last dropped).");
   m.def("hub_blob_radius", &hubBlobRadius, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"), py::arg("window") = 48,
         "The distance from the hub to the nearest background pixel of its blob (0 off the mask).");
   m.def("trace_tip", &traceTip, py::arg("mask"), py::arg("tip_u"), py::arg("tip_v"), py::arg("hub_u"),

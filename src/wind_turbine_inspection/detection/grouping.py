@@ -164,9 +164,12 @@ def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: Gr
     gap = max(1, int(round(config.ray_gap_px * scale / radius_step)))
     min_ray_px, arm_margin_rad = config.min_ray_px * scale, math.radians(config.arm_margin_deg)
     # warpPolar's samples, the rows turned counter-clockwise, the binary and the reach in one C++ call
-    needs = {} if full else dict(disk_radius=disk_radius, min_ray_px=min_ray_px, arm_margin_rad=arm_margin_rad)
-    polar, binary, reach = _arm_measurement.sample_polar(mask, float(hub[0]), float(hub[1]), float(radius), columns,
-                                                         config.rays, start, gap, **needs)
+    geometry = (mask, float(hub[0]), float(hub[1]), float(radius), columns, config.rays, start, gap)
+    if full:
+        polar, binary, reach = _arm_measurement.sample_polar(*geometry)
+    else:
+        polar, binary, reach = _arm_measurement.sample_polar_for_arms(*geometry, disk_radius, min_ray_px,
+                                                                      arm_margin_rad)
     return PolarView(hub=hub, disk_radius=disk_radius, step=TWO_PI / config.rays, radius_step=radius_step,
                      samples=polar, binary=binary, reach=reach, image_shape=(height, width), min_ray_px=min_ray_px,
                      arm_margin_rad=arm_margin_rad)
