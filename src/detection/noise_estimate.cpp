@@ -53,10 +53,8 @@ double noiseSigma(const cv::Mat& rgb, int step, int block, double quantile) {
   // the flattest blocks: the sky, the turbine's faces (texture and edges raise the others)
   const size_t k = std::min(means.size() - 1, static_cast<size_t>(quantile * static_cast<double>(means.size())));
   std::nth_element(means.begin(), means.begin() + static_cast<long>(k), means.end());
-  // Immerkaer 1996: sigma = sqrt(pi / 2) / 6 x mean |response| (the grey level's sigma; the
-  // channels' is 1 / 0.668 of it for independent channel noise: RGB2GRAY's weights)
-  constexpr double kGreyPerChannel = 0.668;
-  return std::sqrt(M_PI / 2.0) / 6.0 * means[k] / kGreyPerChannel;
+  // Immerkaer 1996: sigma = sqrt(pi / 2) / 6 x mean |response|
+  return std::sqrt(M_PI / 2.0) / 6.0 * means[k];
 }
 
 }  // namespace detection

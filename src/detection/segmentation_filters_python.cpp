@@ -82,7 +82,7 @@ PYBIND11_MODULE(_segmentation_filters, m) {
   m.def("remove_small_components", &removeSmallComponents, py::arg("mask"), py::arg("min_area"),
         "The mask without its 8-connected pieces of fewer than min_area pixels.");
   m.def("noise_sigma", &noiseSigma, py::arg("rgb"), py::arg("step"), py::arg("block"),
-        py::arg("quantile"), "The per-channel noise sigma of an RGB uint8 image in grey levels (noise_estimate.h).");
+        py::arg("quantile"), "The noise sigma of an RGB uint8 image's grey level, in grey levels (noise_estimate.h).");
   m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"),
         "(kept, runs) per row of the mask opened by a 1 x run line: its pixels and its runs.");
 }

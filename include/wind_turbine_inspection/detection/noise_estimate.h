@@ -7,7 +7,7 @@
 namespace wind_turbine_inspection {
 namespace detection {
 
-// The per-channel noise sigma of an RGB uint8 image, in grey levels: Immerkaer's estimate (the mean
+// The noise sigma of an RGB uint8 image's grey level (RGB2GRAY), in grey levels: Immerkaer's estimate (the mean
 // absolute response of the difference of two Laplacians) on the grey level of every `step`-th pixel
 // and row, over blocks of block x block samples, the `quantile` flattest block taken. 0 when the image
 // has no whole block.

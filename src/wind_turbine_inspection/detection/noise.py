@@ -45,7 +45,8 @@ _MEAN_ABS_STEP = 2.0 / math.sqrt(math.pi)  # E|a - b| / sigma for two independen
 def noise_sigma(rgb: np.ndarray) -> float:
     """The per-channel noise standard deviation of an RGB uint8 image, in grey levels (0 when it is
     too small to say)."""
-    return float(_filters.noise_sigma(rgb, _STEP_PX, _BLOCK_SAMPLES, _FLAT_QUANTILE))
+    # the C++ estimate is the grey level's; independent channel noise is 1 / 0.668 of it
+    return float(_filters.noise_sigma(rgb, _STEP_PX, _BLOCK_SAMPLES, _FLAT_QUANTILE)) / _GREY_PER_CHANNEL
 
 
 def adapted_to_noise(config: SegmentationConfig, sigma: float) -> SegmentationConfig:
