@@ -98,6 +98,29 @@ std::vector<uint8_t> meanTable(int n) {
   return table;
 }
 
+// The smallest of the four means is the mean of the smallest sum (rounding keeps the order): a
+// pixel is smooth when a sum is at most the largest whose mean is within max_step (-1: none is)
+int largestSmoothSum(int size, double max_step) {
+  const std::vector<uint8_t> mean = meanTable(size);
+  int largest = -1;
+  while (largest + 1 < static_cast<int>(mean.size()) && mean[largest + 1] <= max_step) ++largest;
+  return largest;
+}
+
+// The first x in [from, to) where row[x] is set, or `to`: eight bytes at a time past unset ones
+inline int nextSet(const uint8_t* row, int from, int to) {
+  int x = from;
+  while (x < to && (x & 7) != 0 && !row[x]) ++x;
+  if (x < to && row[x]) return x;
+  for (; x + 8 <= to; x += 8) {
+    uint64_t word;
+    std::memcpy(&word, row + x, 8);
+    if (word != 0) break;
+  }
+  while (x < to && !row[x]) ++x;
+  return x;
+}
+
 void requireRgb(const cv::Mat& rgb, const char* what) {
   if (rgb.type() != CV_8UC3 || rgb.empty()) throw std::invalid_argument(std::string(what) + ": expected an RGB uint8 image");
 }
@@ -274,11 +297,7 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
   std::vector<std::vector<uint16_t>> sums(4, std::vector<uint16_t>(cols, 0));
   std::vector<uint16_t> previous(cols);
   std::vector<uint8_t> entering(cols + size - 1), leaving(cols + size - 1);
-  // the smallest mean is the mean of the smallest sum (rounding keeps the order): smooth up to the
-  // largest sum whose mean is within max_step
-  const std::vector<uint8_t> mean = meanTable(size);
-  int largest = -1;
-  while (largest + 1 < static_cast<int>(mean.size()) && mean[largest + 1] <= max_step) ++largest;
+  const int largest = largestSmoothSum(size, max_step);
   cv::Mat smooth(rows, cols, CV_8U);
   for (int y = 0; y < rows; ++y) {
     for (int k = 0; k < 4; ++k) {
@@ -322,6 +341,75 @@ cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
     for (int x = 0; x < cols; ++x) {
       const int smallest = std::min(std::min(s0[x], s1[x]), std::min(s2[x], s3[x]));
       out[x] = static_cast<uint8_t>(-static_cast<int>(smallest <= largest));
+    }
+  }
+  return smooth;
+}
+
+cv::Mat smoothPixelsWhere(const cv::Mat& rgb, const cv::Mat& where, int size, double max_step) {
+  requireRgb(rgb, "smoothPixelsWhere");
+  requireSize(size, "smoothPixelsWhere");
+  if (where.type() != CV_8U || where.size() != rgb.size())
+    throw std::invalid_argument("smoothPixelsWhere: expected a uint8 mask of the image's size");
+  if (size > kSmallBoxMax) throw std::invalid_argument("smoothPixelsWhere: the window is at most 257 px");
+  const int rows = rgb.rows, cols = rgb.cols, before = size / 2, after = size - 1 - before;
+  const int largest = largestSmoothSum(size, max_step);
+  cv::Mat smooth(rows, cols, CV_8U, cv::Scalar(0));
+  if (largest < 0) return smooth;
+  cv::Mat gray;
+  cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
+  // Window i of direction k at (y, x) is image pixel (y + dy[k] * (i - before), x + dx[k] * (i - before))
+  // (the anti-diagonal's x runs backwards: x + (size - 1 - i) - before), the step there the absolute
+  // difference to its neighbour (-sy[k], -sx[k]), as smoothPixels sums them.
+  const int step_y[] = {0, 1, 1, 1}, step_x[] = {1, 0, 1, -1};
+  const int window_y[] = {0, 1, 1, 1}, window_x[] = {1, 0, 1, -1};
+  auto reflect = [](int p, int length) { return cv::borderInterpolate(p, length, cv::BORDER_REFLECT_101); };
+  // a step where the window may leave the image: both coordinates reflected, no step without a neighbour
+  auto borderStep = [&](int k, int y, int x) -> int {
+    y = reflect(y, rows);
+    x = reflect(x, cols);
+    const int y0 = y - step_y[k], x0 = x - step_x[k];
+    if (y0 < 0 || x0 < 0 || x0 >= cols) return 0;
+    return std::abs(gray.at<uint8_t>(y, x) - gray.at<uint8_t>(y0, x0));
+  };
+  // inside the image, window i of direction k is the pixel at offset window[k][i] from (y, x), its
+  // neighbour neighbour[k] further on
+  const ptrdiff_t stride = static_cast<ptrdiff_t>(gray.step[0]);
+  std::vector<ptrdiff_t> window(4 * static_cast<size_t>(size));
+  ptrdiff_t neighbour[4];
+  for (int k = 0; k < 4; ++k) {
+    neighbour[k] = -step_y[k] * stride - step_x[k];
+    for (int i = 0; i < size; ++i) {
+      const int o = i - before;
+      window[k * size + i] = window_y[k] * o * stride + (window_x[k] >= 0 ? window_x[k] * o : after - i);
+    }
+  }
+  auto isSmooth = [&](int y, int x, bool inner) {
+    for (int k = 0; k < 4; ++k) {
+      int sum = 0;
+      if (inner) {
+        const uint8_t* here = gray.ptr<uint8_t>(y) + x;
+        const ptrdiff_t* offsets = window.data() + k * size;
+        const ptrdiff_t back = neighbour[k];
+        for (int i = 0; i < size; ++i) sum += std::abs(here[offsets[i]] - here[offsets[i] + back]);
+      } else {
+        for (int i = 0; i < size; ++i) {
+          const int o = i - before;
+          sum += borderStep(k, y + window_y[k] * o, window_x[k] >= 0 ? x + window_x[k] * o : x + after - i);
+        }
+      }
+      if (sum <= largest) return true;
+    }
+    return false;
+  };
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* wanted = where.ptr<uint8_t>(y);
+    uint8_t* out = smooth.ptr<uint8_t>(y);
+    // windows and their steps' neighbours inside the image: no reflection, no bounds
+    const bool inner_row = y - before - 1 >= 0 && y + after < rows;
+    for (int x = nextSet(wanted, 0, cols); x < cols; x = nextSet(wanted, x + 1, cols)) {
+      const bool inner = inner_row && x - before - 1 >= 0 && x + after + 1 < cols;
+      out[x] = isSmooth(y, x, inner) ? 255 : 0;
     }
   }
   return smooth;

@@ -35,6 +35,10 @@ py::array_t<uint8_t> smoothPixels(const ByteArray& rgb, int size, double max_ste
   return toArray(detection::smoothPixels(borrowRgb(rgb, "rgb"), size, max_step));
 }
 
+py::array_t<uint8_t> smoothPixelsWhere(const ByteArray& rgb, const ByteArray& where, int size, double max_step) {
+  return toArray(detection::smoothPixelsWhere(borrowRgb(rgb, "rgb"), borrowMask(where, "where"), size, max_step));
+}
+
 py::array_t<uint8_t> removeSpeckle(const ByteArray& mask, const ByteArray& core, int size, int min_level, bool grow) {
   return toArray(detection::removeSpeckle(borrowMask(mask, "mask"), borrowMask(core, "core"), size, min_level, grow));
 }
@@ -73,6 +77,8 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         "(mask, neutral or None): HSV thresholds after a box filter; neutral: blue - red <= max_blue_excess.");
   m.def("smooth_pixels", &smoothPixels, py::arg("rgb"), py::arg("size"), py::arg("max_step"),
         "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
+  m.def("smooth_pixels_where", &smoothPixelsWhere, py::arg("rgb"), py::arg("where"), py::arg("size"),
+        py::arg("max_step"), "smooth_pixels only where `where` is set (0 elsewhere), pixel by pixel.");
   m.def("remove_speckle", &removeSpeckle, py::arg("mask"), py::arg("core"), py::arg("size"), py::arg("min_level"),
         py::arg("grow"), "The mask kept near windows of the core at least min_level full (and, grown, what joins them).");
   m.def("channel_histogram", &channelHistogram, py::arg("image"), py::arg("channel"),

@@ -348,8 +348,8 @@ def test_a_tip_lost_in_the_mask_is_found_at_the_end_of_its_edges(reach, expected
 
 
 def test_the_time_savers_change_nothing():
-    """The texture test on the mask's box only and a polar view cut at the mask's box give what the
-    whole-image versions give."""
+    """The texture test made only where the colour mask is and a polar view cut at the mask's box give
+    what the whole-image versions give."""
     from wind_turbine_inspection.detection import segmentation
 
     rng = np.random.default_rng(5)
@@ -358,12 +358,11 @@ def test_the_time_savers_change_nothing():
     config = load_detector_config("sim").segmentation
     colour = cv2.inRange(segmentation.convert(cv2.blur(image, (3, 3)), "hsv"), config.low, config.high)
     whole = segmentation.smooth_pixels(image, config.texture_px, config.max_texture)
-    boxed = segmentation._within_mask_box(colour, config.texture_px + 2, lambda y0, y1, x0, x1: (
-        segmentation.smooth_pixels(image[y0:y1, x0:x1], config.texture_px, config.max_texture)))
+    sparse = segmentation.smooth_pixels(image, config.texture_px, config.max_texture, where=colour)
     inside = colour > 0
     assert 0.05 < whole[inside].mean() / 255 < 0.95  # rough and smooth parts: the test has work to do
-    assert np.array_equal(whole[inside], boxed[inside])
-    assert whole[-1, -1] == 255 and boxed[-1, -1] == 0  # the sky far from the turbine was not looked at
+    assert np.array_equal(whole[inside], sparse[inside])
+    assert whole[-1, -1] == 255 and not sparse[~inside].any()  # the sky far from the turbine was not looked at
 
     mask = np.zeros((360, 640), np.uint8)
     cv2.line(mask, (300, 200), (420, 120), 255, 9)

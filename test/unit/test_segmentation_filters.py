@@ -15,6 +15,7 @@ import sim_views  # test/unit's helper
 from wind_turbine_inspection import _segmentation_filters as filters
 from wind_turbine_inspection.detection import noise, segmentation
 from wind_turbine_inspection.detection.config import load_detector_config
+from wind_turbine_inspection.detection.lines import mask_roi
 
 DATASET = Path(__file__).resolve().parents[3] / "shared" / "datasets" / "real_turbine"
 
@@ -127,6 +128,26 @@ def test_the_smoothed_hsv_test_is_opencvs(images, presmooth):
         assert np.array_equal(neutral, expected_neutral), image.shape
 
 
+@pytest.mark.parametrize("size,max_step", [(5, 4.0), (3, 2.0), (7, 6.5), (4, 3.0)])
+def test_the_texture_test_where_asked_is_the_whole_images(images, size, max_step):
+    """smooth_pixels_where: the whole image's test where the mask is set (the borders, where windows
+    are reflected, included), 0 elsewhere."""
+    rng = np.random.default_rng(size)
+    shares = []
+    for image in images:
+        whole = filters.smooth_pixels(image, size, max_step)
+        shares.append(whole.mean() / 255)
+        height, width = whole.shape
+        for where in (np.full((height, width), 255, np.uint8),
+                      np.where(rng.random((height, width)) < 0.3, 255, 0).astype(np.uint8)):
+            got = filters.smooth_pixels_where(image, where, size, max_step)
+            assert np.array_equal(got, cv2.bitwise_and(whole, where)), image.shape
+    assert 0.05 < np.mean(shares) < 0.95  # smooth and rough pixels both: the comparison can fail
+    tiny = images[0][:3, :2]  # smaller than the window: every pixel a border one
+    assert np.array_equal(filters.smooth_pixels_where(tiny, np.full((3, 2), 255, np.uint8), size, max_step),
+                          filters.smooth_pixels(tiny, size, max_step))
+
+
 @pytest.mark.parametrize("size,max_step", [(5, 4.0), (3, 2.0), (7, 6.5)])
 def test_the_texture_test_is_opencvs(images, size, max_step):
     for image in images:
@@ -226,7 +247,7 @@ def test_the_sim_segmentation_is_the_cv2_chains(images):
         mask, neutral = reference_hsv_in_range(image, config.presmooth_px, config.low, config.high,
                                                config.max_blue_excess)
         core = cv2.bitwise_and(mask, neutral)
-        x0, y0, x1, y1 = segmentation.mask_roi(mask, config.texture_px + 2)
+        x0, y0, x1, y1 = mask_roi(mask, config.texture_px + 2)
         smooth = np.zeros_like(mask)
         if x1 > x0 and y1 > y0:
             smooth[y0:y1, x0:x1] = reference_smooth_pixels(image[y0:y1, x0:x1], config.texture_px, config.max_texture)
@@ -245,6 +266,8 @@ def test_bad_arguments_are_refused_not_crashed():
         filters.horizontal_runs(rgb, 8)
     with pytest.raises(ValueError, match="at least 1 px"):
         filters.smooth_pixels(rgb, 0, 4.0)
+    with pytest.raises(ValueError, match="image's size"):
+        filters.smooth_pixels_where(rgb, np.zeros((8, 9), np.uint8), 5, 4.0)
     with pytest.raises(ValueError, match="one size"):
         filters.remove_speckle(np.zeros((8, 8), np.uint8), np.zeros((8, 9), np.uint8), 5, 204, False)
     with pytest.raises(ValueError, match="at most 16"):

@@ -35,6 +35,11 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
 // pixels over `size` pixels, rounded to the nearest level, is at most `max_step`.
 cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step);
 
+// smoothPixels evaluated only where `where` (CV_8U, the image's size) is set, 0 elsewhere: the same
+// bits there. Per pixel, not streamed: where the test matters (the colour mask's grey, neutral
+// pixels) is a few percent of a frame, and most of those are smooth along the first direction.
+cv::Mat smoothPixelsWhere(const cv::Mat& rgb, const cv::Mat& where, int size, double max_step);
+
 // The mask kept only within size / 2 of windows (size x size) of `core` whose mean level is at least
 // `min_level`; with `grow`, also where `core` is connected (8-neighbours) to such a window's core
 // pixels. (segmentation.remove_speckle; core may be the mask itself.)

@@ -38,7 +38,6 @@ import numpy as np
 
 from wind_turbine_inspection import _segmentation_filters as _filters
 from wind_turbine_inspection.detection.config import SegmentationConfig
-from wind_turbine_inspection.detection.lines import mask_roi
 from wind_turbine_inspection.detection.noise import adapted_to_noise, noise_sigma
 
 _CONVERSIONS = {"hsv": cv2.COLOR_RGB2HSV, "lab": cv2.COLOR_RGB2LAB}
@@ -130,10 +129,8 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     # (`neutral`: blue minus red, after the box filter, at most max_blue_excess).
     core = None if neutral is None else cv2.bitwise_and(mask, neutral)
     if config.max_texture > 0:
-        smooth = _within_mask_box(mask, config.texture_px + 2,
-                                  lambda y0, y1, x0, x1: smooth_pixels(rgb[y0:y1, x0:x1], config.texture_px,
-                                                                       config.max_texture))
-        core = cv2.bitwise_and(mask if core is None else core, smooth)
+        # only where the core may be: the texture test decides nothing elsewhere
+        core = smooth_pixels(rgb, config.texture_px, config.max_texture, where=mask if core is None else core)
     mask = clean(mask, config, core)
     if config.band_min_span > 0:
         mask = remove_horizon_band(mask, config.band_min_span, config.band_max_px)
@@ -188,21 +185,7 @@ def remove_horizon_band(mask: np.ndarray, min_span: float, max_thickness: int) -
     return out
 
 
-def _within_mask_box(mask: np.ndarray, margin: int, local) -> np.ndarray:
-    """A filter's result (uint8, 0 outside) computed only on the mask's bounding box grown by `margin`.
-
-    The texture test looks at a few pixels around each one, so on the box grown by more than that it
-    gives what it gives on the whole image, and outside the mask its result is never used; the sky
-    around a turbine is most of the image.
-    """
-    out = np.zeros(mask.shape[:2], np.uint8)
-    x0, y0, x1, y1 = mask_roi(mask, margin)
-    if x1 > x0 and y1 > y0:
-        out[y0:y1, x0:x1] = local(y0, y1, x0, x1)
-    return out
-
-
-def smooth_pixels(rgb: np.ndarray, size: int, max_step: float) -> np.ndarray:
+def smooth_pixels(rgb: np.ndarray, size: int, max_step: float, where: Optional[np.ndarray] = None) -> np.ndarray:
     """255 where the grey level changes little between neighbours: the mean absolute difference of
     adjacent pixels over `size` pixels along a row, a column or a diagonal is at most `max_step` in
     one of these four directions.
@@ -214,7 +197,13 @@ def smooth_pixels(rgb: np.ndarray, size: int, max_step: float) -> np.ndarray:
     grown (`clean`). All in 8 bits: the grey level of cv2.COLOR_RGB2GRAY, absolute differences, box
     means rounded to the nearest level, the box's borders reflected (BORDER_REFLECT_101), in one C++
     pass (src/detection/segmentation_filters.cpp; as four cv2 filters it was a tenth of a detection).
+
+    With `where` (a mask of the image's size) the test is made only there, pixel by pixel, and is 0
+    elsewhere: the same bits where it is made. The colour mask's neutral pixels, all the segmentation
+    asks about, are about 6 % of a simulator frame, and the streamed whole-image pass cost 3 x more.
     """
+    if where is not None:
+        return _filters.smooth_pixels_where(rgb, where, size, max_step)
     return _filters.smooth_pixels(rgb, size, max_step)
 
 
