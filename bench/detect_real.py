@@ -32,6 +32,7 @@ from wind_turbine_inspection.evaluation.detection_scoring import (  # noqa: E402
     load_labels,
     score_detection,
     standard_transforms,
+    stress_transforms,
     summarise,
 )
 
@@ -59,7 +60,9 @@ def main(argv=None) -> int:
     parser.add_argument("--dataset", type=Path, default=DATASET, help="folder with images/ and labels.csv")
     parser.add_argument("--out", type=Path, help="write real_<config>.json and the per-image CSV here")
     parser.add_argument("--overlays", type=Path, help="write each untransformed image's debug overlay here")
-    parser.add_argument("--transforms", choices=("all", "none"), default="all")
+    parser.add_argument("--transforms", choices=("all", "none", "stress"), default="all",
+                        help="all: the 10 standard sets; none: the photos as they are; stress: the photos as they "
+                             "are and 18 changes the detector was not tuned on (reported, not held to the targets)")
     args = parser.parse_args(argv)
     labels_path = args.dataset / "labels.csv"
     if not labels_path.is_file():
@@ -68,7 +71,8 @@ def main(argv=None) -> int:
     config = load_detector_config(args.config)
     detector = TurbineDetector(config)
     labels = load_labels(labels_path)
-    transforms = standard_transforms() if args.transforms == "all" else standard_transforms()[:1]
+    transforms = {"all": standard_transforms(), "none": standard_transforms()[:1],
+                  "stress": standard_transforms()[:1] + stress_transforms()}[args.transforms]
     images = {}
     for label in labels:
         image = cv2.imread(str(args.dataset / "images" / label.image), cv2.IMREAD_COLOR)
@@ -111,7 +115,9 @@ def main(argv=None) -> int:
               f"{s['ms_median']:5.2f} ms", flush=True)
     overall = summarise(all_scores)
     identity = per_transform["identity"]
-    failures = [f"identity: {m}" for m in misses(identity)] + [f"all transforms: {m}" for m in misses(overall)]
+    failures = [f"identity: {m}" for m in misses(identity)]
+    if args.transforms != "stress":  # the stress set is measured, not held to the targets
+        failures += [f"all transforms: {m}" for m in misses(overall)]
     time_target = TIME_TARGET_MS.get(config.lines.method, 8.0)
     if not identity["ms_median"] <= time_target:
         failures.append(f"time {identity['ms_median']:.2f} ms (target <= {time_target} ms)")
@@ -121,7 +127,7 @@ def main(argv=None) -> int:
           f"{overall['ms_median']:.2f} ms median")
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
-        name = Path(args.config).stem
+        name = Path(args.config).stem + ("_stress" if args.transforms == "stress" else "")
         result = {"date": datetime.date.today().isoformat(), "config": args.config, "method": detector.method,
                   "per_transform": per_transform, "overall": overall, "failures": failures}
         (args.out / f"real_{name}.json").write_text(json.dumps(result, indent=2))

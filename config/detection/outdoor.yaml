@@ -2,6 +2,11 @@
 # CIE L*a*b* segmentation with Otsu's threshold on the b* channel (the sky is blue, b* < 128;
 # the white and grey turbine sits near b* = 128), LSD for the edge lines.
 name: outdoor
+# every photo worked at 640 px wide, the size the pixel parameters were tuned on: enlarged when
+# smaller (half-size photos: 88.7 -> 100 % detected), shrunk when larger (bench/detect_real.py
+# --transforms stress, 2026-12-23)
+min_work_width: 640
+work_width: 640
 segmentation:
   colour_space: lab
   thresholds: otsu
@@ -11,6 +16,9 @@ segmentation:
   otsu_side: low
   min_component_px: 40
   clipped_blue_excess: 20  # over-exposed sky glow (see segmentation.py)
+  # a darker exposure brings the sky's b* nearer the turbine's: the photos at 0.45 of their exposure were
+  # all refused with a fixed separation of 10 (bench/detect_real.py --transforms stress, 2026-12-23)
+  otsu_separation_lightness: 140
 lines:
   method: lsd
 angles:

@@ -126,7 +126,10 @@ def test_the_debug_image_shows_the_detection(detector):
                                           ({"hub": {"iterations": "two"}}, "hub.iterations"),
                                           ({"segmentation": {"solid_px": 17}}, "segmentation.solid_px"),
                                           ({"segmentation": {"presmooth_px": 20}}, "segmentation.presmooth_px"),
-                                          ({"segmentation": {"texture_px": 300}}, "segmentation.texture_px")])
+                                          ({"segmentation": {"texture_px": 300}}, "segmentation.texture_px"),
+                                          ({"work_width": 320, "min_work_width": 640}, "min_work_width"),
+                                          ({"segmentation": {"otsu_separation_lightness": 140}},
+                                           "segmentation.otsu_separation_lightness")])
 def test_bad_configuration_names_the_key(mapping, key):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
         detector_config_from_mapping(mapping)

@@ -1,6 +1,7 @@
 """The temporal filter across video frames, the scoring of detections against labels, the label
 transforms, and the outdoor detector on the real photographs (../shared/datasets/real_turbine)."""
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -17,6 +18,8 @@ from wind_turbine_inspection.evaluation.detection_scoring import (
     load_labels,
     match_angles,
     score_detection,
+    standard_transforms,
+    stress_transforms,
     summarise,
 )
 
@@ -79,7 +82,9 @@ def test_angles_are_matched_one_to_one():
 
 @pytest.mark.parametrize("transform", [ImageTransform("r", rotation_deg=30.0), ImageTransform("m", mirror=True),
                                        ImageTransform("s", scale=0.8, shift_px=(10.0, -20.0)),
-                                       ImageTransform("all", rotation_deg=-40.0, scale=1.1, mirror=True)])
+                                       ImageTransform("all", rotation_deg=-40.0, scale=1.1, mirror=True),
+                                       ImageTransform("small", resize=0.5), ImageTransform("big", rotation_deg=20.0,
+                                                                                           resize=1.5)])
 def test_transforms_carry_the_label(transform):
     """A marked point and a marked direction move exactly as the label says."""
     image = np.zeros((200, 300, 3), np.uint8)
@@ -99,6 +104,39 @@ def test_transforms_carry_the_label(transform):
     assert abs((math.degrees(math.atan2(-d[1], d[0])) - label.angles_deg[0] + 180.0) % 360.0 - 180.0) < 2.0
 
 
+def test_photometric_transforms_change_the_pixels_not_the_label():
+    """Each photometric change does what it says, keeps the label and the size, and repeats itself."""
+    rng = np.random.default_rng(3)
+    image = cv2.GaussianBlur(rng.integers(40, 216, (60, 80, 3), dtype=np.uint8), (0, 0), 1.0)
+    label = Label("x", (30.0, 20.0), (90.0, 210.0, 330.0))
+    assert np.array_equal(ImageTransform("none").apply(image, label)[0], image)
+    cases = {
+        "gamma": (ImageTransform("g", gamma=1.6), lambda out: out.mean() < image.mean() - 10),
+        "warm": (ImageTransform("w", channel_gains=(1.1, 1.0, 0.8)),
+                 lambda out: out[..., 0].mean() > image[..., 0].mean() and out[..., 2].mean() < image[..., 2].mean()),
+        "haze": (ImageTransform("h", haze=0.5), lambda out: out.min() >= 0.5 * 255 - 1 and out.std() < image.std()),
+        "blur": (ImageTransform("b", blur_sigma=2.0), lambda out: np.abs(np.diff(out.astype(int), axis=1)).mean()
+                 < 0.5 * np.abs(np.diff(image.astype(int), axis=1)).mean()),
+        "noise": (ImageTransform("n", noise_sigma=8.0, seed=2),
+                  lambda out: 6.0 < (out.astype(float) - image).std() < 10.0),
+        "jpeg": (ImageTransform("j", jpeg_quality=20), lambda out: 0 < np.abs(out.astype(int) - image).mean() < 40),
+    }
+    for name, (transform, changed) in cases.items():
+        out, moved = transform.apply(image, label)
+        assert out.shape == image.shape and out.dtype == np.uint8, name
+        assert moved == label, name
+        assert changed(out), name
+        assert np.array_equal(transform.apply(image, label)[0], out), name  # seeded: the same image again
+
+
+def test_the_stress_transforms_are_new_ones():
+    """bench/detect_real.py --transforms stress: none of them is one the detector was tuned on."""
+    standard = {dataclasses.replace(t, name="") for t in standard_transforms()}
+    stress = stress_transforms()
+    assert len(stress) >= 15 and len({t.name for t in stress}) == len(stress)
+    assert not any(dataclasses.replace(t, name="") in standard for t in stress)
+
+
 def test_outdoor_detector_on_the_real_photographs():
     """A regression guard well inside the figures of bench/detect_real.py (docs/benchmarks.md)."""
     if not (DATASET / "labels.csv").is_file():
@@ -114,3 +152,53 @@ def test_outdoor_detector_on_the_real_photographs():
     assert summary["hub_median_px"] <= 6.0
     assert summary["angle_median_deg"] <= 3.0
     assert summary["all_blades_rate"] >= 0.9  # 1.0 on this half (0.89 before end-on blades were kept)
+
+
+def _photos(step):
+    if not (DATASET / "labels.csv").is_file():
+        pytest.fail(f"the real photographs are missing: {DATASET} (the checkout must sit beside ../shared)")
+    for label in load_labels(DATASET / "labels.csv")[::step]:
+        yield label, cv2.cvtColor(cv2.imread(str(DATASET / "images" / label.image)), cv2.COLOR_BGR2RGB)
+
+
+def test_dark_exposures_are_detected_and_dark_sky_is_not():
+    """At 0.3 of the exposure the b* gap of sky and turbine is about 6 levels, under the fixed 10 that
+    says an image holds something: the separation asked for falls with the lightness. Plain sky cut from
+    the same photos, dark and noisy, still gives nothing."""
+    config = load_detector_config("outdoor")
+    assert config.segmentation.otsu_separation_lightness > 0
+    fixed = dataclasses.replace(config, segmentation=dataclasses.replace(config.segmentation,
+                                                                         otsu_separation_lightness=0.0))
+    detector, fixed_detector = TurbineDetector(config), TurbineDetector(fixed)
+    dark = ImageTransform("dark", gain=0.3)
+    found, found_fixed, photos = 0, 0, 0
+    for label, image in _photos(6):
+        photos += 1
+        image, moved = dark.apply(image, label)
+        detection = detector.detect(image)
+        score = score_detection(moved, detection.found, detection.hub_uv, detection.blade_angles_deg)
+        found += score.detected and score.hub_error_px < 10.0
+        found_fixed += fixed_detector.detect(image).found
+    assert found >= photos - 1 and found_fixed == 0
+    for k, (label, image) in enumerate(_photos(6)):
+        sky = image[:150]  # above the rotor in every photo
+        for gain, sigma in ((1.0, 0.0), (0.3, 0.0), (0.3, 6.0), (0.2, 6.0)):
+            dark_sky = ImageTransform("sky", gain=gain, noise_sigma=sigma, seed=k).apply(sky, label)[0]
+            assert not detector.detect(dark_sky).found, (label.image, gain, sigma)
+
+
+def test_photos_of_other_sizes_are_worked_at_the_tuned_width():
+    """Half-size and 1.5 x photos are enlarged or shrunk to the outdoor configuration's 640 px (its pixel
+    sizes are those of that width); hubs and masks come back in the input's pixels."""
+    detector = TurbineDetector(load_detector_config("outdoor"))
+    for factor in (0.5, 1.5):
+        transform = ImageTransform("resized", resize=factor)
+        errors = []
+        for label, image in _photos(6):
+            image, moved = transform.apply(image, label)
+            detection = detector.detect(image)
+            assert detection.mask.shape == image.shape[:2]
+            score = score_detection(moved, detection.found, detection.hub_uv, detection.blade_angles_deg)
+            errors.append(score.hub_error_px if score.detected else math.inf)
+        # every one found (at half size, worked as it is, one of these nine was not)
+        assert np.isfinite(errors).all() and np.median(errors) <= 6.0 * factor, (factor, errors)

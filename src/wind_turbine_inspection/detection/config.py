@@ -32,7 +32,10 @@ class SegmentationConfig:
     With `thresholds: otsu` the bound of channel `otsu_channel` on the `otsu_side` is replaced by
     Otsu's threshold of that channel in this image (clamped into `otsu_limits`), so that a new scene
     needs little tuning; when the two classes Otsu separates differ by less than
-    `otsu_min_separation` grey levels the image holds no object and the mask is empty.
+    `otsu_min_separation` grey levels the image holds no object and the mask is empty. With
+    `otsu_separation_lightness` (L*a*b* only) that separation is asked for at this median lightness
+    and in proportion to it below (down to `otsu_separation_min_share` of it): chroma shrinks with
+    exposure, and with it the gap between the sky's b* and the turbine's.
     """
 
     colour_space: Literal["hsv", "lab"] = "hsv"
@@ -44,6 +47,8 @@ class SegmentationConfig:
     otsu_side: Literal["low", "high"] = "low"  # which bound Otsu sets: "low" = turbine above the threshold
     otsu_limits: Tuple[int, int] = (0, 255)
     otsu_min_separation: float = 10.0
+    otsu_separation_lightness: float = 0.0  # L (0..255) where the full separation is asked for; 0 = always
+    otsu_separation_min_share: float = 0.4  # the least share of it asked for, however dark the image
     otsu_offset: int = 0  # added to Otsu's threshold (towards the background side when positive)
     median_px: int = 0  # median filter of the mask (odd; removes specks and pinholes, thin lines); 0 = off
     solid_px: int = 0  # speckle removal: keep the mask only near solid windows of this size (0 = off) ...
@@ -74,6 +79,11 @@ class SegmentationConfig:
         require(0 <= self.otsu_limits[0] <= self.otsu_limits[1] <= 255, "otsu_limits",
                 "must be an increasing pair within 0..255")
         require(self.otsu_min_separation >= 0, "otsu_min_separation", "must be >= 0")
+        require(0 <= self.otsu_separation_lightness <= 255, "otsu_separation_lightness",
+                "must be within 0..255 (0 = off)")
+        require(self.otsu_separation_lightness == 0 or self.colour_space == "lab", "otsu_separation_lightness",
+                "reads the L*a*b* lightness: only with colour_space lab")
+        require(0 < self.otsu_separation_min_share <= 1, "otsu_separation_min_share", "must be in (0, 1]")
         require(self.median_px == 0 or self.median_px % 2 == 1, "median_px", "must be 0 or odd")
         # the C++ filters sum a window in 16 bits (segmentation_filters.cpp): 257 levels of 255 at most
         require(0 <= self.presmooth_px <= 16, "presmooth_px", "must be within 0..16")
@@ -289,6 +299,9 @@ class DetectorConfig:
     name: str = "sim"
     method: Optional[str] = None  # Detection.method; default "<colour space>+<line method>"
     work_width: int = 0  # images wider than this are shrunk to it first (0 = never); results in input pixels
+    # images narrower than this are enlarged to it first (0 = never): the pixel sizes of a configuration
+    # hold at the width it was tuned on (outdoor photos at half size: 88.7 -> 100 % detected)
+    min_work_width: int = 0
     segmentation: SegmentationConfig = SegmentationConfig()
     edges: EdgesConfig = EdgesConfig()
     lines: LinesConfig = LinesConfig()
@@ -300,6 +313,10 @@ class DetectorConfig:
 
     def validate(self) -> None:
         require(self.work_width == 0 or self.work_width >= 64, "work_width", "must be 0 (off) or >= 64")
+        require(self.min_work_width == 0 or 64 <= self.min_work_width <= 4096, "min_work_width",
+                "must be 0 (off) or within 64..4096")
+        require(self.work_width == 0 or self.min_work_width <= self.work_width, "min_work_width",
+                "must not exceed work_width")
 
     @property
     def method_label(self) -> str:

@@ -14,8 +14,8 @@ The pipeline (each stage chosen and tuned in config/detection/*.yaml):
    along the tower's axis; a confidence.
 
 `detect` never raises on image content (an image without a turbine gives found=False) and raises
-ValueError only for what is not an image. Large images may be shrunk first (`work_width`); every
-result is in the input's pixels.
+ValueError only for what is not an image. Large images may be shrunk first (`work_width`) and small
+ones enlarged (`min_work_width`); every result is in the input's pixels.
 """
 
 from __future__ import annotations
@@ -62,11 +62,14 @@ class TurbineDetector:
         started = time.perf_counter()
         image = check_image(rgb)
         scale = 1.0
-        work_width = self.config.work_width
-        if work_width and image.shape[1] > work_width:
-            scale = work_width / image.shape[1]
-            size = (work_width, max(1, int(round(image.shape[0] * scale))))
-            image = cv2.resize(image, size, interpolation=cv2.INTER_AREA)
+        width = image.shape[1]
+        if self.config.work_width and width > self.config.work_width:
+            scale = self.config.work_width / width
+        elif self.config.min_work_width and width < self.config.min_work_width:
+            scale = self.config.min_work_width / width
+        if scale != 1.0:
+            size = (int(round(width * scale)), max(1, int(round(image.shape[0] * scale))))
+            image = cv2.resize(image, size, interpolation=cv2.INTER_AREA if scale < 1.0 else cv2.INTER_LINEAR)
         detection = self._detect(image)
         if scale != 1.0:
             detection = _rescaled(detection, 1.0 / scale, rgb.shape[:2])

@@ -81,7 +81,7 @@ def thresholds_for(converted: np.ndarray, config: SegmentationConfig) -> Optiona
         # the channel's histogram straight from the converted image (C++; extracting the channel first
         # and cv2.calcHist cost 0.8 ms a photo)
         threshold, separation = otsu_of_histogram(_filters.channel_histogram(converted, config.otsu_channel))
-        if separation < config.otsu_min_separation:
+        if separation < required_separation(converted, config):
             return None
         lo_limit, hi_limit = config.otsu_limits
         if config.otsu_side == "low":
@@ -91,6 +91,23 @@ def thresholds_for(converted: np.ndarray, config: SegmentationConfig) -> Optiona
         if low[config.otsu_channel] > high[config.otsu_channel]:
             return None
     return low, high
+
+
+def required_separation(converted: np.ndarray, config: SegmentationConfig) -> float:
+    """The least distance of Otsu's class means that says the image holds an object.
+
+    In a darker exposure every colour is nearer grey: the sky's b* and with it its gap to the white
+    turbine shrink about as the lightness does (photos at 0.45 of their exposure: 17 -> 9 levels,
+    median L 149 -> 68), while plain sky's split stays a few levels of noise. So below the median
+    lightness `otsu_separation_lightness` the separation asked for falls in proportion, to no less
+    than `otsu_separation_min_share` of `otsu_min_separation`.
+    """
+    if config.otsu_separation_lightness <= 0:
+        return config.otsu_min_separation
+    counts = np.cumsum(_filters.channel_histogram(converted, 0))
+    median = float(np.searchsorted(counts, 0.5 * counts[-1]))
+    share = min(1.0, max(config.otsu_separation_min_share, median / config.otsu_separation_lightness))
+    return config.otsu_min_separation * share
 
 
 def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:

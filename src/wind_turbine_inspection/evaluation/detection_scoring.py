@@ -123,10 +123,13 @@ def summarise(scores: Sequence[Score]) -> Dict[str, float]:
 
 @dataclasses.dataclass(frozen=True)
 class ImageTransform:
-    """A similarity (rotation about the image centre, scale, shift), optional mirror, and an exposure gain.
+    """A similarity (rotation about the image centre, scale, shift), optional mirror, and photometric
+    changes: an exposure gain, a gamma, a colour cast (per-channel gains: white balance), haze (a blend
+    towards white), defocus (Gaussian blur), sensor noise and JPEG compression, applied in that order.
 
     The image keeps its size; content moved outside is lost and the uncovered border is filled with
     the reflected image (a constant border would add straight edges the detector could take for lines).
+    The noise is seeded by `seed`, so a transform gives the same image every run.
     """
 
     name: str
@@ -134,7 +137,15 @@ class ImageTransform:
     scale: float = 1.0
     shift_px: Tuple[float, float] = (0.0, 0.0)
     mirror: bool = False  # left-right
+    resize: float = 1.0  # the output image's size, times the input's (a camera of another resolution)
     gain: float = 1.0  # exposure: pixel values times this, clipped
+    gamma: float = 1.0  # out = 255 (in / 255) ** gamma
+    channel_gains: Tuple[float, float, float] = (1.0, 1.0, 1.0)  # R, G, B
+    haze: float = 0.0  # share of white blended in
+    blur_sigma: float = 0.0  # px
+    noise_sigma: float = 0.0  # grey levels, Gaussian, per channel
+    jpeg_quality: int = 0  # 0: none
+    seed: int = 0
 
     def matrix(self, width: int, height: int) -> np.ndarray:
         centre = ((width - 1) / 2.0, (height - 1) / 2.0)
@@ -151,8 +162,13 @@ class ImageTransform:
         out = image
         if not np.allclose(m, [[1, 0, 0], [0, 1, 0]]):
             out = cv2.warpAffine(image, m, (width, height), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT_101)
-        if self.gain != 1.0:
-            out = np.clip(out.astype(np.float32) * self.gain, 0, 255).astype(np.uint8)
+        if self.resize != 1.0:
+            size = (max(1, int(round(width * self.resize))), max(1, int(round(height * self.resize))))
+            out = cv2.resize(out, size, interpolation=cv2.INTER_AREA if self.resize < 1.0 else cv2.INTER_LINEAR)
+            # pixel centres: x_out = (x_in + 0.5) * (new size / old size) - 0.5, per axis
+            m = np.diag([size[0] / width, size[1] / height]) @ m
+            m[:, 2] += [0.5 * size[0] / width - 0.5, 0.5 * size[1] / height - 0.5]
+        out = self._photometric(out)
         if label.hub_uv is None:
             return out, label
         hub = m @ np.array([label.hub_uv[0], label.hub_uv[1], 1.0])
@@ -162,6 +178,27 @@ class ImageTransform:
                 a = 180.0 - a
             angles.append((a + self.rotation_deg) % 360.0)
         return out, dataclasses.replace(label, hub_uv=(float(hub[0]), float(hub[1])), angles_deg=tuple(angles))
+
+    def _photometric(self, image: np.ndarray) -> np.ndarray:
+        out = image
+        gains = np.asarray(self.channel_gains, np.float32) * self.gain
+        if self.gamma != 1.0 or self.haze > 0.0 or not np.allclose(gains, 1.0):
+            value = out.astype(np.float32) * gains
+            if self.gamma != 1.0:
+                value = 255.0 * (np.clip(value, 0, 255) / 255.0) ** self.gamma
+            if self.haze > 0.0:
+                value = (1.0 - self.haze) * value + self.haze * 255.0
+            out = np.clip(value, 0, 255).astype(np.uint8)  # truncated, as the standard set's gains always were
+        if self.blur_sigma > 0.0:
+            out = cv2.GaussianBlur(out, (0, 0), self.blur_sigma)
+        if self.noise_sigma > 0.0:
+            noise = np.random.default_rng(self.seed).normal(0.0, self.noise_sigma, out.shape)
+            out = np.clip(np.rint(out + noise), 0, 255).astype(np.uint8)
+        if self.jpeg_quality > 0:
+            ok, data = cv2.imencode(".jpg", out, [cv2.IMWRITE_JPEG_QUALITY, int(self.jpeg_quality)])
+            if ok:
+                out = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
+        return out
 
 
 def standard_transforms() -> List[ImageTransform]:
@@ -177,4 +214,35 @@ def standard_transforms() -> List[ImageTransform]:
         ImageTransform("mirror", mirror=True),
         ImageTransform("darker", gain=0.6),
         ImageTransform("brighter", gain=1.15),
+    ]
+
+
+def stress_transforms() -> List[ImageTransform]:
+    """Changes the detector was never tuned on (bench/detect_real.py --transforms stress): other
+    rotations, scales and shifts, combinations, and the photometric changes of other cameras and days
+    (exposure, gamma, white balance, haze, defocus, noise, compression). Issue 4 scores the detector on
+    unseen photos under such changes; these say how far its tuning carries."""
+    return [
+        ImageTransform("rotate+180", rotation_deg=180.0),
+        ImageTransform("rotate+135", rotation_deg=135.0),
+        ImageTransform("rotate-90", rotation_deg=-90.0),
+        ImageTransform("rotate+12", rotation_deg=12.0),
+        ImageTransform("resize0.5", resize=0.5),
+        ImageTransform("resize0.75", resize=0.75),
+        ImageTransform("resize1.5", resize=1.5),
+        ImageTransform("scale1.4", scale=1.4, shift_px=(0.0, -120.0)),
+        ImageTransform("shift+", shift_px=(110.0, -200.0)),
+        ImageTransform("mirror-rot60", rotation_deg=-60.0, scale=0.85, mirror=True),
+        ImageTransform("gain0.45", gain=0.45),
+        ImageTransform("gain1.3", gain=1.3),
+        ImageTransform("gain1.6", gain=1.6),
+        ImageTransform("gain0.3-rot-30", gain=0.3, rotation_deg=-30.0),
+        ImageTransform("gamma0.6", gamma=0.6),
+        ImageTransform("gamma1.6", gamma=1.6),
+        ImageTransform("warm", channel_gains=(1.12, 1.0, 0.85)),
+        ImageTransform("cool", channel_gains=(0.88, 1.0, 1.12)),
+        ImageTransform("haze0.3", haze=0.3),
+        ImageTransform("blur1.5", blur_sigma=1.5),
+        ImageTransform("noise6", noise_sigma=6.0, seed=1),
+        ImageTransform("jpeg25", jpeg_quality=25),
     ]
