@@ -20,6 +20,10 @@ segmentation:
   # all refused with a fixed separation of 10 (bench/detect_real.py --transforms stress, 2026-12-23)
   otsu_separation_lightness: 140
 lines:
+  # the segments of the mask shrunk to half size (INTER_AREA smooths its stair-steps): all 10 sets
+  # of bench/detect_real.py, LSD: hub 2.86 / 5.95 -> 2.65 / 5.18 px, three blades 98.7 -> 98.9 %,
+  # a fifth less time; standard Hough: 2.60 / 6.04 -> 2.74 / 5.27 px, 97.7 -> 98.7 % (2026-12-23)
+  scale: 0.5
   method: lsd
 angles:
   source: tip
