@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <stdexcept>
 #include <vector>
@@ -174,6 +175,33 @@ void thresholdRows(bool smooth, bool test_blue, const cv::Mat& rgb, SmallBoxSum*
   }
 }
 
+// One channel of cv::COLOR_RGB2Lab for every 8-bit colour, indexed by (R << 16 | G << 8 | B): made
+// once per process by OpenCV itself (2^24 colours, 256 conversions of 64 K pixels), so a lookup gives
+// its bits. OpenCV's 8-bit L*a*b* conversion is not vectorised in this build: 17 ns a pixel, a fifth
+// of an outdoor detection; a lookup is a few, the sky's neighbouring colours sharing cache lines.
+const std::vector<uint8_t>& labTable(int channel) {
+  static std::once_flag made[3];
+  static std::vector<uint8_t> tables[3];
+  std::call_once(made[channel], [channel] {
+    std::vector<uint8_t>& table = tables[channel];
+    table.resize(size_t{1} << 24);
+    cv::Mat colours(256, 256, CV_8UC3), lab;
+    for (int r = 0; r < 256; ++r) {
+      for (int g = 0; g < 256; ++g) {
+        cv::Vec3b* row = colours.ptr<cv::Vec3b>(g);
+        for (int b = 0; b < 256; ++b) row[b] = cv::Vec3b(static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b));
+      }
+      cv::cvtColor(colours, lab, cv::COLOR_RGB2Lab);
+      uint8_t* out = table.data() + (static_cast<size_t>(r) << 16);
+      for (int g = 0; g < 256; ++g) {
+        const cv::Vec3b* row = lab.ptr<cv::Vec3b>(g);
+        for (int b = 0; b < 256; ++b) out[g << 8 | b] = row[b][channel];
+      }
+    }
+  });
+  return tables[channel];
+}
+
 }  // namespace
 
 void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low, const std::array<int, 3>& high,
@@ -244,6 +272,55 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
     if (h < 0) h += 180;
     return low[0] <= h && h <= high[0] && low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2];
   });
+}
+
+void labChannel(const cv::Mat& rgb, int presmooth, int channel, cv::Mat& plane, std::vector<int>& histogram,
+                std::vector<int>& lightness_histogram) {
+  requireRgb(rgb, "labChannel");
+  if (channel < 0 || channel > 2) throw std::invalid_argument("labChannel: the channel is 0, 1 or 2");
+  const bool smooth = presmooth > 1;
+  const int window = smooth ? presmooth * presmooth : 1;
+  if (smooth && window > kSmallBoxMax) throw std::invalid_argument("labChannel: presmooth is at most 16 px");
+  const std::vector<uint8_t>& wanted = labTable(channel);
+  const std::vector<uint8_t>& lightness = labTable(0);
+  std::unique_ptr<SmallBoxSum> sums;
+  if (smooth) sums = std::make_unique<SmallBoxSum>(rgb, presmooth);
+  const std::vector<uint8_t> mean = meanTable(window);
+  plane.create(rgb.size(), CV_8U);
+  // four partial histograms a table: the sky's run of one level would otherwise wait on each
+  // increment of the same counter
+  std::vector<int> partial(4 * 256, 0), partial_lightness(4 * 256, 0);
+  std::vector<uint32_t> colours(rgb.cols);
+  for (int y = 0; y < rgb.rows; ++y) {
+    const uint8_t* raw = rgb.ptr<uint8_t>(y);
+    const uint16_t* summed = smooth ? sums->next() : nullptr;
+    uint32_t* colour = colours.data();
+    for (int x = 0; x < rgb.cols; ++x) {
+      if (smooth) {
+        colour[x] = static_cast<uint32_t>(mean[summed[3 * x]]) << 16 |
+                    static_cast<uint32_t>(mean[summed[3 * x + 1]]) << 8 | mean[summed[3 * x + 2]];
+      } else {
+        colour[x] = static_cast<uint32_t>(raw[3 * x]) << 16 | static_cast<uint32_t>(raw[3 * x + 1]) << 8 | raw[3 * x + 2];
+      }
+    }
+    uint8_t* out = plane.ptr<uint8_t>(y);
+    for (int x = 0; x < rgb.cols; ++x) {
+      const uint8_t value = wanted[colour[x]];
+      out[x] = value;
+      ++partial[(x & 3) << 8 | value];
+    }
+    if (channel == 0) continue;
+    for (int x = 0; x < rgb.cols; ++x) ++partial_lightness[(x & 3) << 8 | lightness[colour[x]]];
+  }
+  histogram.assign(256, 0);
+  lightness_histogram.assign(256, 0);
+  for (int level = 0; level < 256; ++level) {
+    for (int k = 0; k < 4; ++k) {
+      histogram[level] += partial[k << 8 | level];
+      lightness_histogram[level] += partial_lightness[k << 8 | level];
+    }
+  }
+  if (channel == 0) lightness_histogram = histogram;
 }
 
 cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {

@@ -31,6 +31,15 @@ py::tuple hsvInRange(const ByteArray& rgb, int presmooth, const std::array<int, 
   return py::make_tuple(toArray(mask), neutral.empty() ? py::object(py::none()) : py::object(toArray(neutral)));
 }
 
+py::tuple labChannel(const ByteArray& rgb, int presmooth, int channel) {
+  const cv::Mat image = borrowRgb(rgb, "rgb");
+  cv::Mat plane;
+  std::vector<int> histogram, lightness;
+  detection::labChannel(image, presmooth, channel, plane, histogram, lightness);
+  return py::make_tuple(toArray(plane), py::array_t<int>(static_cast<py::ssize_t>(histogram.size()), histogram.data()),
+                        py::array_t<int>(static_cast<py::ssize_t>(lightness.size()), lightness.data()));
+}
+
 py::array_t<uint8_t> smoothPixels(const ByteArray& rgb, int size, double max_step) {
   return toArray(detection::smoothPixels(borrowRgb(rgb, "rgb"), size, max_step));
 }
@@ -75,6 +84,8 @@ PYBIND11_MODULE(_segmentation_filters, m) {
   m.def("hsv_in_range", &hsvInRange, py::arg("rgb"), py::arg("presmooth"), py::arg("low"), py::arg("high"),
         py::arg("max_blue_excess"),
         "(mask, neutral or None): HSV thresholds after a box filter; neutral: blue - red <= max_blue_excess.");
+  m.def("lab_channel", &labChannel, py::arg("rgb"), py::arg("presmooth"), py::arg("channel"),
+        "(plane, histogram, L's histogram): one channel of cv2.COLOR_RGB2Lab after a box filter, looked up.");
   m.def("smooth_pixels", &smoothPixels, py::arg("rgb"), py::arg("size"), py::arg("max_step"),
         "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
   m.def("smooth_pixels_where", &smoothPixelsWhere, py::arg("rgb"), py::arg("where"), py::arg("size"),

@@ -232,6 +232,35 @@ def test_the_channel_histogram_and_the_glow_are_opencvs(images):
     assert max(removed) > 0  # the glow went somewhere
 
 
+@pytest.mark.parametrize("presmooth,channel", [(3, 2), (0, 2), (5, 1), (3, 0)])
+def test_the_lab_channel_is_opencvs(images, presmooth, channel):
+    """lab_channel (one channel of the 8-bit L*a*b* conversion after the box filter, looked up in a
+    table OpenCV made): cv2.blur and cv2.cvtColor's bits, with both histograms."""
+    for image in images:
+        smoothed = cv2.blur(image, (presmooth, presmooth)) if presmooth > 1 else image
+        lab = cv2.cvtColor(smoothed, cv2.COLOR_RGB2LAB)
+        plane, histogram, lightness = filters.lab_channel(image, presmooth, channel)
+        assert np.array_equal(plane, lab[..., channel]), image.shape
+        assert np.array_equal(histogram, np.bincount(lab[..., channel].ravel(), minlength=256))
+        assert np.array_equal(lightness, np.bincount(lab[..., 0].ravel(), minlength=256))
+    with pytest.raises(ValueError, match="0, 1 or 2"):
+        filters.lab_channel(images[0], 3, 3)
+
+
+def test_the_outdoor_segmentation_is_the_same_on_both_paths(images):
+    """segment() with outdoor.yaml (one channel looked up) gives the mask of the whole conversion."""
+    outdoor = load_detector_config("outdoor").segmentation
+    assert segmentation._otsu_on_one_lab_channel(outdoor)
+    bounded = dataclasses.replace(outdoor, low=(0, 1, 0))  # a bound on a* too: the whole conversion
+    assert not segmentation._otsu_on_one_lab_channel(bounded)
+    found = 0
+    for image in images:
+        fast = segmentation.segment(image, outdoor)
+        assert np.array_equal(fast, segmentation.segment(image, bounded)), image.shape  # a* >= 1 always holds
+        found += fast.any()
+    assert found >= 3  # the photos are segmented: the comparison can fail
+
+
 def test_the_sim_segmentation_is_the_cv2_chains(images):
     """The whole of segment() with sim.yaml, against the same steps composed from the references (with
     the bounds the image's noise estimate sets: the random-noise images are refused or loosened)."""

@@ -75,39 +75,56 @@ def otsu_of_histogram(hist: np.ndarray) -> Tuple[float, float]:
 
 def thresholds_for(converted: np.ndarray, config: SegmentationConfig) -> Optional[Tuple[np.ndarray, np.ndarray]]:
     """(low, high) channel bounds for this image, or None when the automatic threshold finds no object."""
+    if config.thresholds != "otsu":
+        return np.array(config.low, dtype=np.int32), np.array(config.high, dtype=np.int32)
+    # the histograms straight from the converted image (C++; extracting the channel first and
+    # cv2.calcHist cost 0.8 ms a photo)
+    lightness = _filters.channel_histogram(converted, 0) if config.otsu_separation_lightness > 0 else None
+    return otsu_bounds(_filters.channel_histogram(converted, config.otsu_channel), lightness, config)
+
+
+def otsu_bounds(histogram: np.ndarray, lightness_histogram: Optional[np.ndarray],
+                config: SegmentationConfig) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+    """The bounds with Otsu's threshold of the `otsu_channel` histogram in place, or None when its two
+    classes are too close to hold an object (`required_separation`, from L's histogram)."""
     low = np.array(config.low, dtype=np.int32)
     high = np.array(config.high, dtype=np.int32)
-    if config.thresholds == "otsu":
-        # the channel's histogram straight from the converted image (C++; extracting the channel first
-        # and cv2.calcHist cost 0.8 ms a photo)
-        threshold, separation = otsu_of_histogram(_filters.channel_histogram(converted, config.otsu_channel))
-        if separation < required_separation(converted, config):
-            return None
-        lo_limit, hi_limit = config.otsu_limits
-        if config.otsu_side == "low":
-            low[config.otsu_channel] = int(np.clip(threshold + 1 + config.otsu_offset, lo_limit, hi_limit))
-        else:
-            high[config.otsu_channel] = int(np.clip(threshold - config.otsu_offset, lo_limit, hi_limit))
-        if low[config.otsu_channel] > high[config.otsu_channel]:
-            return None
+    threshold, separation = otsu_of_histogram(histogram)
+    if separation < required_separation(lightness_histogram, config):
+        return None
+    lo_limit, hi_limit = config.otsu_limits
+    if config.otsu_side == "low":
+        low[config.otsu_channel] = int(np.clip(threshold + 1 + config.otsu_offset, lo_limit, hi_limit))
+    else:
+        high[config.otsu_channel] = int(np.clip(threshold - config.otsu_offset, lo_limit, hi_limit))
+    if low[config.otsu_channel] > high[config.otsu_channel]:
+        return None
     return low, high
 
 
-def required_separation(converted: np.ndarray, config: SegmentationConfig) -> float:
+def required_separation(lightness_histogram: Optional[np.ndarray], config: SegmentationConfig) -> float:
     """The least distance of Otsu's class means that says the image holds an object.
 
     In a darker exposure every colour is nearer grey: the sky's b* and with it its gap to the white
     turbine shrink about as the lightness does (photos at 0.45 of their exposure: 17 -> 9 levels,
     median L 149 -> 68), while plain sky's split stays a few levels of noise. So below the median
     lightness `otsu_separation_lightness` the separation asked for falls in proportion, to no less
-    than `otsu_separation_min_share` of `otsu_min_separation`.
+    than `otsu_separation_min_share` of `otsu_min_separation` (sky cut from the photos, at 0.2 of
+    their exposure with noise of 8 levels, splits by up to 3.9 levels: 0.4 x 10 keeps it empty).
     """
-    if config.otsu_separation_lightness <= 0:
+    if config.otsu_separation_lightness <= 0 or lightness_histogram is None:
         return config.otsu_min_separation
-    counts = np.cumsum(_filters.channel_histogram(converted, 0))
+    counts = np.cumsum(lightness_histogram)
     median = float(np.searchsorted(counts, 0.5 * counts[-1]))
     share = min(1.0, max(config.otsu_separation_min_share, median / config.otsu_separation_lightness))
     return config.otsu_min_separation * share
+
+
+def _otsu_on_one_lab_channel(config: SegmentationConfig) -> bool:
+    """Whether the L*a*b* mask tests one channel only: Otsu's, every other bound the whole range."""
+    others = [k for k in range(3) if k != config.otsu_channel]
+    return (config.colour_space == "lab" and config.thresholds == "otsu" and config.max_blue_excess >= 255
+            and all(config.low[k] <= 0 and config.high[k] >= 255 for k in others))
 
 
 def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
@@ -122,6 +139,16 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
         # the box filter, the conversion and both thresholds in one pass (the same bits as below)
         mask, neutral = _filters.hsv_in_range(rgb, config.presmooth_px, tuple(int(x) for x in config.low),
                                               tuple(int(x) for x in config.high), config.max_blue_excess)
+    elif _otsu_on_one_lab_channel(config):
+        # the box filter and that channel of the conversion in one pass, looked up (the same bits as
+        # below; cv2.blur and the 8-bit conversion were a quarter of an outdoor detection)
+        plane, histogram, lightness = _filters.lab_channel(rgb, config.presmooth_px, config.otsu_channel)
+        bounds = otsu_bounds(histogram, lightness, config)
+        if bounds is None:
+            return np.zeros(rgb.shape[:2], np.uint8)
+        channel = config.otsu_channel
+        mask = cv2.inRange(plane, int(bounds[0][channel]), int(bounds[1][channel]))
+        neutral = None
     else:
         smoothed = cv2.blur(rgb, (config.presmooth_px, config.presmooth_px)) if config.presmooth_px > 1 else rgb
         converted = convert(smoothed, config.colour_space)
