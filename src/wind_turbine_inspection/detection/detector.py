@@ -56,6 +56,7 @@ class TurbineDetector:
     def __init__(self, config: Optional[DetectorConfig] = None):
         self.config = config if config is not None else load_detector_config("sim")
         self.method = self.config.method_label
+        segmentation.prepare(self.config.segmentation)
         self.trace: Optional[list] = None  # set to a list to collect each pass's arms (development aid)
 
     def detect(self, rgb: np.ndarray) -> Detection:

@@ -127,6 +127,13 @@ def _otsu_on_one_lab_channel(config: SegmentationConfig) -> bool:
             and all(config.low[k] <= 0 and config.high[k] >= 255 for k in others))
 
 
+def prepare(config: SegmentationConfig) -> None:
+    """Make now what the first segmentation would (the L*a*b* tables: about a second), so that no
+    frame's detection pays for it."""
+    if _otsu_on_one_lab_channel(config):
+        _filters.lab_channel(np.zeros((1, 1, 3), np.uint8), 0, config.otsu_channel)
+
+
 def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     """The turbine mask of an RGB uint8 image: H x W uint8, 255 = turbine-coloured."""
     if config.noise_reference > 0:
