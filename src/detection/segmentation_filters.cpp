@@ -593,22 +593,30 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
   requireRgb(rgb, "removeClippedGlow");
   if (mask.type() != CV_8U || mask.size() != rgb.size())
     throw std::invalid_argument("removeClippedGlow: expected a uint8 mask of the image's size");
-  cv::Mat glow(rgb.size(), CV_8U);
+  auto clipped = [max_excess](const uint8_t* pixel) {
+    const int red = pixel[0], blue = pixel[2];
+    return (blue >= 250) & (std::max(blue - red, 0) > max_excess);
+  };
+  // counted first over the mask's pixels (eight unset ones at a time past), cleared only when the
+  // glow is too much of the mask (in most frames it is not)
   long glowing = 0, masked = 0;
   for (int y = 0; y < rgb.rows; ++y) {
     const uint8_t* in = rgb.ptr<uint8_t>(y);
     const uint8_t* inside = mask.ptr<uint8_t>(y);
-    uint8_t* out = glow.ptr<uint8_t>(y);
-    for (int x = 0; x < rgb.cols; ++x) {
-      const int red = in[3 * x], blue = in[3 * x + 2];
-      const bool clipped = blue >= 250 && std::max(blue - red, 0) > max_excess && inside[x] != 0;
-      out[x] = clipped ? 255 : 0;
-      glowing += clipped;
-      masked += inside[x] != 0;
+    for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
+      glowing += clipped(in + 3 * x);
+      ++masked;
     }
   }
   cv::Mat kept = mask.clone();
-  if (glowing > min_fraction * std::max(1L, masked)) kept.setTo(0, glow);
+  if (!(glowing > min_fraction * std::max(1L, masked))) return kept;
+  for (int y = 0; y < rgb.rows; ++y) {
+    const uint8_t* in = rgb.ptr<uint8_t>(y);
+    uint8_t* out = kept.ptr<uint8_t>(y);
+    for (int x = 0; x < rgb.cols; ++x) {
+      if (out[x] && clipped(in + 3 * x)) out[x] = 0;
+    }
+  }
   return kept;
 }
 
@@ -617,42 +625,46 @@ cv::Mat removeSmallComponents(const cv::Mat& mask, int min_area) {
   cv::Mat kept = mask.clone();
   if (min_area <= 1 || mask.empty()) return kept;
   const int rows = mask.rows, cols = mask.cols;
-  // a flood from each pixel not yet reached; a piece too small is cleared from the copy
-  cv::Mat reached(rows, cols, CV_8U, cv::Scalar(0));
-  std::vector<cv::Point> piece;
-  for (int y0 = 0; y0 < rows; ++y0) {
-    const uint8_t* in = mask.ptr<uint8_t>(y0);
-    uint8_t* seen = reached.ptr<uint8_t>(y0);
-    for (int x0 = 0; x0 < cols; ++x0) {
-      // eight pixels at a time past those with no mask pixel not yet reached (most of them)
-      if ((x0 & 7) == 0 && x0 + 8 <= cols) {
-        uint64_t in_word, seen_word;
-        std::memcpy(&in_word, in + x0, 8);
-        std::memcpy(&seen_word, seen + x0, 8);
-        if ((in_word & ~seen_word) == 0) {
-          x0 += 7;
-          continue;
-        }
+  // Run by run: each row's runs of set pixels, joined (union-find) with the previous row's runs they
+  // touch at a side or a corner (8-connected: [a0, a1] and [b0, b1] overlap once widened by one), a
+  // piece's area the sum of its runs' lengths. A flood per piece visited every pixel's neighbours:
+  // a tenth of an outdoor detection.
+  struct Run {
+    int y, x0, x1;  // inclusive
+  };
+  std::vector<Run> runs;
+  std::vector<int> parent;
+  auto root = [&parent](int k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  size_t previous_begin = 0, previous_end = 0;
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* in = mask.ptr<uint8_t>(y);
+    const size_t row_begin = runs.size();
+    size_t other = previous_begin;  // the previous row's runs, swept once
+    for (int x = nextSet(in, 0, cols); x < cols; x = nextSet(in, x, cols)) {
+      const int x0 = x;
+      while (x < cols && in[x]) ++x;
+      const int k = static_cast<int>(runs.size());
+      runs.push_back({y, x0, x - 1});
+      parent.push_back(k);
+      // runs above ending before x0 - 1 touch neither this run nor the later ones
+      while (other < previous_end && runs[other].x1 < x0 - 1) ++other;
+      for (size_t j = other; j < previous_end && runs[j].x0 <= x; ++j) {  // x = this run's x1 + 1
+        const int a = root(static_cast<int>(j)), b = root(k);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
       }
-      if (!in[x0] || seen[x0]) continue;
-      piece.clear();
-      piece.emplace_back(x0, y0);
-      seen[x0] = 255;
-      for (size_t next = 0; next < piece.size(); ++next) {
-        const cv::Point p = piece[next];
-        for (int y = std::max(0, p.y - 1); y <= std::min(rows - 1, p.y + 1); ++y) {
-          const uint8_t* row = mask.ptr<uint8_t>(y);
-          uint8_t* row_seen = reached.ptr<uint8_t>(y);
-          for (int x = std::max(0, p.x - 1); x <= std::min(cols - 1, p.x + 1); ++x) {
-            if (!row[x] || row_seen[x]) continue;
-            row_seen[x] = 255;
-            piece.emplace_back(x, y);
-          }
-        }
-      }
-      if (static_cast<int>(piece.size()) < min_area)
-        for (const cv::Point& p : piece) kept.at<uint8_t>(p.y, p.x) = 0;
     }
+    previous_begin = row_begin;
+    previous_end = runs.size();
+  }
+  std::vector<int> area(runs.size(), 0);
+  for (size_t k = 0; k < runs.size(); ++k) area[root(static_cast<int>(k))] += runs[k].x1 - runs[k].x0 + 1;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    if (area[root(static_cast<int>(k))] >= min_area) continue;
+    uint8_t* out = kept.ptr<uint8_t>(runs[k].y);
+    std::fill(out + runs[k].x0, out + runs[k].x1 + 1, 0);
   }
   return kept;
 }
