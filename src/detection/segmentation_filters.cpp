@@ -175,15 +175,16 @@ void thresholdRows(bool smooth, bool test_blue, const cv::Mat& rgb, SmallBoxSum*
   }
 }
 
-// One channel of cv::COLOR_RGB2Lab for every 8-bit colour, indexed by (R << 16 | G << 8 | B): made
-// once per process by OpenCV itself (2^24 colours, 256 conversions of 64 K pixels), so a lookup gives
-// its bits. OpenCV's 8-bit L*a*b* conversion is not vectorised in this build: 17 ns a pixel, a fifth
-// of an outdoor detection; a lookup is a few, the sky's neighbouring colours sharing cache lines.
-const std::vector<uint8_t>& labTable(int channel) {
+// L and one other channel of cv::COLOR_RGB2Lab for every 8-bit colour (L in the low byte), indexed by
+// (R << 16 | G << 8 | B): made once per process by OpenCV itself (2^24 colours, 256 conversions of
+// 64 K pixels), so a lookup gives its bits. OpenCV's 8-bit L*a*b* conversion is not vectorised in
+// this build: 17 ns a pixel, a fifth of an outdoor detection; one lookup of both channels is a few,
+// the sky's neighbouring colours sharing cache lines (two tables, one a channel, cost a quarter more).
+const std::vector<uint16_t>& labTable(int channel) {
   static std::once_flag made[3];
-  static std::vector<uint8_t> tables[3];
+  static std::vector<uint16_t> tables[3];
   std::call_once(made[channel], [channel] {
-    std::vector<uint8_t>& table = tables[channel];
+    std::vector<uint16_t>& table = tables[channel];
     table.resize(size_t{1} << 24);
     cv::Mat colours(256, 256, CV_8UC3), lab;
     for (int r = 0; r < 256; ++r) {
@@ -192,10 +193,10 @@ const std::vector<uint8_t>& labTable(int channel) {
         for (int b = 0; b < 256; ++b) row[b] = cv::Vec3b(static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b));
       }
       cv::cvtColor(colours, lab, cv::COLOR_RGB2Lab);
-      uint8_t* out = table.data() + (static_cast<size_t>(r) << 16);
+      uint16_t* out = table.data() + (static_cast<size_t>(r) << 16);
       for (int g = 0; g < 256; ++g) {
         const cv::Vec3b* row = lab.ptr<cv::Vec3b>(g);
-        for (int b = 0; b < 256; ++b) out[g << 8 | b] = row[b][channel];
+        for (int b = 0; b < 256; ++b) out[g << 8 | b] = static_cast<uint16_t>(row[b][0] | row[b][channel] << 8);
       }
     }
   });
@@ -281,20 +282,19 @@ void labChannel(const cv::Mat& rgb, int presmooth, int channel, cv::Mat& plane, 
   const bool smooth = presmooth > 1;
   const int window = smooth ? presmooth * presmooth : 1;
   if (smooth && window > kSmallBoxMax) throw std::invalid_argument("labChannel: presmooth is at most 16 px");
-  const std::vector<uint8_t>& wanted = labTable(channel);
-  const std::vector<uint8_t>& lightness = labTable(0);
+  const std::vector<uint16_t>& table = labTable(channel);
   std::unique_ptr<SmallBoxSum> sums;
   if (smooth) sums = std::make_unique<SmallBoxSum>(rgb, presmooth);
   const std::vector<uint8_t> mean = meanTable(window);
   plane.create(rgb.size(), CV_8U);
-  // four partial histograms a table: the sky's run of one level would otherwise wait on each
+  // four partial histograms a channel: the sky's run of one level would otherwise wait on each
   // increment of the same counter
   std::vector<int> partial(4 * 256, 0), partial_lightness(4 * 256, 0);
   std::vector<uint32_t> colours(rgb.cols);
   for (int y = 0; y < rgb.rows; ++y) {
     const uint8_t* raw = rgb.ptr<uint8_t>(y);
     const uint16_t* summed = smooth ? sums->next() : nullptr;
-    uint32_t* colour = colours.data();
+    uint32_t* __restrict colour = colours.data();
     for (int x = 0; x < rgb.cols; ++x) {
       if (smooth) {
         colour[x] = static_cast<uint32_t>(mean[summed[3 * x]]) << 16 |
@@ -303,14 +303,20 @@ void labChannel(const cv::Mat& rgb, int presmooth, int channel, cv::Mat& plane, 
         colour[x] = static_cast<uint32_t>(raw[3 * x]) << 16 | static_cast<uint32_t>(raw[3 * x + 1]) << 8 | raw[3 * x + 2];
       }
     }
-    uint8_t* out = plane.ptr<uint8_t>(y);
-    for (int x = 0; x < rgb.cols; ++x) {
-      const uint8_t value = wanted[colour[x]];
+    // raw pointers: through the vectors every store might move their data (aliasing), and the
+    // table's address and the row's length were loaded again for each pixel
+    uint8_t* __restrict out = plane.ptr<uint8_t>(y);
+    const uint16_t* __restrict looked_up = table.data();
+    int* __restrict counts = partial.data();
+    int* __restrict lightness_counts = partial_lightness.data();
+    const int cols = rgb.cols;
+    for (int x = 0; x < cols; ++x) {
+      const uint16_t both = looked_up[colour[x]];
+      const uint8_t value = static_cast<uint8_t>(both >> 8);
       out[x] = value;
-      ++partial[(x & 3) << 8 | value];
+      ++counts[(x & 3) << 8 | value];
+      ++lightness_counts[(x & 3) << 8 | (both & 0xff)];
     }
-    if (channel == 0) continue;
-    for (int x = 0; x < rgb.cols; ++x) ++partial_lightness[(x & 3) << 8 | lightness[colour[x]]];
   }
   histogram.assign(256, 0);
   lightness_histogram.assign(256, 0);
@@ -320,7 +326,6 @@ void labChannel(const cv::Mat& rgb, int presmooth, int channel, cv::Mat& plane, 
       lightness_histogram[level] += partial_lightness[k << 8 | level];
     }
   }
-  if (channel == 0) lightness_histogram = histogram;
 }
 
 cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
