@@ -594,32 +594,66 @@ std::vector<int> channelHistogram(const cv::Mat& image, int channel) {
   return counts;
 }
 
-cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction) {
+cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction,
+                          int cast_reference) {
   requireRgb(rgb, "removeClippedGlow");
   if (mask.type() != CV_8U || mask.size() != rgb.size())
     throw std::invalid_argument("removeClippedGlow: expected a uint8 mask of the image's size");
-  auto clipped = [max_excess](const uint8_t* pixel) {
-    const int red = pixel[0], blue = pixel[2];
-    return (blue >= 250) & (std::max(blue - red, 0) > max_excess);
+  constexpr int kClipped = 250;
+  // how many of the mask's pixels are glow with this bound, and how many pixels the mask has (its
+  // set pixels only, eight unset ones at a time past)
+  auto count = [&](int bound, long& glowing, long& masked) {
+    glowing = masked = 0;
+    for (int y = 0; y < rgb.rows; ++y) {
+      const uint8_t* in = rgb.ptr<uint8_t>(y);
+      const uint8_t* inside = mask.ptr<uint8_t>(y);
+      for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
+        const int red = in[3 * x], blue = in[3 * x + 2];
+        glowing += (blue >= kClipped) & (std::max(blue - red, 0) > bound);
+        ++masked;
+      }
+    }
   };
-  // counted first over the mask's pixels (eight unset ones at a time past), cleared only when the
-  // glow is too much of the mask (in most frames it is not)
   long glowing = 0, masked = 0;
-  for (int y = 0; y < rgb.rows; ++y) {
-    const uint8_t* in = rgb.ptr<uint8_t>(y);
-    const uint8_t* inside = mask.ptr<uint8_t>(y);
-    for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
-      glowing += clipped(in + 3 * x);
-      ++masked;
+  count(max_excess, glowing, masked);
+  cv::Mat kept = mask.clone();
+  // cleared only when the glow is too much of the mask (in most frames it is not)
+  if (!(glowing > min_fraction * std::max(1L, masked))) return kept;
+  int bound = max_excess;
+  if (cast_reference < 255) {
+    // the light's cast: the median blue - red of the mask's pixels clipped in no channel (the turbine's
+    // shade); a bluer one than `cast_reference` raises the bound by as much, or a white turbine clipped
+    // in blue under a cool white balance (blue - red 35 where the glow's is 120) is taken for glow
+    std::vector<long> excess(511, 0);
+    long unclipped = 0;
+    for (int y = 0; y < rgb.rows; ++y) {
+      const uint8_t* in = rgb.ptr<uint8_t>(y);
+      const uint8_t* inside = mask.ptr<uint8_t>(y);
+      for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
+        const int red = in[3 * x], green = in[3 * x + 1], blue = in[3 * x + 2];
+        if (std::max(red, std::max(green, blue)) >= kClipped) continue;
+        ++excess[blue - red + 255];
+        ++unclipped;
+      }
+    }
+    if (unclipped > 0) {
+      long seen = 0;
+      int median = 0;
+      while (seen + excess[median] <= (unclipped - 1) / 2) seen += excess[median++];
+      const int cast = median - 255;
+      if (cast > cast_reference) {
+        bound += cast - cast_reference;
+        count(bound, glowing, masked);
+        if (!(glowing > min_fraction * std::max(1L, masked))) return kept;
+      }
     }
   }
-  cv::Mat kept = mask.clone();
-  if (!(glowing > min_fraction * std::max(1L, masked))) return kept;
   for (int y = 0; y < rgb.rows; ++y) {
     const uint8_t* in = rgb.ptr<uint8_t>(y);
     uint8_t* out = kept.ptr<uint8_t>(y);
     for (int x = 0; x < rgb.cols; ++x) {
-      if (out[x] && clipped(in + 3 * x)) out[x] = 0;
+      const int red = in[3 * x], blue = in[3 * x + 2];
+      if (out[x] && blue >= kClipped && std::max(blue - red, 0) > bound) out[x] = 0;
     }
   }
   return kept;

@@ -58,8 +58,9 @@ py::array_t<int> channelHistogram(const ByteArray& image, int channel) {
 }
 
 py::array_t<uint8_t> removeClippedGlow(const ByteArray& rgb, const ByteArray& mask, int max_excess,
-                                       double min_fraction) {
-  return toArray(detection::removeClippedGlow(borrowRgb(rgb, "rgb"), borrowMask(mask, "mask"), max_excess, min_fraction));
+                                       double min_fraction, int cast_reference) {
+  return toArray(detection::removeClippedGlow(borrowRgb(rgb, "rgb"), borrowMask(mask, "mask"), max_excess, min_fraction,
+                                              cast_reference));
 }
 
 py::array_t<uint8_t> removeSmallComponents(const ByteArray& mask, int min_area) {
@@ -95,7 +96,8 @@ PYBIND11_MODULE(_segmentation_filters, m) {
   m.def("channel_histogram", &channelHistogram, py::arg("image"), py::arg("channel"),
         "How many pixels of an H x W x 3 uint8 image take each level (256 counts) in the channel.");
   m.def("remove_clipped_glow", &removeClippedGlow, py::arg("rgb"), py::arg("mask"), py::arg("max_excess"),
-        py::arg("min_fraction"), "The mask without the clipped blue glow when it is more than min_fraction of it.");
+        py::arg("min_fraction"), py::arg("cast_reference") = 255,
+        "The mask without the clipped blue glow when it is more than min_fraction of it (the bound raised by a blue cast).");
   m.def("remove_small_components", &removeSmallComponents, py::arg("mask"), py::arg("min_area"),
         "The mask without its 8-connected pieces of fewer than min_area pixels.");
   m.def("noise_sigma", &noiseSigma, py::arg("rgb"), py::arg("step"), py::arg("block"),

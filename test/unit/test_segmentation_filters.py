@@ -261,6 +261,31 @@ def test_the_outdoor_segmentation_is_the_same_on_both_paths(images):
     assert found >= 3  # the photos are segmented: the comparison can fail
 
 
+def test_a_bluer_light_raises_the_glow_bound_by_its_cast():
+    """Under a cool white balance the white blades clip in blue with red at 220 (blue - red 35): the
+    fixed bound of 20 takes them for glow. The turbine's unclipped shade measures the cast (blue - red
+    80 here, 20 over the reference), the bound rises by as much, and only the glow goes."""
+    image = np.zeros((200, 300, 3), np.uint8)
+    image[:] = (80, 140, 240)  # sky
+    mask = np.zeros((200, 300), np.uint8)
+    cv2.circle(image, (230, 60), 60, (200, 235, 255), -1)  # the sun's glow, blue clipped: blue - red 55
+    cv2.circle(mask, (230, 60), 60, 255, -1)
+    image[100:200, 60:100] = (150, 170, 230)  # the tower's shade, clipped in no channel: blue - red 80
+    image[90:100, 0:160] = (220, 250, 255)  # a blade, clipped in blue: blue - red 35
+    mask[90:200, 60:100] = 255
+    mask[90:100, 0:160] = 255
+    glow, blade = mask.copy(), np.zeros_like(mask)
+    glow[90:, :160] = 0
+    blade[90:100, 0:160] = 255
+    fixed = filters.remove_clipped_glow(image, mask, 20, 0.2)
+    cast = filters.remove_clipped_glow(image, mask, 20, 0.2, 60)
+    assert not fixed[blade > 0].any() and not fixed[glow > 0].any()  # the fixed bound: both gone
+    assert cast[blade > 0].all() and not cast[glow > 0].any()  # the raised bound: the glow only
+    assert cast[150, 80] == 255  # the shade stays
+    neutral = filters.remove_clipped_glow(image, mask, 20, 0.2, 90)  # the cast under the reference: as fixed
+    assert np.array_equal(neutral, fixed)
+
+
 def test_the_sim_segmentation_is_the_cv2_chains(images):
     """The whole of segment() with sim.yaml, against the same steps composed from the references (with
     the bounds the image's noise estimate sets: the random-noise images are refused or loosened)."""

@@ -60,8 +60,11 @@ std::vector<int> channelHistogram(const cv::Mat& image, int channel);
 // above `max_excess`, within the mask: the over-exposed glow of the sky round the sun, grey in
 // colour though bluer than it reads. Returns the mask without those pixels when they are more than
 // `min_fraction` of the mask's pixels (a well exposed frame has a few along the blades' edges, and
-// they belong there), else the mask as it is (a copy).
-cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction);
+// they belong there), else the mask as it is (a copy). With `cast_reference` < 255, when the median
+// blue minus red of the mask's pixels clipped in no channel (the turbine's shade) is above it, the
+// light is bluer than the configuration's: `max_excess` rises by the difference.
+cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction,
+                          int cast_reference = 255);
 
 // The mask without its 8-connected pieces of fewer than `min_area` pixels (what
 // cv::connectedComponentsWithStats and the areas gave; its statistics were most of its time).

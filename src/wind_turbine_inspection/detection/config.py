@@ -58,6 +58,9 @@ class SegmentationConfig:
     min_component_px: int = 40  # connected components smaller than this are dropped
     clipped_blue_excess: int = 255  # where blue is clipped (>= 250), blue minus red above this is sky; 255 = off
     clipped_min_fraction: float = 0.2  # ... when such pixels are at least this fraction of the mask
+    # ... and the bound rises by how much the median blue minus red of the mask's unclipped pixels (the
+    # turbine's shade) exceeds this: a bluer light (white balance); 255 = off
+    clipped_cast_reference: int = 255
     max_blue_excess: int = 255  # blue minus red (8-bit, after presmooth) above this is sky or cloud; 255 = off
     max_texture: float = 0.0  # neighbour grey step (mean over texture_px along a line) above this is texture; 0 = off
     texture_px: int = 3
@@ -90,6 +93,7 @@ class SegmentationConfig:
         require(0 <= self.solid_px <= 16, "solid_px", "must be within 0..16")
         require(0 < self.solid_fraction <= 1, "solid_fraction", "must be in (0, 1]")
         require(0 <= self.clipped_blue_excess <= 255, "clipped_blue_excess", "must be within 0..255")
+        require(-255 <= self.clipped_cast_reference <= 255, "clipped_cast_reference", "must be within -255..255")
         require(0 <= self.max_blue_excess <= 255, "max_blue_excess", "must be within 0..255")
         require(self.max_texture >= 0, "max_texture", "must be >= 0")
         require(self.fill_holes_px >= 0, "fill_holes_px", "must be >= 0")

@@ -172,8 +172,11 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
         # where the blue channel is clipped its colour is lost: the glow of the sky around the sun,
         # over-exposed, turns grey in b* though it is bluer than it reads; a clipped white turbine
         # clips red as much as blue. Only a glow that took much of the mask goes: a well exposed frame
-        # has a few such pixels along the blades' edges, and they belong there. (C++, one pass.)
-        mask = _filters.remove_clipped_glow(rgb, mask, config.clipped_blue_excess, config.clipped_min_fraction)
+        # has a few such pixels along the blades' edges, and they belong there. Under a bluer light
+        # the white blades clip in blue before red, so the bound rises with the turbine's own cast
+        # (clipped_cast_reference). (C++.)
+        mask = _filters.remove_clipped_glow(rgb, mask, config.clipped_blue_excess, config.clipped_min_fraction,
+                                            config.clipped_cast_reference)
     # The two tests below decide which pixels may seed the turbine (the core); the colour mask keeps
     # the outline, so a blade's edge pixels, mixed with the sky, stay where they touch the core.
     # Clouds and haze are white lit by the blue sky: grey in saturation, but bluer than the turbine
