@@ -27,6 +27,8 @@ The per-pixel filters of the simulator's path (the box filter with the HSV thres
 test, the texture test, the speckle filter) are C++ (src/detection/segmentation_filters.cpp): as
 chains of cv2 calls they were nearly half of a detection's time, mostly memory traffic. They give
 the cv2 chains' masks bit for bit (test_segmentation_filters.py holds those chains as references).
+So does the outdoor path's box filter and L*a*b* channel (`lab_channel`: OpenCV's own conversion of
+every 8-bit colour, tabled once per process), with the glow test and the removal of small pieces.
 """
 
 from __future__ import annotations
