@@ -275,10 +275,12 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
   });
 }
 
-void labChannel(const cv::Mat& rgb, int presmooth, int channel, cv::Mat& plane, std::vector<int>& histogram,
-                std::vector<int>& lightness_histogram) {
+void labChannel(const cv::Mat& rgb, int presmooth, int channel, const cv::Mat& ignore, cv::Mat& plane,
+                std::vector<int>& histogram, std::vector<int>& lightness_histogram) {
   requireRgb(rgb, "labChannel");
   if (channel < 0 || channel > 2) throw std::invalid_argument("labChannel: the channel is 0, 1 or 2");
+  if (!ignore.empty() && (ignore.type() != CV_8U || ignore.size() != rgb.size()))
+    throw std::invalid_argument("labChannel: expected the pixels to ignore as a uint8 mask of the image's size");
   const bool smooth = presmooth > 1;
   const int window = smooth ? presmooth * presmooth : 1;
   if (smooth && window > kSmallBoxMax) throw std::invalid_argument("labChannel: presmooth is at most 16 px");
@@ -310,12 +312,14 @@ void labChannel(const cv::Mat& rgb, int presmooth, int channel, cv::Mat& plane, 
     int* __restrict counts = partial.data();
     int* __restrict lightness_counts = partial_lightness.data();
     const int cols = rgb.cols;
+    const uint8_t* __restrict ignored = ignore.empty() ? nullptr : ignore.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) {
       const uint16_t both = looked_up[colour[x]];
       const uint8_t value = static_cast<uint8_t>(both >> 8);
       out[x] = value;
-      ++counts[(x & 3) << 8 | value];
-      ++lightness_counts[(x & 3) << 8 | (both & 0xff)];
+      const int counted = ignored == nullptr || ignored[x] == 0;  // (0: counted nowhere)
+      counts[(x & 3) << 8 | value] += counted;
+      lightness_counts[(x & 3) << 8 | (both & 0xff)] += counted;
     }
   }
   histogram.assign(256, 0);

@@ -10,6 +10,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -31,11 +32,12 @@ py::tuple hsvInRange(const ByteArray& rgb, int presmooth, const std::array<int, 
   return py::make_tuple(toArray(mask), neutral.empty() ? py::object(py::none()) : py::object(toArray(neutral)));
 }
 
-py::tuple labChannel(const ByteArray& rgb, int presmooth, int channel) {
+py::tuple labChannel(const ByteArray& rgb, int presmooth, int channel, const std::optional<ByteArray>& ignore) {
   const cv::Mat image = borrowRgb(rgb, "rgb");
+  const cv::Mat ignored = ignore ? borrowMask(*ignore, "ignore") : cv::Mat();
   cv::Mat plane;
   std::vector<int> histogram, lightness;
-  detection::labChannel(image, presmooth, channel, plane, histogram, lightness);
+  detection::labChannel(image, presmooth, channel, ignored, plane, histogram, lightness);
   return py::make_tuple(toArray(plane), py::array_t<int>(static_cast<py::ssize_t>(histogram.size()), histogram.data()),
                         py::array_t<int>(static_cast<py::ssize_t>(lightness.size()), lightness.data()));
 }
@@ -86,7 +88,9 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         py::arg("max_blue_excess"),
         "(mask, neutral or None): HSV thresholds after a box filter; neutral: blue - red <= max_blue_excess.");
   m.def("lab_channel", &labChannel, py::arg("rgb"), py::arg("presmooth"), py::arg("channel"),
-        "(plane, histogram, L's histogram): one channel of cv2.COLOR_RGB2Lab after a box filter, looked up.");
+        py::arg("ignore") = py::none(),
+        "(plane, histogram, L's histogram): one channel of cv2.COLOR_RGB2Lab after a box filter, looked up; "
+        "the pixels set in `ignore` are left out of the histograms.");
   m.def("smooth_pixels", &smoothPixels, py::arg("rgb"), py::arg("size"), py::arg("max_step"),
         "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
   m.def("smooth_pixels_where", &smoothPixelsWhere, py::arg("rgb"), py::arg("where"), py::arg("size"),

@@ -34,8 +34,9 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
 // cv::blur then cv::cvtColor give it (looked up in a table OpenCV made, once per process: 32 MB a
 // channel with L), with its histogram and the histogram of L (channel 0), the two Otsu's threshold and the
 // lightness rule read. (segmentation.segment's outdoor path: one channel is all its bounds test.)
-void labChannel(const cv::Mat& rgb, int presmooth, int channel, cv::Mat& plane, std::vector<int>& histogram,
-                std::vector<int>& lightness_histogram);
+// The pixels set in `ignore` (empty: none) are left out of both histograms.
+void labChannel(const cv::Mat& rgb, int presmooth, int channel, const cv::Mat& ignore, cv::Mat& plane,
+                std::vector<int>& histogram, std::vector<int>& lightness_histogram);
 
 // 255 where the grey level (cv::COLOR_RGB2GRAY) changes little between neighbours: in one of four
 // directions (along the row, the column, either diagonal) the mean absolute difference of adjacent

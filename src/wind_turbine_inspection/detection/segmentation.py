@@ -75,14 +75,51 @@ def otsu_of_histogram(hist: np.ndarray) -> Tuple[float, float]:
     return float(k), float(mean_high[k] - mean_low[k])
 
 
-def thresholds_for(converted: np.ndarray, config: SegmentationConfig) -> Optional[Tuple[np.ndarray, np.ndarray]]:
-    """(low, high) channel bounds for this image, or None when the automatic threshold finds no object."""
+def thresholds_for(converted: np.ndarray, config: SegmentationConfig,
+                   ignore: Optional[np.ndarray] = None) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+    """(low, high) channel bounds for this image, or None when the automatic threshold finds no object.
+    `ignore` (a mask): pixels left out of Otsu's histograms."""
     if config.thresholds != "otsu":
         return np.array(config.low, dtype=np.int32), np.array(config.high, dtype=np.int32)
-    # the histograms straight from the converted image (C++; extracting the channel first and
-    # cv2.calcHist cost 0.8 ms a photo)
-    lightness = _filters.channel_histogram(converted, 0) if config.otsu_separation_lightness > 0 else None
-    return otsu_bounds(_filters.channel_histogram(converted, config.otsu_channel), lightness, config)
+
+    def histogram(channel):
+        if ignore is None:
+            # straight from the converted image (C++; extracting the channel first and cv2.calcHist
+            # cost 0.8 ms a photo)
+            return _filters.channel_histogram(converted, channel)
+        return cv2.calcHist([converted], [channel], cv2.bitwise_not(ignore), [256], [0, 256]).ravel()
+
+    lightness = histogram(0) if config.otsu_separation_lightness > 0 else None
+    return otsu_bounds(histogram(config.otsu_channel), lightness, config)
+
+
+def border_fill(rgb: np.ndarray, max_level: int, grow_px: int, min_piece_px: int = 64) -> Optional[np.ndarray]:
+    """The fill of a rotated, shifted or shrunk image (cv2.warpAffine's black border, black bars), as a
+    mask, or None when there is none: the pieces of pixels no brighter than `max_level` in any channel
+    that touch the image border (at least `min_piece_px` each), grown by `grow_px` over the blend of
+    fill and image along their edge.
+
+    Black is as neutral in b* as the white turbine, so outdoors the fill passed Otsu's test, drew long
+    straight edges and pulled the threshold (the photos rotated 30 deg with a black border: three blades
+    66 %, scaled 0.6: 50.9 % detected). Daylight scenes have no such pieces at their border."""
+    if max_level < 0:
+        return None
+    border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
+    if not (border.max(axis=1) <= max_level).any():
+        return None
+    darkest = cv2.max(cv2.max(rgb[..., 0], rgb[..., 1]), rgb[..., 2])
+    dark = (darkest <= max_level).astype(np.uint8)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(dark, connectivity=8)
+    touching = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
+    touching = touching[(touching > 0) & (stats[touching, cv2.CC_STAT_AREA] >= min_piece_px)]
+    if not len(touching):
+        return None
+    chosen = np.zeros(count, np.uint8)
+    chosen[touching] = 255
+    fill = chosen[labels]
+    if grow_px > 0:
+        fill = cv2.dilate(fill, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * grow_px + 1,) * 2))
+    return fill
 
 
 def otsu_bounds(histogram: np.ndarray, lightness_histogram: Optional[np.ndarray],
@@ -144,6 +181,7 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
             # too noisy to tell a turbine from the clouds and the ground: nothing, rather than a guess
             return np.zeros(rgb.shape[:2], np.uint8)
         config = adapted_to_noise(config, sigma)
+    fill = border_fill(rgb, config.fill_max_level, config.fill_grow_px)
     if config.colour_space == "hsv" and config.thresholds == "fixed":
         # the box filter, the conversion and both thresholds in one pass (the same bits as below)
         mask, neutral = _filters.hsv_in_range(rgb, config.presmooth_px, tuple(int(x) for x in config.low),
@@ -151,7 +189,7 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     elif _otsu_on_one_lab_channel(config):
         # the box filter and that channel of the conversion in one pass, looked up (the same bits as
         # below; cv2.blur and the 8-bit conversion were a quarter of an outdoor detection)
-        plane, histogram, lightness = _filters.lab_channel(rgb, config.presmooth_px, config.otsu_channel)
+        plane, histogram, lightness = _filters.lab_channel(rgb, config.presmooth_px, config.otsu_channel, fill)
         bounds = otsu_bounds(histogram, lightness, config)
         if bounds is None:
             return np.zeros(rgb.shape[:2], np.uint8)
@@ -161,7 +199,7 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
     else:
         smoothed = cv2.blur(rgb, (config.presmooth_px, config.presmooth_px)) if config.presmooth_px > 1 else rgb
         converted = convert(smoothed, config.colour_space)
-        bounds = thresholds_for(converted, config)
+        bounds = thresholds_for(converted, config, fill)
         if bounds is None:
             return np.zeros(rgb.shape[:2], np.uint8)
         low, high = bounds
@@ -170,6 +208,8 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
         if config.max_blue_excess < 255:
             blue_excess = cv2.subtract(cv2.extractChannel(smoothed, 2), cv2.extractChannel(smoothed, 0))
             neutral = cv2.threshold(blue_excess, config.max_blue_excess, 255, cv2.THRESH_BINARY_INV)[1]
+    if fill is not None:
+        mask = cv2.bitwise_and(mask, cv2.bitwise_not(fill))
     if config.clipped_blue_excess < 255:
         # where the blue channel is clipped its colour is lost: the glow of the sky around the sun,
         # over-exposed, turns grey in b* though it is bluer than it reads; a clipped white turbine

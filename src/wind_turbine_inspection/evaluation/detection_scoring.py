@@ -128,8 +128,8 @@ class ImageTransform:
     towards white), defocus (Gaussian blur), sensor noise and JPEG compression, applied in that order.
 
     The image keeps its size; content moved outside is lost and the uncovered border is filled with
-    the reflected image (a constant border would add straight edges the detector could take for lines).
-    The noise is seeded by `seed`, so a transform gives the same image every run.
+    the reflected image (`border` "reflect"), or black ("black": cv2.warpAffine's default, as most
+    tools fill it). The noise is seeded by `seed`, so a transform gives the same image every run.
     """
 
     name: str
@@ -137,6 +137,7 @@ class ImageTransform:
     scale: float = 1.0
     shift_px: Tuple[float, float] = (0.0, 0.0)
     mirror: bool = False  # left-right
+    border: str = "reflect"  # the uncovered border: "reflect" or "black"
     resize: float = 1.0  # the output image's size, times the input's (a camera of another resolution)
     gain: float = 1.0  # exposure: pixel values times this, clipped
     gamma: float = 1.0  # out = 255 (in / 255) ** gamma
@@ -161,7 +162,9 @@ class ImageTransform:
         m = self.matrix(width, height)
         out = image
         if not np.allclose(m, [[1, 0, 0], [0, 1, 0]]):
-            out = cv2.warpAffine(image, m, (width, height), flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT_101)
+            border = {"reflect": cv2.BORDER_REFLECT_101, "black": cv2.BORDER_CONSTANT}[self.border]
+            out = cv2.warpAffine(image, m, (width, height), flags=cv2.INTER_LINEAR, borderMode=border,
+                                 borderValue=(0, 0, 0))
         if self.resize != 1.0:
             size = (max(1, int(round(width * self.resize))), max(1, int(round(height * self.resize))))
             out = cv2.resize(out, size, interpolation=cv2.INTER_AREA if self.resize < 1.0 else cv2.INTER_LINEAR)
@@ -233,6 +236,10 @@ def stress_transforms() -> List[ImageTransform]:
         ImageTransform("scale1.4", scale=1.4, shift_px=(0.0, -120.0)),
         ImageTransform("shift+", shift_px=(110.0, -200.0)),
         ImageTransform("mirror-rot60", rotation_deg=-60.0, scale=0.85, mirror=True),
+        ImageTransform("rotate+30-black", rotation_deg=30.0, border="black"),
+        ImageTransform("rotate-45-black", rotation_deg=-45.0, border="black"),
+        ImageTransform("scale0.6-black", scale=0.6, border="black"),
+        ImageTransform("shift-black", shift_px=(-80.0, -120.0), border="black"),
         ImageTransform("gain0.45", gain=0.45),
         ImageTransform("gain1.3", gain=1.3),
         ImageTransform("gain1.6", gain=1.6),
