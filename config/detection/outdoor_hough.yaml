@@ -22,9 +22,10 @@ segmentation:
   # a darker exposure brings the sky's b* nearer the turbine's: the photos at 0.45 of their exposure were
   # all refused with a fixed separation of 10 (bench/detect_real.py --transforms stress, 2026-12-23)
   otsu_separation_lightness: 140
-  # a rotated or shifted photo's black border (cv2.warpAffine's default) is left out: black is as
-  # neutral in b* as the turbine (rotated 30 deg, three blades 66 %; shrunk to 0.6, 50.9 % detected)
-  fill_max_level: 10
+  # a rotated or shifted photo's black or grey border (cv2.warpAffine's default, a letterbox) is left
+  # out: black and grey are as neutral in b* as the turbine (rotated 30 deg with a black border, three
+  # blades 66 %; shrunk to 0.6, 50.9 % detected)
+  fill_tolerance: 4
 lines:
   # the segments of the mask shrunk to half size (INTER_AREA smooths its stair-steps): all 10 sets
   # of bench/detect_real.py, LSD: hub 2.86 / 5.95 -> 2.65 / 5.18 px, three blades 98.7 -> 98.9 %,

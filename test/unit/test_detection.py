@@ -197,24 +197,31 @@ def test_without_the_texture_and_blueness_tests_gravel_and_clouds_pass():
     assert (segmentation.segment(image, config)[240:, :] > 0).mean() < 0.03
 
 
-def test_the_border_fill_is_what_touches_the_border_and_is_dark():
-    """border_fill: the black corners of a rotated image, grown over their blend with the image; not a
-    dark object inside the image, not a few dark pixels at the border."""
+def test_the_border_fill_is_the_borders_constant_colour():
+    """border_fill: the black or grey corners of a rotated image, grown over their blend with the
+    image; not a dark object inside the image, not a few dark pixels at the border, not clipped white,
+    not a sky's gradient."""
     from wind_turbine_inspection.detection import segmentation
 
-    image = np.full((120, 160, 3), (90, 150, 235), np.uint8)
+    sky = np.zeros((120, 160, 3), np.uint8)
+    sky[:] = (np.linspace(150, 230, 120)[:, None, None] * np.array([0.4, 0.65, 1.0])).astype(np.uint8)
+    # a smooth sky: its top row one colour, but the pixels near it are a gradient, not that colour
+    assert segmentation.border_fill(sky, 4, 3) is None
+    image = sky.copy()
     cv2.rectangle(image, (60, 40), (80, 60), (5, 5, 5), -1)  # dark, but inside
-    assert segmentation.border_fill(image, 10, 3) is None
     image[0, 0:4] = 0  # four dark pixels at the border: a speck, not a fill
-    assert segmentation.border_fill(image, 10, 3) is None
-    rotated = cv2.warpAffine(image, cv2.getRotationMatrix2D((79.5, 59.5), 30.0, 1.0), (160, 120))
-    fill = segmentation.border_fill(rotated, 10, 3)
-    assert fill is not None and fill[0, 0] == 255 and fill[119, 159] == 255
-    assert fill[60, 80] == 0 and fill[60, 70] == 0  # the centre, and the dark square, are not fill
-    black = (rotated.max(axis=2) == 0)
-    assert (fill[black & (np.arange(160)[None, :] < 20)] == 255).all()
-    grown = segmentation.border_fill(rotated, 10, 0)
-    assert fill.sum() > grown.sum()  # grown over the blend along the edge
+    assert segmentation.border_fill(image, 4, 3) is None
+    matrix = cv2.getRotationMatrix2D((79.5, 59.5), 30.0, 1.0)
+    for value in (0, 114):
+        rotated = cv2.warpAffine(image, matrix, (160, 120), borderMode=cv2.BORDER_CONSTANT, borderValue=(value,) * 3)
+        fill = segmentation.border_fill(rotated, 4, 3)
+        assert fill is not None and fill[0, 0] == 255 and fill[119, 159] == 255, value
+        assert fill[60, 80] == 0 and fill[50, 70] == 0, value  # the centre, and the dark square, are not fill
+        exact = (rotated == value).all(axis=2)
+        assert (fill[exact & (np.arange(160)[None, :] < 20)] == 255).all(), value
+        assert fill.sum() > segmentation.border_fill(rotated, 4, 0).sum()  # grown over the blend
+    white = cv2.warpAffine(image, matrix, (160, 120), borderMode=cv2.BORDER_CONSTANT, borderValue=(255, 255, 255))
+    assert segmentation.border_fill(white, 4, 3) is None  # clipped white is the glow test's
     assert segmentation.border_fill(rotated, -1, 3) is None  # off
 
 

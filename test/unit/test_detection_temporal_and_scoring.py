@@ -204,19 +204,21 @@ def test_photos_of_other_sizes_are_worked_at_the_tuned_width():
         assert np.isfinite(errors).all() and np.median(errors) <= 6.0 * factor, (factor, errors)
 
 
-def test_a_black_border_is_not_turbine():
-    """Rotated with cv2.warpAffine's black border (as most tools fill it): black is as neutral in b* as
-    the turbine, and it drew long straight edges and pulled Otsu's threshold until the fill was left
-    out of the mask and of the histograms."""
+def test_a_black_or_grey_border_is_not_turbine():
+    """Rotated with cv2.warpAffine's black border (as most tools fill it) or a letterbox's grey: both
+    are as neutral in b* as the turbine, and drew long straight edges and pulled Otsu's threshold until
+    the fill was left out of the mask and of the histograms."""
     config = load_detector_config("outdoor")
-    assert config.segmentation.fill_max_level >= 0
-    unfilled = dataclasses.replace(config, segmentation=dataclasses.replace(config.segmentation, fill_max_level=-1))
+    assert config.segmentation.fill_tolerance >= 0
+    unfilled = dataclasses.replace(config, segmentation=dataclasses.replace(config.segmentation, fill_tolerance=-1))
     detector, unfilled_detector = TurbineDetector(config), TurbineDetector(unfilled)
     rotated = ImageTransform("rotated", rotation_deg=30.0, border="black")
     errors, blades, blades_unfilled = [], 0, 0
-    for label, image in _photos(6):
+    for k, (label, image) in enumerate(_photos(6)):
         image, moved = rotated.apply(image, label)
         assert (image[0, 0] == 0).all()  # the corner is the fill
+        if k % 2:  # every second one with a letterbox's grey (114, as YOLO pads) in place of the black
+            image = _grey_fill(image, rotated, label)
         detection = detector.detect(image)
         score = score_detection(moved, detection.found, detection.hub_uv, detection.blade_angles_deg)
         errors.append(score.hub_error_px if score.detected else math.inf)
@@ -226,3 +228,9 @@ def test_a_black_border_is_not_turbine():
         blades_unfilled += other_score.blades_detected >= 3
     assert np.isfinite(errors).all() and np.median(errors) <= 6.0, errors
     assert blades >= len(errors) - 1 and blades_unfilled < blades
+
+
+def _grey_fill(image, transform, label):
+    """The transformed photo with its black fill painted grey (114, as YOLO's letterbox pads)."""
+    covered = transform.apply(np.full_like(image, 255), label)[0] > 0
+    return np.where(covered, image, np.uint8(114)).astype(np.uint8)

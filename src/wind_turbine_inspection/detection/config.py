@@ -61,10 +61,11 @@ class SegmentationConfig:
     # ... and the bound rises by how much the median blue minus red of the mask's unclipped pixels (the
     # turbine's shade) exceeds this: a bluer light (white balance); 255 = off
     clipped_cast_reference: int = 255
-    # the fill of a rotated, shifted or shrunk image (cv2.warpAffine's black): pixels no brighter than
-    # this in any channel, in pieces touching the image border, grown by fill_grow_px, are left out of
-    # the mask and of Otsu's histograms (black is neutral in b*, as the turbine is); -1 = off
-    fill_max_level: int = -1
+    # the fill of a rotated, shifted or shrunk image (cv2.warpAffine's black, a letterbox's grey): the
+    # pixels within this of the border's commonest colour (not white), in pieces touching the image
+    # border, grown by fill_grow_px, are left out of the mask and of Otsu's histograms (black and grey
+    # are neutral in b*, as the turbine is); -1 = off
+    fill_tolerance: int = -1
     fill_grow_px: int = 3
     max_blue_excess: int = 255  # blue minus red (8-bit, after presmooth) above this is sky or cloud; 255 = off
     max_texture: float = 0.0  # neighbour grey step (mean over texture_px along a line) above this is texture; 0 = off
@@ -98,7 +99,7 @@ class SegmentationConfig:
         require(0 <= self.solid_px <= 16, "solid_px", "must be within 0..16")
         require(0 < self.solid_fraction <= 1, "solid_fraction", "must be in (0, 1]")
         require(0 <= self.clipped_blue_excess <= 255, "clipped_blue_excess", "must be within 0..255")
-        require(-1 <= self.fill_max_level <= 254, "fill_max_level", "must be within -1..254 (-1 = off)")
+        require(-1 <= self.fill_tolerance <= 64, "fill_tolerance", "must be within -1..64 (-1 = off)")
         require(0 <= self.fill_grow_px <= 32, "fill_grow_px", "must be within 0..32")
         require(-255 <= self.clipped_cast_reference <= 255, "clipped_cast_reference", "must be within -255..255")
         require(0 <= self.max_blue_excess <= 255, "max_blue_excess", "must be within 0..255")

@@ -93,25 +93,40 @@ def thresholds_for(converted: np.ndarray, config: SegmentationConfig,
     return otsu_bounds(histogram(config.otsu_channel), lightness, config)
 
 
-def border_fill(rgb: np.ndarray, max_level: int, grow_px: int, min_piece_px: int = 64) -> Optional[np.ndarray]:
-    """The fill of a rotated, shifted or shrunk image (cv2.warpAffine's black border, black bars), as a
-    mask, or None when there is none: the pieces of pixels no brighter than `max_level` in any channel
-    that touch the image border (at least `min_piece_px` each), grown by `grow_px` over the blend of
-    fill and image along their edge.
+def border_fill(rgb: np.ndarray, tolerance: int, grow_px: int, min_share: float = 0.03, min_piece_px: int = 64,
+                min_exact_share: float = 0.8) -> Optional[np.ndarray]:
+    """The fill of a rotated, shifted or shrunk image (cv2.warpAffine's black border, a letterbox's
+    grey), as a mask, or None when there is none: the pieces of pixels within `tolerance` of the
+    border's commonest colour, in every channel, that touch the image border (at least `min_piece_px`
+    each, `min_exact_share` of them that colour exactly), grown by `grow_px` over the blend of fill and
+    image along their edge. That colour must hold at least `min_share` of the border's pixels, and is
+    never white (>= 250 in every channel: that is clipped sky or a clipped turbine, and stays the glow
+    test's business).
 
-    Black is as neutral in b* as the white turbine, so outdoors the fill passed Otsu's test, drew long
-    straight edges and pulled the threshold (the photos rotated 30 deg with a black border: three blades
-    66 %, scaled 0.6: 50.9 % detected). Daylight scenes have no such pieces at their border."""
-    if max_level < 0:
+    Black and grey are as neutral in b* as the white turbine, so outdoors the fill passed Otsu's test,
+    drew long straight edges and pulled the threshold (the photos rotated 30 deg with a black border:
+    three blades 66 %, shrunk to 0.6: 50.9 % detected)."""
+    if tolerance < 0:
         return None
-    border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
-    if not (border.max(axis=1) <= max_level).any():
+    border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]]).astype(np.int32)
+    codes = border[:, 0] << 16 | border[:, 1] << 8 | border[:, 2]
+    values, counts = np.unique(codes, return_counts=True)
+    k = int(np.argmax(counts))
+    colour = np.array([values[k] >> 16, (values[k] >> 8) & 255, values[k] & 255])
+    if counts[k] < min_share * len(codes) or colour.min() >= 250:
         return None
-    darkest = cv2.max(cv2.max(rgb[..., 0], rgb[..., 1]), rgb[..., 2])
-    dark = (darkest <= max_level).astype(np.uint8)
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(dark, connectivity=8)
+    low = tuple(int(c) for c in np.clip(colour - tolerance, 0, 255))
+    high = tuple(int(c) for c in np.clip(colour + tolerance, 0, 255))
+    near = cv2.inRange(rgb, low, high)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(near, connectivity=8)
     touching = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
-    touching = touching[(touching > 0) & (stats[touching, cv2.CC_STAT_AREA] >= min_piece_px)]
+    area = stats[:, cv2.CC_STAT_AREA]
+    # a fill is that colour exactly, but for its blend and compression noise along the edge; a smooth
+    # sky within the tolerance of one of its colours is a gradient, that colour on a few of its pixels
+    exact = np.bincount(labels[cv2.inRange(rgb, tuple(int(c) for c in colour), tuple(int(c) for c in colour)) > 0],
+                        minlength=count)
+    touching = touching[(touching > 0) & (area[touching] >= min_piece_px)
+                        & (exact[touching] >= min_exact_share * area[touching])]
     if not len(touching):
         return None
     chosen = np.zeros(count, np.uint8)
@@ -181,7 +196,7 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
             # too noisy to tell a turbine from the clouds and the ground: nothing, rather than a guess
             return np.zeros(rgb.shape[:2], np.uint8)
         config = adapted_to_noise(config, sigma)
-    fill = border_fill(rgb, config.fill_max_level, config.fill_grow_px)
+    fill = border_fill(rgb, config.fill_tolerance, config.fill_grow_px)
     if config.colour_space == "hsv" and config.thresholds == "fixed":
         # the box filter, the conversion and both thresholds in one pass (the same bits as below)
         mask, neutral = _filters.hsv_in_range(rgb, config.presmooth_px, tuple(int(x) for x in config.low),

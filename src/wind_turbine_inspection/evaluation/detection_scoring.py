@@ -128,8 +128,9 @@ class ImageTransform:
     towards white), defocus (Gaussian blur), sensor noise and JPEG compression, applied in that order.
 
     The image keeps its size; content moved outside is lost and the uncovered border is filled with
-    the reflected image (`border` "reflect"), or black ("black": cv2.warpAffine's default, as most
-    tools fill it). The noise is seeded by `seed`, so a transform gives the same image every run.
+    the reflected image (`border` "reflect"), black ("black": cv2.warpAffine's default, as most tools
+    fill it) or grey ("grey": 114, as YOLO's letterbox pads). The noise is seeded by `seed`, so a
+    transform gives the same image every run.
     """
 
     name: str
@@ -137,7 +138,7 @@ class ImageTransform:
     scale: float = 1.0
     shift_px: Tuple[float, float] = (0.0, 0.0)
     mirror: bool = False  # left-right
-    border: str = "reflect"  # the uncovered border: "reflect" or "black"
+    border: str = "reflect"  # the uncovered border: "reflect", "black" or "grey"
     resize: float = 1.0  # the output image's size, times the input's (a camera of another resolution)
     gain: float = 1.0  # exposure: pixel values times this, clipped
     gamma: float = 1.0  # out = 255 (in / 255) ** gamma
@@ -147,6 +148,10 @@ class ImageTransform:
     noise_sigma: float = 0.0  # grey levels, Gaussian, per channel
     jpeg_quality: int = 0  # 0: none
     seed: int = 0
+
+    def __post_init__(self):
+        if self.border not in ("reflect", "black", "grey"):
+            raise ValueError(f"ImageTransform {self.name}: border must be reflect, black or grey, not {self.border!r}")
 
     def matrix(self, width: int, height: int) -> np.ndarray:
         centre = ((width - 1) / 2.0, (height - 1) / 2.0)
@@ -162,9 +167,10 @@ class ImageTransform:
         m = self.matrix(width, height)
         out = image
         if not np.allclose(m, [[1, 0, 0], [0, 1, 0]]):
-            border = {"reflect": cv2.BORDER_REFLECT_101, "black": cv2.BORDER_CONSTANT}[self.border]
+            border = cv2.BORDER_REFLECT_101 if self.border == "reflect" else cv2.BORDER_CONSTANT
+            fill = (114, 114, 114) if self.border == "grey" else (0, 0, 0)
             out = cv2.warpAffine(image, m, (width, height), flags=cv2.INTER_LINEAR, borderMode=border,
-                                 borderValue=(0, 0, 0))
+                                 borderValue=fill)
         if self.resize != 1.0:
             size = (max(1, int(round(width * self.resize))), max(1, int(round(height * self.resize))))
             out = cv2.resize(out, size, interpolation=cv2.INTER_AREA if self.resize < 1.0 else cv2.INTER_LINEAR)
@@ -240,6 +246,7 @@ def stress_transforms() -> List[ImageTransform]:
         ImageTransform("rotate-45-black", rotation_deg=-45.0, border="black"),
         ImageTransform("scale0.6-black", scale=0.6, border="black"),
         ImageTransform("shift-black", shift_px=(-80.0, -120.0), border="black"),
+        ImageTransform("rotate-20-grey", rotation_deg=-20.0, border="grey"),
         ImageTransform("gain0.45", gain=0.45),
         ImageTransform("gain1.3", gain=1.3),
         ImageTransform("gain1.6", gain=1.6),
