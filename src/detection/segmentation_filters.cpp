@@ -444,9 +444,9 @@ cv::Mat smoothPixelsWhere(const cv::Mat& rgb, const cv::Mat& where, int size, do
   if (largest < 0) return smooth;
   cv::Mat gray;
   cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
-  // Window i of direction k at (y, x) is image pixel (y + dy[k] * (i - before), x + dx[k] * (i - before))
-  // (the anti-diagonal's x runs backwards: x + (size - 1 - i) - before), the step there the absolute
-  // difference to its neighbour (-sy[k], -sx[k]), as smoothPixels sums them.
+  // Window i of direction k at (y, x) is image pixel (y + window_y[k] (i - before), x + window_x[k]
+  // (i - before)) (the anti-diagonal's x runs backwards: x + (size - 1 - i) - before), the step there
+  // the absolute difference to its neighbour (-step_y[k], -step_x[k]) away, as smoothPixels sums them.
   const int step_y[] = {0, 1, 1, 1}, step_x[] = {1, 0, 1, -1};
   const int window_y[] = {0, 1, 1, 1}, window_x[] = {1, 0, 1, -1};
   auto reflect = [](int p, int length) { return cv::borderInterpolate(p, length, cv::BORDER_REFLECT_101); };
