@@ -72,7 +72,13 @@ class TestBagReplay(unittest.TestCase):
         self.assertTrue(np.all(np.diff(stamps) > 0), "image stamps do not increase")
         rate = 1.0 / np.median(np.diff(stamps))
         self.assertAlmostEqual(rate, rospy.get_param("~camera_rate"), delta=0.5)
-        for image in images:
+        # the camera_info subscription may connect a frame or two after the image's: from the first info
+        # received on, every image has its own
+        self.assertTrue(infos, "no camera_info arrived")
+        first_info = min(infos)
+        early = [m for m in images if m.header.stamp < first_info]
+        self.assertLessEqual(len(early), 5, f"{len(early)} images before the first camera_info")
+        for image in images[len(early):]:
             info = infos.get(image.header.stamp)
             self.assertIsNotNone(info, f"no camera_info stamped {image.header.stamp.to_sec():.3f}")
             self.assertEqual((info.width, info.height), (image.width, image.height))
