@@ -247,6 +247,24 @@ def test_the_lab_channel_is_opencvs(images, presmooth, channel):
         filters.lab_channel(images[0], 3, 3)
 
 
+def test_the_lab_channels_ignored_pixels_leave_the_histograms_only(images):
+    """lab_channel's `ignore` (the border fill): those pixels are counted in neither histogram, and
+    the plane is the same."""
+    image = images[0]
+    rng = np.random.default_rng(9)
+    ignore = np.where(rng.random(image.shape[:2]) < 0.3, 255, 0).astype(np.uint8)
+    plane, histogram, lightness = filters.lab_channel(image, 3, 2)
+    kept_plane, kept, kept_lightness = filters.lab_channel(image, 3, 2, ignore)
+    lab = cv2.cvtColor(cv2.blur(image, (3, 3)), cv2.COLOR_RGB2LAB)
+    counted = ignore == 0
+    assert np.array_equal(kept_plane, plane)
+    assert np.array_equal(kept, np.bincount(lab[..., 2][counted], minlength=256))
+    assert np.array_equal(kept_lightness, np.bincount(lab[..., 0][counted], minlength=256))
+    assert kept.sum() < histogram.sum()
+    with pytest.raises(ValueError, match="image's size"):
+        filters.lab_channel(image, 3, 2, ignore[1:])
+
+
 def test_the_outdoor_segmentation_is_the_same_on_both_paths(images):
     """segment() with outdoor.yaml (one channel looked up) gives the mask of the whole conversion."""
     outdoor = load_detector_config("outdoor").segmentation
