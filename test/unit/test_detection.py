@@ -222,6 +222,8 @@ def test_the_border_fill_is_the_borders_constant_colour():
         assert fill.sum() > segmentation.border_fill(rotated, 4, 0).sum()  # grown over the blend
     white = cv2.warpAffine(image, matrix, (160, 120), borderMode=cv2.BORDER_CONSTANT, borderValue=(255, 255, 255))
     assert segmentation.border_fill(white, 4, 3) is None  # clipped white is the glow test's
+    flat = np.full((120, 160, 3), (90, 150, 235), np.uint8)  # a flat (drawn) sky: blue, not a fill
+    assert segmentation.border_fill(flat, 4, 3) is None
     assert segmentation.border_fill(rotated, -1, 3) is None  # off
 
 

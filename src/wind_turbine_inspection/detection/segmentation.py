@@ -99,9 +99,9 @@ def border_fill(rgb: np.ndarray, tolerance: int, grow_px: int, min_share: float 
     grey), as a mask, or None when there is none: the pieces of pixels within `tolerance` of the
     border's commonest colour, in every channel, that touch the image border (at least `min_piece_px`
     each, `min_exact_share` of them that colour exactly), grown by `grow_px` over the blend of fill and
-    image along their edge. That colour must hold at least `min_share` of the border's pixels, and is
-    never white (>= 250 in every channel: that is clipped sky or a clipped turbine, and stays the glow
-    test's business).
+    image along their edge. That colour must hold at least `min_share` of the border's pixels and be a
+    neutral grey (channels within 8 levels), never white (>= 250 in every channel: that is clipped
+    sky or a clipped turbine, and stays the glow test's business): a flat blue sky is not a fill.
 
     Black and grey are as neutral in b* as the white turbine, so outdoors the fill passed Otsu's test,
     drew long straight edges and pulled the threshold (the photos rotated 30 deg with a black border:
@@ -113,7 +113,9 @@ def border_fill(rgb: np.ndarray, tolerance: int, grow_px: int, min_share: float 
     values, counts = np.unique(codes, return_counts=True)
     k = int(np.argmax(counts))
     colour = np.array([values[k] >> 16, (values[k] >> 8) & 255, values[k] & 255])
-    if counts[k] < min_share * len(codes) or colour.min() >= 250:
+    # a fill is a neutral grey (black, a letterbox's 114 or 128), never white: a flat sky or clipped
+    # white at the border is the scene
+    if counts[k] < min_share * len(codes) or colour.min() >= 250 or colour.max() - colour.min() > 8:
         return None
     low = tuple(int(c) for c in np.clip(colour - tolerance, 0, 255))
     high = tuple(int(c) for c in np.clip(colour + tolerance, 0, 255))
