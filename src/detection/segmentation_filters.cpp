@@ -604,6 +604,11 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
   if (mask.type() != CV_8U || mask.size() != rgb.size())
     throw std::invalid_argument("removeClippedGlow: expected a uint8 mask of the image's size");
   constexpr int kClipped = 250;
+  // glow: blue clipped, and blue - red (saturated at 0) above the bound
+  auto glow = [](const uint8_t* pixel, int bound) {
+    const int red = pixel[0], blue = pixel[2];
+    return (blue >= kClipped) & (std::max(blue - red, 0) > bound);
+  };
   // how many of the mask's pixels are glow with this bound, and how many pixels the mask has (its
   // set pixels only, eight unset ones at a time past)
   auto count = [&](int bound, long& glowing, long& masked) {
@@ -612,8 +617,7 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
       const uint8_t* in = rgb.ptr<uint8_t>(y);
       const uint8_t* inside = mask.ptr<uint8_t>(y);
       for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
-        const int red = in[3 * x], blue = in[3 * x + 2];
-        glowing += (blue >= kClipped) & (std::max(blue - red, 0) > bound);
+        glowing += glow(in + 3 * x, bound);
         ++masked;
       }
     }
@@ -656,8 +660,7 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
     const uint8_t* in = rgb.ptr<uint8_t>(y);
     uint8_t* out = kept.ptr<uint8_t>(y);
     for (int x = 0; x < rgb.cols; ++x) {
-      const int red = in[3 * x], blue = in[3 * x + 2];
-      if (out[x] && blue >= kClipped && std::max(blue - red, 0) > bound) out[x] = 0;
+      if (out[x] && glow(in + 3 * x, bound)) out[x] = 0;
     }
   }
   return kept;
