@@ -249,6 +249,9 @@ def stress_transforms() -> List[ImageTransform]:
         ImageTransform("rotate-20-grey", rotation_deg=-20.0, border="grey"),
         ImageTransform("gain0.45", gain=0.45),
         ImageTransform("gain1.3", gain=1.3),
+        # 1.4 and 1.5: the steps to 1.6, where the sky round the sun clips to the turbine's white
+        ImageTransform("gain1.4", gain=1.4),
+        ImageTransform("gain1.5", gain=1.5),
         ImageTransform("gain1.6", gain=1.6),
         ImageTransform("gain0.3-rot-30", gain=0.3, rotation_deg=-30.0),
         ImageTransform("gamma0.6", gamma=0.6),
