@@ -19,6 +19,9 @@ segmentation:
   # the turbine's shade reads blue - red 59-61 in the photos; a bluer light (white balance R x 0.88,
   # B x 1.12) clips the white blades in blue, which read as glow: three blades 54.7 -> 100 % there
   clipped_cast_reference: 60
+  # a brighter exposure clips the turbine's bluish shade in blue too (the tower read as glow): the
+  # blue-clipped pixels split by green minus red instead, unless green clips in over 30 % of them
+  clipped_split_max_green_share: 0.3
   # a darker exposure brings the sky's b* nearer the turbine's: the photos at 0.45 of their exposure were
   # all refused with a fixed separation of 10 (bench/detect_real.py --transforms stress, 2026-12-23)
   otsu_separation_lightness: 140

@@ -203,6 +203,39 @@ const std::vector<uint16_t>& labTable(int channel) {
   return tables[channel];
 }
 
+constexpr int kClipped = 250;  // a channel this bright has lost its level (the glow rule's "clipped")
+
+// removeClippedGlow's split of the mask's blue-clipped pixels by green minus red (the sky's hue where
+// its blue is lost): the side above Otsu's threshold cleared from `mask`. False, the mask untouched,
+// when there are none or more than `max_green_share` of them have green clipped as well (then green
+// minus red is the turbine's grey and the glow's alike: exposure 1.5 x, three blades 64 -> 26 %).
+bool splitClippedByHue(const cv::Mat& rgb, cv::Mat& mask, double max_green_share) {
+  std::vector<uint8_t> hue;
+  long green_clipped = 0;
+  for (int y = 0; y < rgb.rows; ++y) {
+    const uint8_t* in = rgb.ptr<uint8_t>(y);
+    const uint8_t* inside = mask.ptr<uint8_t>(y);
+    for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
+      const uint8_t* pixel = in + 3 * x;
+      if (pixel[2] < kClipped) continue;
+      hue.push_back(static_cast<uint8_t>(std::max(pixel[1] - pixel[0], 0)));
+      green_clipped += pixel[1] >= kClipped;
+    }
+  }
+  if (hue.empty() || green_clipped > max_green_share * static_cast<double>(hue.size())) return false;
+  cv::Mat values(1, static_cast<int>(hue.size()), CV_8U, hue.data()), unused;
+  const int threshold = static_cast<int>(cv::threshold(values, unused, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU));
+  for (int y = 0; y < rgb.rows; ++y) {
+    const uint8_t* in = rgb.ptr<uint8_t>(y);
+    uint8_t* out = mask.ptr<uint8_t>(y);
+    for (int x = nextSet(out, 0, rgb.cols); x < rgb.cols; x = nextSet(out, x + 1, rgb.cols)) {
+      const uint8_t* pixel = in + 3 * x;
+      if (pixel[2] >= kClipped && std::max(pixel[1] - pixel[0], 0) > threshold) out[x] = 0;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low, const std::array<int, 3>& high,
@@ -599,11 +632,10 @@ std::vector<int> channelHistogram(const cv::Mat& image, int channel) {
 }
 
 cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction,
-                          int cast_reference) {
+                          int cast_reference, double split_max_green_share) {
   requireRgb(rgb, "removeClippedGlow");
   if (mask.type() != CV_8U || mask.size() != rgb.size())
     throw std::invalid_argument("removeClippedGlow: expected a uint8 mask of the image's size");
-  constexpr int kClipped = 250;
   // glow: blue clipped, and blue - red (saturated at 0) above the bound
   auto glow = [](const uint8_t* pixel, int bound) {
     const int red = pixel[0], blue = pixel[2];
@@ -656,6 +688,7 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
       }
     }
   }
+  if (split_max_green_share > 0.0 && splitClippedByHue(rgb, kept, split_max_green_share)) return kept;
   for (int y = 0; y < rgb.rows; ++y) {
     const uint8_t* in = rgb.ptr<uint8_t>(y);
     uint8_t* out = kept.ptr<uint8_t>(y);

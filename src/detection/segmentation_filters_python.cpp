@@ -60,9 +60,9 @@ py::array_t<int> channelHistogram(const ByteArray& image, int channel) {
 }
 
 py::array_t<uint8_t> removeClippedGlow(const ByteArray& rgb, const ByteArray& mask, int max_excess,
-                                       double min_fraction, int cast_reference) {
+                                       double min_fraction, int cast_reference, double split_max_green_share) {
   return toArray(detection::removeClippedGlow(borrowRgb(rgb, "rgb"), borrowMask(mask, "mask"), max_excess, min_fraction,
-                                              cast_reference));
+                                              cast_reference, split_max_green_share));
 }
 
 py::array_t<uint8_t> removeSmallComponents(const ByteArray& mask, int min_area) {
@@ -100,8 +100,9 @@ PYBIND11_MODULE(_segmentation_filters, m) {
   m.def("channel_histogram", &channelHistogram, py::arg("image"), py::arg("channel"),
         "How many pixels of an H x W x 3 uint8 image take each level (256 counts) in the channel.");
   m.def("remove_clipped_glow", &removeClippedGlow, py::arg("rgb"), py::arg("mask"), py::arg("max_excess"),
-        py::arg("min_fraction"), py::arg("cast_reference") = 255,
-        "The mask without the clipped blue glow when it is more than min_fraction of it (the bound raised by a blue cast).");
+        py::arg("min_fraction"), py::arg("cast_reference") = 255, py::arg("split_max_green_share") = 0.0,
+        "The mask without the clipped blue glow when it is more than min_fraction of it (the bound raised by a blue "
+        "cast; split by green minus red when at most split_max_green_share of the blue-clipped pixels clip in green).");
   m.def("remove_small_components", &removeSmallComponents, py::arg("mask"), py::arg("min_area"),
         "The mask without its 8-connected pieces of fewer than min_area pixels.");
   m.def("noise_sigma", &noiseSigma, py::arg("rgb"), py::arg("step"), py::arg("block"),

@@ -129,7 +129,9 @@ def test_the_debug_image_shows_the_detection(detector):
                                           ({"segmentation": {"texture_px": 300}}, "segmentation.texture_px"),
                                           ({"work_width": 320, "min_work_width": 640}, "min_work_width"),
                                           ({"segmentation": {"otsu_separation_lightness": 140}},
-                                           "segmentation.otsu_separation_lightness")])
+                                           "segmentation.otsu_separation_lightness"),
+                                          ({"segmentation": {"clipped_split_max_green_share": 1.5}},
+                                           "segmentation.clipped_split_max_green_share")])
 def test_bad_configuration_names_the_key(mapping, key):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
         detector_config_from_mapping(mapping)

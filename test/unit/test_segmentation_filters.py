@@ -304,6 +304,58 @@ def test_a_bluer_light_raises_the_glow_bound_by_its_cast():
     assert np.array_equal(neutral, fixed)
 
 
+def _brighter_exposure_scene():
+    """A brighter exposure: the sky round the sun clips in blue (green - red 55, the sky's hue), and so
+    does the tower's bluish shade (green - red 20, blue - red 60: glow to the fixed bound of 20); a
+    blade is white. Returns (image, mask, glow, tower)."""
+    image = np.zeros((200, 300, 3), np.uint8)
+    image[:] = (120, 175, 240)  # sky, unclipped
+    mask = np.zeros((200, 300), np.uint8)
+    cv2.circle(image, (220, 70), 70, (170, 225, 255), -1)  # the glow, blue clipped
+    cv2.circle(mask, (220, 70), 70, 255, -1)
+    image[100:200, 60:110] = (195, 215, 255)  # the tower's shade, blue clipped
+    image[90:100, 0:160] = (252, 252, 255)  # a sunlit blade, clipped in every channel
+    mask[100:200, 60:110] = 255
+    mask[90:100, 0:160] = 255
+    glow = mask.copy()
+    glow[90:, :160] = 0
+    tower = np.zeros_like(mask)
+    tower[100:200, 60:110] = 255
+    return image, mask, glow > 0, tower > 0
+
+
+def test_a_brighter_exposure_splits_the_clipped_pixels_by_hue():
+    """The fixed bound takes the tower's clipped shade for glow; split by green minus red (Otsu) the glow
+    goes and the tower and the blade stay. Off (0) it is the bound's result."""
+    image, mask, glow, tower = _brighter_exposure_scene()
+    fixed = filters.remove_clipped_glow(image, mask, 20, 0.2)
+    split = filters.remove_clipped_glow(image, mask, 20, 0.2, 255, 0.3)
+    assert not fixed[glow].any() and not fixed[tower].any()  # the bound: the tower went with the glow
+    assert not split[glow].any() and split[tower].all()  # the split: the glow only
+    assert split[95, 10] == 255  # the blade stays
+    assert np.array_equal(filters.remove_clipped_glow(image, mask, 20, 0.2, 255, 0.0), fixed)
+
+
+def test_the_hue_split_gives_way_when_green_clips_too():
+    """Where green clips as well as blue (a brighter exposure still, near the sun) green minus red is
+    grey for the glow too: over the share the bound decides, as without the split."""
+    image, mask, glow, tower = _brighter_exposure_scene()
+    image[glow] = (200, 255, 255)  # the glow clipped in green too
+    fixed = filters.remove_clipped_glow(image, mask, 20, 0.2)
+    assert np.array_equal(filters.remove_clipped_glow(image, mask, 20, 0.2, 255, 0.3), fixed)
+    # the glow is over 30 % of the blue-clipped pixels here; allowing all of them, the split runs
+    assert not np.array_equal(filters.remove_clipped_glow(image, mask, 20, 0.2, 255, 1.0), fixed)
+
+
+def test_the_hue_split_waits_for_the_rule_to_fire():
+    """A well exposed frame (little glow in the mask) is left as it is, split or not."""
+    image, mask, glow, tower = _brighter_exposure_scene()
+    blade = np.zeros_like(mask)
+    blade[90:100, 0:160] = 255
+    blade[30:40, 200:210] = 255  # and a few glow pixels: under min_fraction of the mask
+    assert np.array_equal(filters.remove_clipped_glow(image, blade, 20, 0.2, 255, 0.3), blade)
+
+
 def test_the_sim_segmentation_is_the_cv2_chains(images):
     """The whole of segment() with sim.yaml, against the same steps composed from the references (with
     the bounds the image's noise estimate sets: the random-noise images are refused or loosened)."""

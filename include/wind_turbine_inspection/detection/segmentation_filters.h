@@ -63,9 +63,14 @@ std::vector<int> channelHistogram(const cv::Mat& image, int channel);
 // `min_fraction` of the mask's pixels (a well exposed frame has a few along the blades' edges, and
 // they belong there), else the mask as it is (a copy). With `cast_reference` < 255, when the median
 // blue minus red of the mask's pixels clipped in no channel (the turbine's shade) is above it, the
-// light is bluer than the configuration's: `max_excess` rises by the difference.
+// light is bluer than the configuration's: `max_excess` rises by the difference. With
+// `split_max_green_share` > 0, when the rule fires and at most that share of the mask's blue-clipped
+// pixels have green clipped too, those pixels are split instead by Otsu's threshold on green minus red
+// (saturated at 0; cv::threshold's), and the greener side goes: the sky keeps its hue in red and
+// green where blue clips, the turbine's shade is greyer (a brighter exposure: the tower clips in
+// blue and read as glow under the fixed bound).
 cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction,
-                          int cast_reference = 255);
+                          int cast_reference = 255, double split_max_green_share = 0.0);
 
 // The mask without its 8-connected pieces of fewer than `min_area` pixels (what
 // cv::connectedComponentsWithStats and the areas gave; its statistics were most of its time).

@@ -61,6 +61,10 @@ class SegmentationConfig:
     # ... and the bound rises by how much the median blue minus red of the mask's unclipped pixels (the
     # turbine's shade) exceeds this: a bluer light (white balance); 255 = off
     clipped_cast_reference: int = 255
+    # > 0: when the rule fires and at most this share of the mask's blue-clipped pixels clip in green
+    # too, those pixels are split by Otsu on green minus red instead of the bound (a brighter exposure);
+    # 0 = off
+    clipped_split_max_green_share: float = 0.0
     # the fill of a rotated, shifted or shrunk image (cv2.warpAffine's black, a letterbox's grey): the
     # pixels within this of the border's commonest colour (not white), in pieces touching the image
     # border, grown by fill_grow_px, are left out of the mask and of Otsu's histograms (black and grey
@@ -102,6 +106,7 @@ class SegmentationConfig:
         require(-1 <= self.fill_tolerance <= 64, "fill_tolerance", "must be within -1..64 (-1 = off)")
         require(0 <= self.fill_grow_px <= 32, "fill_grow_px", "must be within 0..32")
         require(-255 <= self.clipped_cast_reference <= 255, "clipped_cast_reference", "must be within -255..255")
+        require(0 <= self.clipped_split_max_green_share <= 1, "clipped_split_max_green_share", "must be within 0..1")
         require(0 <= self.max_blue_excess <= 255, "max_blue_excess", "must be within 0..255")
         require(self.max_texture >= 0, "max_texture", "must be >= 0")
         require(self.fill_holes_px >= 0, "fill_holes_px", "must be >= 0")

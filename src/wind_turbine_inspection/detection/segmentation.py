@@ -233,9 +233,10 @@ def segment(rgb: np.ndarray, config: SegmentationConfig) -> np.ndarray:
         # clips red as much as blue. Only a glow that took much of the mask goes: a well exposed frame
         # has a few such pixels along the blades' edges, and they belong there. Under a bluer light
         # the white blades clip in blue before red, so the bound rises with the turbine's own cast
-        # (clipped_cast_reference). (C++.)
+        # (clipped_cast_reference); a brighter exposure clips the turbine's bluish shade in blue too,
+        # and the sky's hue in green and red tells them apart (clipped_split_max_green_share). (C++.)
         mask = _filters.remove_clipped_glow(rgb, mask, config.clipped_blue_excess, config.clipped_min_fraction,
-                                            config.clipped_cast_reference)
+                                            config.clipped_cast_reference, config.clipped_split_max_green_share)
     # The two tests below decide which pixels may seed the turbine (the core); the colour mask keeps
     # the outline, so a blade's edge pixels, mixed with the sky, stay where they touch the core.
     # Clouds and haze are white lit by the blue sky: grey in saturation, but bluer than the turbine
