@@ -254,6 +254,44 @@ def test_an_overexposed_sky_glow_is_not_turbine_outdoors():
     assert with_rule[turbine].mean() > 0.95
 
 
+def test_sunlit_leaves_behind_the_tower_are_not_turbine_outdoors():
+    """A tree line behind the tower (the sky below it turned to sunlit leaves): far yellower than the
+    turbine in b*. Without the outdoor configuration's upper b* bound the leaves are in the mask and draw
+    Otsu's split; with it the turbine is found where it is."""
+    from wind_turbine_inspection.detection import segmentation
+    from wind_turbine_inspection.evaluation.detection_scoring import ImageTransform, Label
+
+    image, truth = draw_turbine(25.0, hub=(320.0, 150.0))
+    label = Label("drawn", (320.0, 150.0), tuple(truth))
+    image, _ = ImageTransform("leaves", foliage=0.3, seed=4).apply(image, label)
+    leaves = (image[..., 1].astype(int) > image[..., 2].astype(int) + 20)  # green over blue
+    assert leaves[300:].mean() > 0.5  # the transform did put leaves there
+    config = load_detector_config("outdoor")
+    unbounded = dataclasses.replace(config.segmentation, high=(255, 255, 255))
+    assert (segmentation.segment(image, unbounded)[leaves] > 0).mean() > 0.5
+    assert (segmentation.segment(image, config.segmentation)[leaves] > 0).mean() < 0.05  # the shade's darkest
+    detection = TurbineDetector(config).detect(image)
+    assert detection.found and np.hypot(detection.hub_uv[0] - 320.0, detection.hub_uv[1] - 150.0) < 4.0
+
+
+def test_otsu_splits_within_the_channels_bounds():
+    """Sky (b* 90), turbine (120) and many leaves (170): over the whole histogram Otsu splits the leaves
+    from the rest, which leaves nothing of the turbine under the bound of 150; within the bound it
+    splits the sky from the turbine."""
+    from wind_turbine_inspection.detection import segmentation
+
+    histogram = np.zeros(256)
+    histogram[88:93] = 10000  # sky
+    histogram[118:123] = 2000  # turbine
+    histogram[165:176] = 4000  # sunlit leaves
+    config = load_detector_config("outdoor").segmentation
+    assert config.high[2] == 150
+    low, high = segmentation.otsu_bounds(histogram, None, config)
+    assert 92 <= low[2] <= 118 and high[2] == 150
+    unbounded = dataclasses.replace(config, high=(255, 255, 255))
+    assert segmentation.otsu_bounds(histogram, None, unbounded)[0][2] > 122  # above the turbine: the leaves' split
+
+
 def _arm(kind, angle_deg, length, hub=(300.0, 200.0), root_width=0.0, reason=""):
     hub = np.asarray(hub)
     direction = np.array([math.cos(math.radians(angle_deg)), -math.sin(math.radians(angle_deg))])

@@ -129,6 +129,22 @@ def test_photometric_transforms_change_the_pixels_not_the_label():
         assert np.array_equal(transform.apply(image, label)[0], out), name  # seeded: the same image again
 
 
+def test_foliage_replaces_the_low_sky_only():
+    """The tree line: below it the sky becomes leaves (green, yellower than any sky); a white tower in
+    front of it, and the sky above the line, stay as they were."""
+    image = np.empty((200, 240, 3), np.uint8)
+    image[:] = (90, 140, 220)  # sky
+    image[60:, 100:140] = (225, 228, 230)  # a white tower
+    label = Label("x", (120.0, 60.0), (90.0, 210.0, 330.0))
+    out, moved = ImageTransform("f", foliage=0.3, seed=1).apply(image, label)
+    assert moved == label and out.shape == image.shape
+    assert np.array_equal(out[:100], image[:100])  # well above the line (at 140 +- 24 px)
+    assert np.array_equal(out[:, 100:140], image[:, 100:140])  # the tower
+    low_sky = out[175:, :90].reshape(-1, 3).astype(int)
+    assert (low_sky[:, 1] > low_sky[:, 2]).mean() > 0.95  # green over blue: leaves
+    assert np.array_equal(ImageTransform("f", foliage=0.3, seed=1).apply(image, label)[0], out)
+
+
 def test_the_stress_transforms_are_new_ones():
     """bench/detect_real.py --transforms stress: none of them is one the detector was tuned on."""
     standard = {dataclasses.replace(t, name="") for t in standard_transforms()}

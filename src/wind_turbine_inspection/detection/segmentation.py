@@ -145,15 +145,22 @@ def otsu_bounds(histogram: np.ndarray, lightness_histogram: Optional[np.ndarray]
     classes are too close to hold an object (`required_separation`, from L's histogram)."""
     low = np.array(config.low, dtype=np.int32)
     high = np.array(config.high, dtype=np.int32)
+    channel = config.otsu_channel
+    if low[channel] > 0 or high[channel] < 255:
+        # the split is sought among the levels the object may take: sunlit leaves, far yellower than
+        # the turbine in b*, drew Otsu's threshold between themselves and the rest
+        histogram = np.asarray(histogram, np.float64).copy()
+        histogram[: low[channel]] = 0
+        histogram[high[channel] + 1:] = 0
     threshold, separation = otsu_of_histogram(histogram)
     if separation < required_separation(lightness_histogram, config):
         return None
     lo_limit, hi_limit = config.otsu_limits
     if config.otsu_side == "low":
-        low[config.otsu_channel] = int(np.clip(threshold + 1 + config.otsu_offset, lo_limit, hi_limit))
+        low[channel] = int(np.clip(threshold + 1 + config.otsu_offset, lo_limit, hi_limit))
     else:
-        high[config.otsu_channel] = int(np.clip(threshold - config.otsu_offset, lo_limit, hi_limit))
-    if low[config.otsu_channel] > high[config.otsu_channel]:
+        high[channel] = int(np.clip(threshold - config.otsu_offset, lo_limit, hi_limit))
+    if low[channel] > high[channel]:
         return None
     return low, high
 

@@ -123,7 +123,8 @@ def summarise(scores: Sequence[Score]) -> Dict[str, float]:
 
 @dataclasses.dataclass(frozen=True)
 class ImageTransform:
-    """A similarity (rotation about the image centre, scale, shift), optional mirror, and photometric
+    """A similarity (rotation about the image centre, scale, shift), optional mirror, a tree line
+    (`foliage`: the sky in the image's bottom share replaced by sunlit leaves), and photometric
     changes: an exposure gain, a gamma, a colour cast (per-channel gains: white balance), haze (a blend
     towards white), defocus (Gaussian blur), sensor noise and JPEG compression, applied in that order.
 
@@ -147,6 +148,7 @@ class ImageTransform:
     blur_sigma: float = 0.0  # px
     noise_sigma: float = 0.0  # grey levels, Gaussian, per channel
     jpeg_quality: int = 0  # 0: none
+    foliage: float = 0.0  # share of the height, from the bottom, where the sky becomes leaves (a ragged line)
     seed: int = 0
 
     def __post_init__(self):
@@ -177,6 +179,8 @@ class ImageTransform:
             # pixel centres: x_out = (x_in + 0.5) * (new size / old size) - 0.5, per axis
             m = np.diag([size[0] / width, size[1] / height]) @ m
             m[:, 2] += [0.5 * size[0] / width - 0.5, 0.5 * size[1] / height - 0.5]
+        if self.foliage > 0.0:
+            out = _with_foliage(out, self.foliage, self.seed)
         out = self._photometric(out)
         if label.hub_uv is None:
             return out, label
@@ -208,6 +212,31 @@ class ImageTransform:
             if ok:
                 out = cv2.imdecode(data, cv2.IMREAD_UNCHANGED)
         return out
+
+
+def _with_foliage(rgb: np.ndarray, share: float, seed: int) -> np.ndarray:
+    """The image with its sky below a ragged line at `share` of the height from the bottom replaced by
+    sunlit leaves (green to yellow-green discs on a dark canopy): the sky is Otsu's bluer class of b*
+    (cv2's), so the turbine in front of it stays."""
+    height, width = rgb.shape[:2]
+    rng = np.random.default_rng(seed)
+    columns = np.arange(width)
+    line = height * (1.0 - share) + 20.0 * np.sin(columns / 23.0 + seed) + rng.normal(0.0, 4.0, width)
+    below = np.arange(height)[:, None] >= line[None, :]
+    b_star = cv2.cvtColor(rgb, cv2.COLOR_RGB2Lab)[..., 2]
+    split, _ = cv2.threshold(b_star, 0, 255, cv2.THRESH_BINARY | cv2.THRESH_OTSU)
+    replaced = below & (b_star <= split) & (b_star < 120)  # Otsu's low class, and blue
+    leaves = np.empty((height, width, 3), np.float32)
+    leaves[:] = (40.0, 70.0, 25.0)  # the canopy's shade
+    for _ in range(height * width // 60):
+        lit = rng.random()
+        colour = (60.0 + 140.0 * lit, 90.0 + 130.0 * lit, 20.0 + 60.0 * lit)
+        cv2.circle(leaves, (int(rng.integers(0, width)), int(rng.integers(0, height))), int(rng.integers(2, 7)),
+                   colour, -1)
+    leaves = np.clip(cv2.GaussianBlur(leaves, (0, 0), 0.8), 0, 255).astype(np.uint8)
+    out = rgb.copy()
+    out[replaced] = leaves[replaced]
+    return out
 
 
 def standard_transforms() -> List[ImageTransform]:
@@ -262,4 +291,7 @@ def stress_transforms() -> List[ImageTransform]:
         ImageTransform("blur1.5", blur_sigma=1.5),
         ImageTransform("noise6", noise_sigma=6.0, seed=1),
         ImageTransform("jpeg25", jpeg_quality=25),
+        # the issue's sunlit leaves: a tree line behind the tower, and up to the lower blades
+        ImageTransform("foliage0.2", foliage=0.2, seed=2),
+        ImageTransform("foliage0.3", foliage=0.3, seed=3),
     ]
