@@ -145,6 +145,25 @@ def test_foliage_replaces_the_low_sky_only():
     assert np.array_equal(ImageTransform("f", foliage=0.3, seed=1).apply(image, label)[0], out)
 
 
+def test_clouds_cover_the_sky_only_and_differ_per_image():
+    """Clouds: whiter than the sky over about the share asked, never over the tower; the same image
+    gets the same clouds, another image other clouds."""
+    image = np.empty((200, 240, 3), np.uint8)
+    image[:] = (90, 140, 220)
+    image[60:, 100:140] = (225, 228, 230)
+    label = Label("x", (120.0, 60.0), (90.0, 210.0, 330.0))
+    transform = ImageTransform("c", clouds=0.3, seed=1)
+    out, moved = transform.apply(image, label)
+    assert moved == label and out.shape == image.shape
+    assert np.array_equal(out[60:, 100:140], image[60:, 100:140])  # the tower
+    whitened = (out[..., 0].astype(int) - image[..., 0]) > 40  # red up: white blended in
+    assert 0.1 < whitened.mean() < 0.4
+    assert np.array_equal(transform.apply(image, label)[0], out)
+    other = image.copy()
+    other[0, 0] = (91, 140, 220)
+    assert not np.array_equal(transform.apply(other, label)[0][1:], out[1:])
+
+
 def test_the_stress_transforms_are_new_ones():
     """bench/detect_real.py --transforms stress: none of them is one the detector was tuned on."""
     standard = {dataclasses.replace(t, name="") for t in standard_transforms()}

@@ -14,6 +14,7 @@ import csv
 import dataclasses
 import math
 import os
+import zlib
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import cv2
@@ -124,7 +125,8 @@ def summarise(scores: Sequence[Score]) -> Dict[str, float]:
 @dataclasses.dataclass(frozen=True)
 class ImageTransform:
     """A similarity (rotation about the image centre, scale, shift), optional mirror, a tree line
-    (`foliage`: the sky in the image's bottom share replaced by sunlit leaves), and photometric
+    (`foliage`: the sky in the image's bottom share replaced by sunlit leaves), clouds over a share of
+    the sky (`clouds`), and photometric
     changes: an exposure gain, a gamma, a colour cast (per-channel gains: white balance), haze (a blend
     towards white), defocus (Gaussian blur), sensor noise and JPEG compression, applied in that order.
 
@@ -149,6 +151,7 @@ class ImageTransform:
     noise_sigma: float = 0.0  # grey levels, Gaussian, per channel
     jpeg_quality: int = 0  # 0: none
     foliage: float = 0.0  # share of the height, from the bottom, where the sky becomes leaves (a ragged line)
+    clouds: float = 0.0  # share of the image where soft white clouds cover the sky
     seed: int = 0
 
     def __post_init__(self):
@@ -181,6 +184,8 @@ class ImageTransform:
             m[:, 2] += [0.5 * size[0] / width - 0.5, 0.5 * size[1] / height - 0.5]
         if self.foliage > 0.0:
             out = _with_foliage(out, self.foliage, self.seed)
+        if self.clouds > 0.0:
+            out = _with_clouds(out, self.clouds, self.seed)
         out = self._photometric(out)
         if label.hub_uv is None:
             return out, label
@@ -214,18 +219,41 @@ class ImageTransform:
         return out
 
 
+def _sky(rgb: np.ndarray) -> np.ndarray:
+    """Where the sky is: Otsu's bluer class of b* (cv2's), and blue."""
+    b_star = cv2.cvtColor(rgb, cv2.COLOR_RGB2Lab)[..., 2]
+    split, _ = cv2.threshold(b_star, 0, 255, cv2.THRESH_BINARY | cv2.THRESH_OTSU)
+    return (b_star <= split) & (b_star < 120)
+
+
+def _with_clouds(rgb: np.ndarray, share: float, seed: int) -> np.ndarray:
+    """The image with soft white clouds (a few octaves of smooth noise, the densest `share` of the image,
+    a little bluish and shaded where thick) blended over its sky: in front of the turbine nowhere. The
+    layout is the seed's and the image's (each photo its own clouds, the same every run)."""
+    height, width = rgb.shape[:2]
+    rng = np.random.default_rng([seed, zlib.crc32(np.ascontiguousarray(rgb[::16, ::16]).tobytes())])
+    field = np.zeros((height, width), np.float32)
+    for cells, weight in ((6, 1.0), (12, 0.5), (24, 0.25), (48, 0.125)):
+        field += weight * cv2.resize(rng.random((cells, cells)).astype(np.float32), (width, height),
+                                     interpolation=cv2.INTER_CUBIC)
+    level = np.quantile(field, 1.0 - share)
+    density = np.clip((field - level) / (0.25 * float(np.ptp(field)) + 1e-6), 0.0, 1.0)
+    density *= _sky(rgb)  # behind the turbine: its edges stay as they are
+    grey = 1.0 - 0.2 * density  # thicker, greyer
+    cloud = np.stack([225.0 * grey, 230.0 * grey, 240.0 * grey], axis=2)
+    out = rgb.astype(np.float32) * (1.0 - density[..., None]) + cloud * density[..., None]
+    return np.clip(out, 0, 255).astype(np.uint8)
+
+
 def _with_foliage(rgb: np.ndarray, share: float, seed: int) -> np.ndarray:
     """The image with its sky below a ragged line at `share` of the height from the bottom replaced by
-    sunlit leaves (green to yellow-green discs on a dark canopy): the sky is Otsu's bluer class of b*
-    (cv2's), so the turbine in front of it stays."""
+    sunlit leaves (green to yellow-green discs on a dark canopy): the turbine in front of it stays."""
     height, width = rgb.shape[:2]
     rng = np.random.default_rng(seed)
     columns = np.arange(width)
     line = height * (1.0 - share) + 20.0 * np.sin(columns / 23.0 + seed) + rng.normal(0.0, 4.0, width)
     below = np.arange(height)[:, None] >= line[None, :]
-    b_star = cv2.cvtColor(rgb, cv2.COLOR_RGB2Lab)[..., 2]
-    split, _ = cv2.threshold(b_star, 0, 255, cv2.THRESH_BINARY | cv2.THRESH_OTSU)
-    replaced = below & (b_star <= split) & (b_star < 120)  # Otsu's low class, and blue
+    replaced = below & _sky(rgb)
     leaves = np.empty((height, width, 3), np.float32)
     leaves[:] = (40.0, 70.0, 25.0)  # the canopy's shade
     for _ in range(height * width // 60):
@@ -294,4 +322,6 @@ def stress_transforms() -> List[ImageTransform]:
         # the issue's sunlit leaves: a tree line behind the tower, and up to the lower blades
         ImageTransform("foliage0.2", foliage=0.2, seed=2),
         ImageTransform("foliage0.3", foliage=0.3, seed=3),
+        # clouds: white as the turbine in b*, behind blades and tower
+        ImageTransform("clouds0.3", clouds=0.3, seed=5),
     ]
