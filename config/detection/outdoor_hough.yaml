@@ -13,7 +13,7 @@ segmentation:
   low: [0, 0, 0]
   # b* at most 150: the turbine reads 104-146 (warm light: to 154, at its nacelle), sunlit leaves
   # 150-190, and Otsu's split is sought below it (a tree line behind the tower, bench/detect_real.py
-  # --transforms stress, foliage0.2: 5.7 -> 100 % detected)
+  # --transforms stress, foliage0.2: 17.0 -> 100 % detected with LSD, 47.2 -> 100 % with Hough)
   high: [255, 255, 150]
   otsu_channel: 2
   otsu_side: low

@@ -143,6 +143,8 @@ def test_foliage_replaces_the_low_sky_only():
     low_sky = out[175:, :90].reshape(-1, 3).astype(int)
     assert (low_sky[:, 1] > low_sky[:, 2]).mean() > 0.95  # green over blue: leaves
     assert np.array_equal(ImageTransform("f", foliage=0.3, seed=1).apply(image, label)[0], out)
+    with pytest.raises(ValueError, match="foliage"):
+        ImageTransform("f", foliage=1.5)
 
 
 def test_clouds_cover_the_sky_only_and_differ_per_image():

@@ -124,11 +124,11 @@ def summarise(scores: Sequence[Score]) -> Dict[str, float]:
 
 @dataclasses.dataclass(frozen=True)
 class ImageTransform:
-    """A similarity (rotation about the image centre, scale, shift), optional mirror, a tree line
-    (`foliage`: the sky in the image's bottom share replaced by sunlit leaves), clouds over a share of
-    the sky (`clouds`), and photometric
-    changes: an exposure gain, a gamma, a colour cast (per-channel gains: white balance), haze (a blend
-    towards white), defocus (Gaussian blur), sensor noise and JPEG compression, applied in that order.
+    """A similarity (rotation about the image centre, scale, shift), optional mirror, a new size, a tree
+    line (`foliage`: the sky in the image's bottom share turned to sunlit leaves), clouds over the sky
+    (`clouds`), and photometric changes: an exposure gain, a gamma, a colour cast (per-channel gains:
+    white balance), haze (a blend towards white), defocus (Gaussian blur), sensor noise and JPEG
+    compression, applied in that order.
 
     The image keeps its size; content moved outside is lost and the uncovered border is filled with
     the reflected image (`border` "reflect"), black ("black": cv2.warpAffine's default, as most tools
@@ -157,6 +157,9 @@ class ImageTransform:
     def __post_init__(self):
         if self.border not in ("reflect", "black", "grey"):
             raise ValueError(f"ImageTransform {self.name}: border must be reflect, black or grey, not {self.border!r}")
+        for share in ("foliage", "clouds"):
+            if not 0.0 <= getattr(self, share) <= 1.0:
+                raise ValueError(f"ImageTransform {self.name}: {share} must be within 0..1, not {getattr(self, share)}")
 
     def matrix(self, width: int, height: int) -> np.ndarray:
         centre = ((width - 1) / 2.0, (height - 1) / 2.0)
