@@ -203,6 +203,15 @@ const std::vector<uint16_t>& labTable(int channel) {
   return tables[channel];
 }
 
+// The histogram of four partial ones (level + 256 k: counting consecutive pixels into four sets of
+// counters keeps a run of one level from waiting on each increment of the same counter)
+std::vector<int> foldPartials(const std::vector<int>& partial) {
+  std::vector<int> counts(256);
+  for (int level = 0; level < 256; ++level)
+    counts[level] = partial[level] + partial[256 + level] + partial[512 + level] + partial[768 + level];
+  return counts;
+}
+
 constexpr int kClipped = 250;  // a channel this bright has lost its level (the glow rule's "clipped")
 
 // removeClippedGlow's split of the mask's blue-clipped pixels by green minus red (the sky's hue where
@@ -355,14 +364,8 @@ void labChannel(const cv::Mat& rgb, int presmooth, int channel, const cv::Mat& i
       lightness_counts[(x & 3) << 8 | (both & 0xff)] += counted;
     }
   }
-  histogram.assign(256, 0);
-  lightness_histogram.assign(256, 0);
-  for (int level = 0; level < 256; ++level) {
-    for (int k = 0; k < 4; ++k) {
-      histogram[level] += partial[k << 8 | level];
-      lightness_histogram[level] += partial_lightness[k << 8 | level];
-    }
-  }
+  histogram = foldPartials(partial);
+  lightness_histogram = foldPartials(partial_lightness);
 }
 
 cv::Mat smoothPixels(const cv::Mat& rgb, int size, double max_step) {
@@ -625,10 +628,7 @@ std::vector<int> channelHistogram(const cv::Mat& image, int channel) {
     }
     for (; x < image.cols; ++x) ++partial[row[3 * x]];
   }
-  std::vector<int> counts(256);
-  for (int level = 0; level < 256; ++level)
-    counts[level] = partial[level] + partial[256 + level] + partial[512 + level] + partial[768 + level];
-  return counts;
+  return foldPartials(partial);
 }
 
 cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_excess, double min_fraction,
