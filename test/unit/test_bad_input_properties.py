@@ -11,7 +11,7 @@ import math
 import types
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from wind_turbine_inspection.control.executive import Executive, Inputs, State
@@ -139,6 +139,7 @@ def test_a_nan_or_infinite_pose_never_flies_the_drone(position, yaw):
 @given(st.lists(st.fixed_dictionaries({"kind": st.sampled_from(["frame_drop", "brightness", "image_noise",
                                                                  "camera_dropout", "cmd_delay", "battery", "x"]),
                                        "value": NUMBERS, "start_s": NUMBERS}), max_size=3))
+@example(faults=[{"kind": "image_noise", "value": -0.0, "start_s": 0.0}])  # numpy refused a scale of -0.0
 def test_fault_plans_are_checked_and_the_injector_keeps_images_valid(faults):
     try:
         plan = fault_plan_from_mapping({"faults": faults})

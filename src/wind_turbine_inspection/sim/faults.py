@@ -97,7 +97,8 @@ class FaultInjector:
         for gain in gains:
             image *= gain
         for sigma in sigmas:
-            image += self.rng.normal(0.0, sigma, image.shape).astype(np.float32)
+            if sigma > 0.0:  # (numpy refuses a scale of -0.0, which the plan's ">= 0" lets through)
+                image += self.rng.normal(0.0, sigma, image.shape).astype(np.float32)
         return np.clip(image, 0, 255).astype(np.uint8)
 
     def state_silent(self, t: float) -> bool:
