@@ -28,6 +28,9 @@ segmentation:
   # a darker exposure brings the sky's b* nearer the turbine's: the photos at 0.45 of their exposure were
   # all refused with a fixed separation of 10 (bench/detect_real.py --transforms stress, 2026-12-23)
   otsu_separation_lightness: 140
+  # a paler sky (half the saturation: the split 17 -> 9 levels) likewise, by how far b*'s median is from
+  # neutral: 36 levels in the photos as they are, 19 at half the saturation (0 % detected with 10 levels)
+  otsu_separation_chroma: 30
   # a rotated or shifted photo's black or grey border (cv2.warpAffine's default, a letterbox) is left
   # out: black and grey are as neutral in b* as the turbine (rotated 30 deg with a black border, three
   # blades 66 %; shrunk to 0.6, 50.9 % detected)

@@ -131,7 +131,9 @@ def test_the_debug_image_shows_the_detection(detector):
                                           ({"segmentation": {"otsu_separation_lightness": 140}},
                                            "segmentation.otsu_separation_lightness"),
                                           ({"segmentation": {"clipped_split_max_green_share": 1.5}},
-                                           "segmentation.clipped_split_max_green_share")])
+                                           "segmentation.clipped_split_max_green_share"),
+                                          ({"segmentation": {"otsu_separation_chroma": 30}},
+                                           "segmentation.otsu_separation_chroma")])
 def test_bad_configuration_names_the_key(mapping, key):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
         detector_config_from_mapping(mapping)

@@ -115,6 +115,9 @@ def test_photometric_transforms_change_the_pixels_not_the_label():
         "warm": (ImageTransform("w", channel_gains=(1.1, 1.0, 0.8)),
                  lambda out: out[..., 0].mean() > image[..., 0].mean() and out[..., 2].mean() < image[..., 2].mean()),
         "haze": (ImageTransform("h", haze=0.5), lambda out: out.min() >= 0.5 * 255 - 1 and out.std() < image.std()),
+        "saturation": (ImageTransform("s", saturation=0.5),
+                       lambda out: np.abs(out.astype(int) - out.mean(axis=2, keepdims=True)).mean()
+                       < 0.6 * np.abs(image.astype(int) - image.mean(axis=2, keepdims=True)).mean()),
         "blur": (ImageTransform("b", blur_sigma=2.0), lambda out: np.abs(np.diff(out.astype(int), axis=1)).mean()
                  < 0.5 * np.abs(np.diff(image.astype(int), axis=1)).mean()),
         "noise": (ImageTransform("n", noise_sigma=8.0, seed=2),
@@ -204,8 +207,8 @@ def test_dark_exposures_are_detected_and_dark_sky_is_not():
     the same photos, dark and noisy, still gives nothing."""
     config = load_detector_config("outdoor")
     assert config.segmentation.otsu_separation_lightness > 0
-    fixed = dataclasses.replace(config, segmentation=dataclasses.replace(config.segmentation,
-                                                                         otsu_separation_lightness=0.0))
+    fixed = dataclasses.replace(config, segmentation=dataclasses.replace(
+        config.segmentation, otsu_separation_lightness=0.0, otsu_separation_chroma=0.0))  # (chroma shrinks too)
     detector, fixed_detector = TurbineDetector(config), TurbineDetector(fixed)
     dark = ImageTransform("dark", gain=0.3)
     found, found_fixed, photos = 0, 0, 0
@@ -222,6 +225,33 @@ def test_dark_exposures_are_detected_and_dark_sky_is_not():
         for gain, sigma in ((1.0, 0.0), (0.3, 0.0), (0.3, 6.0), (0.2, 6.0)):
             dark_sky = ImageTransform("sky", gain=gain, noise_sigma=sigma, seed=k).apply(sky, label)[0]
             assert not detector.detect(dark_sky).found, (label.image, gain, sigma)
+
+
+def test_pale_photos_are_detected_and_pale_sky_is_not():
+    """At half the saturation the b* gap of sky and turbine is about 9 levels at full lightness, under
+    the fixed 10: the separation asked for falls as b*'s median nears neutral. Plain sky cut from the
+    same photos, pale, grey or pale and dark with noise, still gives nothing."""
+    config = load_detector_config("outdoor")
+    assert config.segmentation.otsu_separation_chroma > 0
+    fixed = dataclasses.replace(config, segmentation=dataclasses.replace(config.segmentation,
+                                                                         otsu_separation_chroma=0.0))
+    detector, fixed_detector = TurbineDetector(config), TurbineDetector(fixed)
+    pale = ImageTransform("pale", saturation=0.5)
+    found, found_fixed, photos = 0, 0, 0
+    for label, image in _photos(6):
+        photos += 1
+        image, moved = pale.apply(image, label)
+        detection = detector.detect(image)
+        score = score_detection(moved, detection.found, detection.hub_uv, detection.blade_angles_deg)
+        found += score.detected and score.hub_error_px < 10.0
+        found_fixed += fixed_detector.detect(image).found
+    assert found >= photos - 1 and found_fixed == 0
+    for k, (label, image) in enumerate(_photos(6)):
+        sky = image[:150]  # above the rotor in every photo
+        for saturation, gain, sigma in ((0.5, 1.0, 0.0), (0.3, 1.0, 3.0), (0.0, 1.0, 3.0), (0.5, 0.3, 6.0)):
+            pale_sky = ImageTransform("sky", saturation=saturation, gain=gain, noise_sigma=sigma,
+                                      seed=k).apply(sky, label)[0]
+            assert not detector.detect(pale_sky).found, (label.image, saturation, gain, sigma)
 
 
 def test_photos_of_other_sizes_are_worked_at_the_tuned_width():

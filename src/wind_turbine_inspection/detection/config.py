@@ -35,7 +35,9 @@ class SegmentationConfig:
     `otsu_min_separation` grey levels the image holds no object and the mask is empty. With
     `otsu_separation_lightness` (L*a*b* only) that separation is asked for at this median lightness
     and in proportion to it below (down to `otsu_separation_min_share` of it): chroma shrinks with
-    exposure, and with it the gap between the sky's b* and the turbine's.
+    exposure, and with it the gap between the sky's b* and the turbine's. With
+    `otsu_separation_chroma` (L*a*b*, Otsu on a* or b*) likewise at this distance of the channel's
+    median from neutral (128): a paler sky (less saturation, haze) narrows the gap the same way.
     """
 
     colour_space: Literal["hsv", "lab"] = "hsv"
@@ -48,7 +50,8 @@ class SegmentationConfig:
     otsu_limits: Tuple[int, int] = (0, 255)
     otsu_min_separation: float = 10.0
     otsu_separation_lightness: float = 0.0  # L (0..255) where the full separation is asked for; 0 = always
-    otsu_separation_min_share: float = 0.4  # the least share of it asked for, however dark the image
+    otsu_separation_chroma: float = 0.0  # |median - 128| of the Otsu channel for the full separation; 0 = off
+    otsu_separation_min_share: float = 0.4  # the least share of it asked for, however dark or pale the image
     otsu_offset: int = 0  # added to Otsu's threshold (towards the background side when positive)
     median_px: int = 0  # median filter of the mask (odd; removes specks and pinholes, thin lines); 0 = off
     solid_px: int = 0  # speckle removal: keep the mask only near solid windows of this size (0 = off) ...
@@ -96,6 +99,9 @@ class SegmentationConfig:
                 "must be within 0..255 (0 = off)")
         require(self.otsu_separation_lightness == 0 or self.colour_space == "lab", "otsu_separation_lightness",
                 "reads the L*a*b* lightness: only with colour_space lab")
+        require(0 <= self.otsu_separation_chroma <= 128, "otsu_separation_chroma", "must be within 0..128 (0 = off)")
+        require(self.otsu_separation_chroma == 0 or (self.colour_space == "lab" and self.otsu_channel in (1, 2)),
+                "otsu_separation_chroma", "reads a* or b*: only with colour_space lab and otsu_channel 1 or 2")
         require(0 < self.otsu_separation_min_share <= 1, "otsu_separation_min_share", "must be in (0, 1]")
         require(self.median_px == 0 or self.median_px % 2 == 1, "median_px", "must be 0 or odd")
         # the C++ filters sum a window in 16 bits (segmentation_filters.cpp): 257 levels of 255 at most

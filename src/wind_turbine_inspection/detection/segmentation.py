@@ -153,7 +153,7 @@ def otsu_bounds(histogram: np.ndarray, lightness_histogram: Optional[np.ndarray]
         histogram[: low[channel]] = 0
         histogram[high[channel] + 1:] = 0
     threshold, separation = otsu_of_histogram(histogram)
-    if separation < required_separation(lightness_histogram, config):
+    if separation < required_separation(lightness_histogram, config, histogram):
         return None
     lo_limit, hi_limit = config.otsu_limits
     if config.otsu_side == "low":
@@ -165,22 +165,32 @@ def otsu_bounds(histogram: np.ndarray, lightness_histogram: Optional[np.ndarray]
     return low, high
 
 
-def required_separation(lightness_histogram: Optional[np.ndarray], config: SegmentationConfig) -> float:
+def required_separation(lightness_histogram: Optional[np.ndarray], config: SegmentationConfig,
+                        histogram: Optional[np.ndarray] = None) -> float:
     """The least distance of Otsu's class means that says the image holds an object.
 
     In a darker exposure every colour is nearer grey: the sky's b* and with it its gap to the white
     turbine shrink about as the lightness does (photos at 0.45 of their exposure: 17 -> 9 levels,
     median L 149 -> 68), while plain sky's split stays a few levels of noise. So below the median
-    lightness `otsu_separation_lightness` the separation asked for falls in proportion, to no less
-    than `otsu_separation_min_share` of `otsu_min_separation` (sky cut from the photos, at 0.2 of
-    their exposure with noise of 8 levels, splits by up to 3.9 levels: 0.4 x 10 keeps it empty).
+    lightness `otsu_separation_lightness` the separation asked for falls in proportion. A paler sky
+    (less saturation, haze) narrows the gap at any lightness, about as the channel's median nears
+    neutral (the photos: the split is 0.48 x |median b* - 128|, from 36 levels as they are to 19 at
+    half the saturation), so below `otsu_separation_chroma` it falls in proportion to that too (the
+    smaller share of the two is kept). Never below `otsu_separation_min_share` of `otsu_min_separation`
+    (sky cut from the photos, at 0.2 of their exposure with noise of 8 levels, splits by up to 3.9
+    levels: 0.4 x 10 keeps it empty).
     """
-    if config.otsu_separation_lightness <= 0 or lightness_histogram is None:
-        return config.otsu_min_separation
-    counts = np.cumsum(lightness_histogram)
-    median = float(np.searchsorted(counts, 0.5 * counts[-1]))
-    share = min(1.0, max(config.otsu_separation_min_share, median / config.otsu_separation_lightness))
-    return config.otsu_min_separation * share
+    share = 1.0
+
+    def median(counts: np.ndarray) -> float:
+        cumulative = np.cumsum(counts)
+        return float(np.searchsorted(cumulative, 0.5 * cumulative[-1]))
+
+    if config.otsu_separation_lightness > 0 and lightness_histogram is not None:
+        share = min(share, median(lightness_histogram) / config.otsu_separation_lightness)
+    if config.otsu_separation_chroma > 0 and histogram is not None:
+        share = min(share, abs(median(histogram) - 128.0) / config.otsu_separation_chroma)
+    return config.otsu_min_separation * max(config.otsu_separation_min_share, share)
 
 
 def _otsu_on_one_lab_channel(config: SegmentationConfig) -> bool:

@@ -127,8 +127,8 @@ class ImageTransform:
     """A similarity (rotation about the image centre, scale, shift), optional mirror, a new size, a tree
     line (`foliage`: the sky in the image's bottom share turned to sunlit leaves), clouds over the sky
     (`clouds`), and photometric changes: an exposure gain, a gamma, a colour cast (per-channel gains:
-    white balance), haze (a blend towards white), defocus (Gaussian blur), sensor noise and JPEG
-    compression, applied in that order.
+    white balance), a saturation (a blend with the luma, as colour jitter makes it), haze (a blend
+    towards white), defocus (Gaussian blur), sensor noise and JPEG compression, applied in that order.
 
     The image keeps its size; content moved outside is lost and the uncovered border is filled with
     the reflected image (`border` "reflect"), black ("black": cv2.warpAffine's default, as most tools
@@ -146,6 +146,7 @@ class ImageTransform:
     gain: float = 1.0  # exposure: pixel values times this, clipped
     gamma: float = 1.0  # out = 255 (in / 255) ** gamma
     channel_gains: Tuple[float, float, float] = (1.0, 1.0, 1.0)  # R, G, B
+    saturation: float = 1.0  # 0: grey (the luma), 1: as it is
     haze: float = 0.0  # share of white blended in
     blur_sigma: float = 0.0  # px
     noise_sigma: float = 0.0  # grey levels, Gaussian, per channel
@@ -203,10 +204,13 @@ class ImageTransform:
     def _photometric(self, image: np.ndarray) -> np.ndarray:
         out = image
         gains = np.asarray(self.channel_gains, np.float32) * self.gain
-        if self.gamma != 1.0 or self.haze > 0.0 or not np.allclose(gains, 1.0):
+        if self.gamma != 1.0 or self.haze > 0.0 or self.saturation != 1.0 or not np.allclose(gains, 1.0):
             value = out.astype(np.float32) * gains
             if self.gamma != 1.0:
                 value = 255.0 * (np.clip(value, 0, 255) / 255.0) ** self.gamma
+            if self.saturation != 1.0:
+                luma = np.clip(value, 0, 255) @ np.array([0.299, 0.587, 0.114], np.float32)
+                value = luma[..., None] + self.saturation * (np.clip(value, 0, 255) - luma[..., None])
             if self.haze > 0.0:
                 value = (1.0 - self.haze) * value + self.haze * 255.0
             out = np.clip(value, 0, 255).astype(np.uint8)  # truncated, as the standard set's gains always were
@@ -318,6 +322,7 @@ def stress_transforms() -> List[ImageTransform]:
         ImageTransform("gamma1.6", gamma=1.6),
         ImageTransform("warm", channel_gains=(1.12, 1.0, 0.85)),
         ImageTransform("cool", channel_gains=(0.88, 1.0, 1.12)),
+        ImageTransform("saturation0.5", saturation=0.5),
         ImageTransform("haze0.3", haze=0.3),
         ImageTransform("blur1.5", blur_sigma=1.5),
         ImageTransform("noise6", noise_sigma=6.0, seed=1),
