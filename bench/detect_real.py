@@ -62,7 +62,7 @@ def main(argv=None) -> int:
     parser.add_argument("--overlays", type=Path, help="write each untransformed image's debug overlay here")
     parser.add_argument("--transforms", choices=("all", "none", "stress"), default="all",
                         help="all: the 10 standard sets; none: the photos as they are; stress: the photos as they "
-                             "are and 34 changes the detector was not tuned on (reported, not held to the targets)")
+                             "are and 35 changes the detector was not tuned on (reported, not held to the targets)")
     args = parser.parse_args(argv)
     labels_path = args.dataset / "labels.csv"
     if not labels_path.is_file():

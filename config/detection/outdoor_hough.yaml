@@ -7,6 +7,9 @@ method: lab+hough
 # --transforms stress, 2026-12-23)
 min_work_width: 640
 work_width: 640
+# a far rotor (the photos shrunk to 0.5-0.3 in a black border: 92.5-45.3 % detected, its blades a few
+# pixels wide) is looked at again, its box enlarged to 400 px (100 % detected, hub 1.2-1.7 px)
+small_rotor_px: 400
 segmentation:
   colour_space: lab
   thresholds: otsu

@@ -133,7 +133,8 @@ def test_the_debug_image_shows_the_detection(detector):
                                           ({"segmentation": {"clipped_split_max_green_share": 1.5}},
                                            "segmentation.clipped_split_max_green_share"),
                                           ({"segmentation": {"otsu_separation_chroma": 30}},
-                                           "segmentation.otsu_separation_chroma")])
+                                           "segmentation.otsu_separation_chroma"),
+                                          ({"small_rotor_px": -1}, "small_rotor_px")])
 def test_bad_configuration_names_the_key(mapping, key):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
         detector_config_from_mapping(mapping)

@@ -254,6 +254,30 @@ def test_pale_photos_are_detected_and_pale_sky_is_not():
             assert not detector.detect(pale_sky).found, (label.image, saturation, gain, sigma)
 
 
+def test_a_far_rotor_is_looked_at_again_enlarged():
+    """Photos shrunk to 0.35 in a black border (a far rotor, its blades a few pixels wide): the second
+    look at the mask's box, enlarged, finds them where the first does not; the results are in the
+    input's pixels (the hub, the mask's size and place)."""
+    config = load_detector_config("outdoor")
+    assert config.small_rotor_px > 0
+    detector = TurbineDetector(config)
+    once = TurbineDetector(dataclasses.replace(config, small_rotor_px=0))
+    far = ImageTransform("far", scale=0.35, border="black")
+    errors, found_once = [], 0
+    for label, image in _photos(6):
+        image, moved = far.apply(image, label)
+        detection = detector.detect(image)
+        assert detection.mask.shape == image.shape[:2]
+        score = score_detection(moved, detection.found, detection.hub_uv, detection.blade_angles_deg)
+        errors.append(score.hub_error_px if score.detected else math.inf)
+        if detection.found:
+            u, v = (int(round(x)) for x in detection.hub_uv)
+            assert detection.mask[v - 3:v + 4, u - 3:u + 4].any()  # the mask pasted back where the hub is
+        found_once += once.detect(image).found
+    assert max(errors) < 5.0, errors
+    assert found_once < len(errors)  # what the second look is for
+
+
 def test_photos_of_other_sizes_are_worked_at_the_tuned_width():
     """Half-size and 1.5 x photos are enlarged or shrunk to the outdoor configuration's 640 px (its pixel
     sizes are those of that width); hubs and masks come back in the input's pixels."""

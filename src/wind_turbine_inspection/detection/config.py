@@ -325,6 +325,10 @@ class DetectorConfig:
     # images narrower than this are enlarged to it first (0 = never): the pixel sizes of a configuration
     # hold at the width it was tuned on (outdoor photos at half size: 88.7 -> 100 % detected)
     min_work_width: int = 0
+    # when nothing is found and the mask's bounding box is smaller than this (its longer side, px), the
+    # box (with a margin) is looked at again enlarged to it, at most 3 x: a far rotor's blades are too
+    # thin for pixel sizes tuned on a near one (0 = never)
+    small_rotor_px: int = 0
     segmentation: SegmentationConfig = SegmentationConfig()
     edges: EdgesConfig = EdgesConfig()
     lines: LinesConfig = LinesConfig()
@@ -340,6 +344,7 @@ class DetectorConfig:
                 "must be 0 (off) or within 64..4096")
         require(self.work_width == 0 or self.min_work_width <= self.work_width, "min_work_width",
                 "must not exceed work_width")
+        require(0 <= self.small_rotor_px <= 4096, "small_rotor_px", "must be within 0..4096 (0 = off)")
 
     @property
     def method_label(self) -> str:

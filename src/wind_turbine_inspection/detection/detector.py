@@ -34,6 +34,8 @@ from wind_turbine_inspection.detection.detection import Detection, Segment, make
 from wind_turbine_inspection.detection.grouping import Arm
 
 _CONVERGED_PX = 0.2
+_MAX_ZOOM = 3.0  # the second look at a small rotor enlarges its box at most this much ...
+_ZOOM_MARGIN = 0.15  # ... with this share of the box's longer side round it
 _RESIDUAL_SCALE_PX = 4.0  # confidence falls off with the blade axes' distance from the hub
 
 
@@ -72,9 +74,30 @@ class TurbineDetector:
             size = (int(round(width * scale)), max(1, int(round(image.shape[0] * scale))))
             image = cv2.resize(image, size, interpolation=cv2.INTER_AREA if scale < 1.0 else cv2.INTER_LINEAR)
         detection = self._detect(image)
+        if not detection.found and self.config.small_rotor_px > 0:
+            detection = self._second_look(image, detection)
         if scale != 1.0:
             detection = _rescaled(detection, 1.0 / scale, rgb.shape[:2])
         return detection.with_elapsed(1000.0 * (time.perf_counter() - started))
+
+    def _second_look(self, image: np.ndarray, first: Detection) -> Detection:
+        """`first` (nothing found) or, when its mask's bounding box is smaller than `small_rotor_px`,
+        what the pipeline finds on that box with a margin, enlarged to it (at most 3 x), in `image`'s
+        pixels."""
+        if first.mask is None or not first.mask.any():
+            return first
+        x0, y0, x1, y1 = lines.mask_roi(first.mask, 0)
+        extent = max(x1 - x0, y1 - y0)
+        if extent >= self.config.small_rotor_px:
+            return first
+        factor = min(_MAX_ZOOM, self.config.small_rotor_px / max(extent, 1))
+        x0, y0, x1, y1 = lines.mask_roi(first.mask, int(math.ceil(_ZOOM_MARGIN * extent)) + 4)
+        crop = image[y0:y1, x0:x1]
+        size = (int(round((x1 - x0) * factor)), int(round((y1 - y0) * factor)))
+        zoomed = self._detect(cv2.resize(crop, size, interpolation=cv2.INTER_LINEAR))
+        if not zoomed.found:
+            return first
+        return _rescaled(zoomed, (x1 - x0) / size[0], (y1 - y0, x1 - x0), offset=(x0, y0), shape=image.shape[:2])
 
     def debug_image(self, rgb: np.ndarray, detection: Detection) -> np.ndarray:
         from wind_turbine_inspection.detection.overlay import draw_detection
@@ -352,19 +375,27 @@ def _segments(segments: np.ndarray, owner: dict) -> Tuple[Segment, ...]:
                  for i, s in enumerate(segments))
 
 
-def _rescaled(detection: Detection, factor: float, shape) -> Detection:
-    """A detection made on a shrunk image, in the input image's pixels."""
+def _rescaled(detection: Detection, factor: float, size, offset=(0, 0), shape=None) -> Detection:
+    """A detection made on a resized image (or a resized box of one), in the input image's pixels:
+    `factor` input pixels a work pixel, `size` (rows, columns) what the work image covers in the input,
+    from `offset` (x, y); `shape` the input's (rows, columns), `size` when not given."""
     import dataclasses
+
+    shape = size if shape is None else shape
+    dx, dy = offset
+
+    def moved(u, v):  # pixel centres: x_in = (x_work + 0.5) * factor - 0.5 + offset
+        return (u + 0.5) * factor - 0.5 + dx, (v + 0.5) * factor - 0.5 + dy
 
     mask = detection.mask
     if mask is not None:
-        mask = cv2.resize(mask, (shape[1], shape[0]), interpolation=cv2.INTER_NEAREST)
-    segments = tuple(Segment(s.u1 * factor, s.v1 * factor, s.u2 * factor, s.v2 * factor, s.blade)
-                     for s in detection.segments)
+        covered = cv2.resize(mask, (size[1], size[0]), interpolation=cv2.INTER_NEAREST)
+        mask = covered if tuple(size) == tuple(shape[:2]) else np.zeros(shape[:2], np.uint8)
+        if covered is not mask:
+            mask[dy:dy + size[0], dx:dx + size[1]] = covered
+    segments = tuple(Segment(*moved(s.u1, s.v1), *moved(s.u2, s.v2), s.blade) for s in detection.segments)
     if not detection.found:
         return dataclasses.replace(detection, segments=segments, mask=mask)
-    # pixel centres: x_in = (x_work + 0.5) * factor - 0.5
-    hub = ((detection.hub_uv[0] + 0.5) * factor - 0.5, (detection.hub_uv[1] + 0.5) * factor - 0.5)
-    return dataclasses.replace(detection, hub_uv=hub, blade_lengths_px=tuple(x * factor for x in
-                                                                             detection.blade_lengths_px),
+    return dataclasses.replace(detection, hub_uv=moved(*detection.hub_uv),
+                               blade_lengths_px=tuple(x * factor for x in detection.blade_lengths_px),
                                segments=segments, mask=mask)

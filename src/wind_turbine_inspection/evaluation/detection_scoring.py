@@ -309,6 +309,7 @@ def stress_transforms() -> List[ImageTransform]:
         ImageTransform("rotate+30-black", rotation_deg=30.0, border="black"),
         ImageTransform("rotate-45-black", rotation_deg=-45.0, border="black"),
         ImageTransform("scale0.6-black", scale=0.6, border="black"),
+        ImageTransform("scale0.4-black", scale=0.4, border="black"),  # a far rotor
         ImageTransform("shift-black", shift_px=(-80.0, -120.0), border="black"),
         ImageTransform("rotate-20-grey", rotation_deg=-20.0, border="grey"),
         ImageTransform("gain0.45", gain=0.45),
