@@ -201,6 +201,27 @@ def _photos(step):
         yield label, cv2.cvtColor(cv2.imread(str(DATASET / "images" / label.image)), cv2.COLOR_BGR2RGB)
 
 
+def _found_and_sky_refused(config, fixed_config, change, sky_changes):
+    """How many of every 6th photo under `change` the detector finds near the label, how many the one
+    with `fixed_config` finds at all, and how many photos; asserts that sky cut from each photo (above
+    the rotor) under each of `sky_changes` (ImageTransform keyword arguments) gives nothing."""
+    detector, fixed_detector = TurbineDetector(config), TurbineDetector(fixed_config)
+    found, found_fixed, photos = 0, 0, 0
+    for label, image in _photos(6):
+        photos += 1
+        image, moved = change.apply(image, label)
+        detection = detector.detect(image)
+        score = score_detection(moved, detection.found, detection.hub_uv, detection.blade_angles_deg)
+        found += score.detected and score.hub_error_px < 10.0
+        found_fixed += fixed_detector.detect(image).found
+    for k, (label, image) in enumerate(_photos(6)):
+        sky = image[:150]  # above the rotor in every photo
+        for changes in sky_changes:
+            changed = ImageTransform("sky", seed=k, **changes).apply(sky, label)[0]
+            assert not detector.detect(changed).found, (label.image, changes)
+    return found, found_fixed, photos
+
+
 def test_dark_exposures_are_detected_and_dark_sky_is_not():
     """At 0.3 of the exposure the b* gap of sky and turbine is about 6 levels, under the fixed 10 that
     says an image holds something: the separation asked for falls with the lightness. Plain sky cut from
@@ -209,22 +230,10 @@ def test_dark_exposures_are_detected_and_dark_sky_is_not():
     assert config.segmentation.otsu_separation_lightness > 0
     fixed = dataclasses.replace(config, segmentation=dataclasses.replace(
         config.segmentation, otsu_separation_lightness=0.0, otsu_separation_chroma=0.0))  # (chroma shrinks too)
-    detector, fixed_detector = TurbineDetector(config), TurbineDetector(fixed)
-    dark = ImageTransform("dark", gain=0.3)
-    found, found_fixed, photos = 0, 0, 0
-    for label, image in _photos(6):
-        photos += 1
-        image, moved = dark.apply(image, label)
-        detection = detector.detect(image)
-        score = score_detection(moved, detection.found, detection.hub_uv, detection.blade_angles_deg)
-        found += score.detected and score.hub_error_px < 10.0
-        found_fixed += fixed_detector.detect(image).found
+    found, found_fixed, photos = _found_and_sky_refused(
+        config, fixed, ImageTransform("dark", gain=0.3),
+        [{"gain": 1.0}, {"gain": 0.3}, {"gain": 0.3, "noise_sigma": 6.0}, {"gain": 0.2, "noise_sigma": 6.0}])
     assert found >= photos - 1 and found_fixed == 0
-    for k, (label, image) in enumerate(_photos(6)):
-        sky = image[:150]  # above the rotor in every photo
-        for gain, sigma in ((1.0, 0.0), (0.3, 0.0), (0.3, 6.0), (0.2, 6.0)):
-            dark_sky = ImageTransform("sky", gain=gain, noise_sigma=sigma, seed=k).apply(sky, label)[0]
-            assert not detector.detect(dark_sky).found, (label.image, gain, sigma)
 
 
 def test_pale_photos_are_detected_and_pale_sky_is_not():
@@ -235,23 +244,11 @@ def test_pale_photos_are_detected_and_pale_sky_is_not():
     assert config.segmentation.otsu_separation_chroma > 0
     fixed = dataclasses.replace(config, segmentation=dataclasses.replace(config.segmentation,
                                                                          otsu_separation_chroma=0.0))
-    detector, fixed_detector = TurbineDetector(config), TurbineDetector(fixed)
-    pale = ImageTransform("pale", saturation=0.5)
-    found, found_fixed, photos = 0, 0, 0
-    for label, image in _photos(6):
-        photos += 1
-        image, moved = pale.apply(image, label)
-        detection = detector.detect(image)
-        score = score_detection(moved, detection.found, detection.hub_uv, detection.blade_angles_deg)
-        found += score.detected and score.hub_error_px < 10.0
-        found_fixed += fixed_detector.detect(image).found
+    found, found_fixed, photos = _found_and_sky_refused(
+        config, fixed, ImageTransform("pale", saturation=0.5),
+        [{"saturation": 0.5}, {"saturation": 0.3, "noise_sigma": 3.0}, {"saturation": 0.0, "noise_sigma": 3.0},
+         {"saturation": 0.5, "gain": 0.3, "noise_sigma": 6.0}])
     assert found >= photos - 1 and found_fixed == 0
-    for k, (label, image) in enumerate(_photos(6)):
-        sky = image[:150]  # above the rotor in every photo
-        for saturation, gain, sigma in ((0.5, 1.0, 0.0), (0.3, 1.0, 3.0), (0.0, 1.0, 3.0), (0.5, 0.3, 6.0)):
-            pale_sky = ImageTransform("sky", saturation=saturation, gain=gain, noise_sigma=sigma,
-                                      seed=k).apply(sky, label)[0]
-            assert not detector.detect(pale_sky).found, (label.image, saturation, gain, sigma)
 
 
 def test_a_far_rotor_is_looked_at_again_enlarged():
