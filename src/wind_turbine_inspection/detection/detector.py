@@ -15,7 +15,8 @@ The pipeline (each stage chosen and tuned in config/detection/*.yaml):
 
 `detect` never raises on image content (an image without a turbine gives found=False) and raises
 ValueError only for what is not an image. Large images may be shrunk first (`work_width`) and small
-ones enlarged (`min_work_width`); every result is in the input's pixels.
+ones enlarged (`min_work_width`), and a small rotor found nowhere looked at again enlarged
+(`small_rotor_px`); every result is in the input's pixels.
 """
 
 from __future__ import annotations
