@@ -122,6 +122,15 @@ inline int nextSet(const uint8_t* row, int from, int to) {
   return x;
 }
 
+// visit(y, x) for every set pixel of a uint8 mask, row by row (eight unset ones at a time past)
+template <typename Visit>
+void forEachSet(const cv::Mat& mask, Visit&& visit) {
+  for (int y = 0; y < mask.rows; ++y) {
+    const uint8_t* row = mask.ptr<uint8_t>(y);
+    for (int x = nextSet(row, 0, mask.cols); x < mask.cols; x = nextSet(row, x + 1, mask.cols)) visit(y, x);
+  }
+}
+
 void requireRgb(const cv::Mat& rgb, const char* what) {
   if (rgb.type() != CV_8UC3 || rgb.empty()) throw std::invalid_argument(std::string(what) + ": expected an RGB uint8 image");
 }
@@ -221,27 +230,19 @@ constexpr int kClipped = 250;  // a channel this bright has lost its level (the 
 bool splitClippedByHue(const cv::Mat& rgb, cv::Mat& mask, double max_green_share) {
   std::vector<uint8_t> hue;
   long green_clipped = 0;
-  for (int y = 0; y < rgb.rows; ++y) {
-    const uint8_t* in = rgb.ptr<uint8_t>(y);
-    const uint8_t* inside = mask.ptr<uint8_t>(y);
-    for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
-      const uint8_t* pixel = in + 3 * x;
-      if (pixel[2] < kClipped) continue;
-      hue.push_back(static_cast<uint8_t>(std::max(pixel[1] - pixel[0], 0)));
-      green_clipped += pixel[1] >= kClipped;
-    }
-  }
+  forEachSet(mask, [&](int y, int x) {
+    const uint8_t* pixel = rgb.ptr<uint8_t>(y) + 3 * x;
+    if (pixel[2] < kClipped) return;
+    hue.push_back(static_cast<uint8_t>(std::max(pixel[1] - pixel[0], 0)));
+    green_clipped += pixel[1] >= kClipped;
+  });
   if (hue.empty() || green_clipped > max_green_share * static_cast<double>(hue.size())) return false;
   cv::Mat values(1, static_cast<int>(hue.size()), CV_8U, hue.data()), unused;
   const int threshold = static_cast<int>(cv::threshold(values, unused, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU));
-  for (int y = 0; y < rgb.rows; ++y) {
-    const uint8_t* in = rgb.ptr<uint8_t>(y);
-    uint8_t* out = mask.ptr<uint8_t>(y);
-    for (int x = nextSet(out, 0, rgb.cols); x < rgb.cols; x = nextSet(out, x + 1, rgb.cols)) {
-      const uint8_t* pixel = in + 3 * x;
-      if (pixel[2] >= kClipped && std::max(pixel[1] - pixel[0], 0) > threshold) out[x] = 0;
-    }
-  }
+  forEachSet(mask, [&](int y, int x) {  // (a pixel cleared as the row is walked: nextSet reads ahead of it)
+    const uint8_t* pixel = rgb.ptr<uint8_t>(y) + 3 * x;
+    if (pixel[2] >= kClipped && std::max(pixel[1] - pixel[0], 0) > threshold) mask.ptr<uint8_t>(y)[x] = 0;
+  });
   return true;
 }
 
@@ -641,24 +642,18 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
     const int red = pixel[0], blue = pixel[2];
     return (blue >= kClipped) & (std::max(blue - red, 0) > bound);
   };
-  // how many of the mask's pixels are glow with this bound, and how many pixels the mask has (its
-  // set pixels only, eight unset ones at a time past)
-  auto count = [&](int bound, long& glowing, long& masked) {
-    glowing = masked = 0;
-    for (int y = 0; y < rgb.rows; ++y) {
-      const uint8_t* in = rgb.ptr<uint8_t>(y);
-      const uint8_t* inside = mask.ptr<uint8_t>(y);
-      for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
-        glowing += glow(in + 3 * x, bound);
-        ++masked;
-      }
-    }
+  // whether the glow with this bound is too much of the mask (in most frames it is not): counted over
+  // the mask's set pixels only
+  auto fires = [&](int bound) {
+    long glowing = 0, masked = 0;
+    forEachSet(mask, [&](int y, int x) {
+      glowing += glow(rgb.ptr<uint8_t>(y) + 3 * x, bound);
+      ++masked;
+    });
+    return glowing > min_fraction * std::max(1L, masked);
   };
-  long glowing = 0, masked = 0;
-  count(max_excess, glowing, masked);
   cv::Mat kept = mask.clone();
-  // cleared only when the glow is too much of the mask (in most frames it is not)
-  if (!(glowing > min_fraction * std::max(1L, masked))) return kept;
+  if (!fires(max_excess)) return kept;
   int bound = max_excess;
   if (cast_reference < 255) {
     // the light's cast: the median blue - red of the mask's pixels clipped in no channel (the turbine's
@@ -666,16 +661,13 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
     // in blue under a cool white balance (blue - red 35 where the glow's is 120) is taken for glow
     std::vector<long> excess(511, 0);
     long unclipped = 0;
-    for (int y = 0; y < rgb.rows; ++y) {
-      const uint8_t* in = rgb.ptr<uint8_t>(y);
-      const uint8_t* inside = mask.ptr<uint8_t>(y);
-      for (int x = nextSet(inside, 0, rgb.cols); x < rgb.cols; x = nextSet(inside, x + 1, rgb.cols)) {
-        const int red = in[3 * x], green = in[3 * x + 1], blue = in[3 * x + 2];
-        if (std::max(red, std::max(green, blue)) >= kClipped) continue;
-        ++excess[blue - red + 255];
-        ++unclipped;
-      }
-    }
+    forEachSet(mask, [&](int y, int x) {
+      const uint8_t* pixel = rgb.ptr<uint8_t>(y) + 3 * x;
+      const int red = pixel[0], green = pixel[1], blue = pixel[2];
+      if (std::max(red, std::max(green, blue)) >= kClipped) return;
+      ++excess[blue - red + 255];
+      ++unclipped;
+    });
     if (unclipped > 0) {
       long seen = 0;
       int median = 0;
@@ -683,8 +675,7 @@ cv::Mat removeClippedGlow(const cv::Mat& rgb, const cv::Mat& mask, int max_exces
       const int cast = median - 255;
       if (cast > cast_reference) {
         bound += cast - cast_reference;
-        count(bound, glowing, masked);
-        if (!(glowing > min_fraction * std::max(1L, masked))) return kept;
+        if (!fires(bound)) return kept;
       }
     }
   }
