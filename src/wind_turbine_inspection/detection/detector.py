@@ -390,10 +390,11 @@ def _rescaled(detection: Detection, factor: float, size, offset=(0, 0), shape=No
 
     mask = detection.mask
     if mask is not None:
-        covered = cv2.resize(mask, (size[1], size[0]), interpolation=cv2.INTER_NEAREST)
-        mask = covered if tuple(size) == tuple(shape[:2]) else np.zeros(shape[:2], np.uint8)
-        if covered is not mask:
-            mask[dy:dy + size[0], dx:dx + size[1]] = covered
+        mask = cv2.resize(mask, (size[1], size[0]), interpolation=cv2.INTER_NEAREST)
+        if tuple(size) != tuple(shape[:2]):  # a box of the input: pasted where it was
+            whole = np.zeros(shape[:2], np.uint8)
+            whole[dy:dy + size[0], dx:dx + size[1]] = mask
+            mask = whole
     segments = tuple(Segment(*moved(s.u1, s.v1), *moved(s.u2, s.v2), s.blade) for s in detection.segments)
     if not detection.found:
         return dataclasses.replace(detection, segments=segments, mask=mask)
