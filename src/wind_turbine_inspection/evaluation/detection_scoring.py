@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import functools
 import math
 import os
 import zlib
@@ -209,8 +210,9 @@ class ImageTransform:
             if self.gamma != 1.0:
                 value = 255.0 * (np.clip(value, 0, 255) / 255.0) ** self.gamma
             if self.saturation != 1.0:
-                luma = np.clip(value, 0, 255) @ np.array([0.299, 0.587, 0.114], np.float32)
-                value = luma[..., None] + self.saturation * (np.clip(value, 0, 255) - luma[..., None])
+                clipped = np.clip(value, 0, 255)
+                luma = (clipped @ np.array([0.299, 0.587, 0.114], np.float32))[..., None]
+                value = luma + self.saturation * (clipped - luma)
             if self.haze > 0.0:
                 value = (1.0 - self.haze) * value + self.haze * 255.0
             out = np.clip(value, 0, 255).astype(np.uint8)  # truncated, as the standard set's gains always were
@@ -256,11 +258,20 @@ def _with_foliage(rgb: np.ndarray, share: float, seed: int) -> np.ndarray:
     """The image with its sky below a ragged line at `share` of the height from the bottom replaced by
     sunlit leaves (green to yellow-green discs on a dark canopy): the turbine in front of it stays."""
     height, width = rgb.shape[:2]
-    rng = np.random.default_rng(seed)
-    columns = np.arange(width)
-    line = height * (1.0 - share) + 20.0 * np.sin(columns / 23.0 + seed) + rng.normal(0.0, 4.0, width)
-    below = np.arange(height)[:, None] >= line[None, :]
+    wiggle, leaves = _tree_line(height, width, seed)
+    below = np.arange(height)[:, None] >= (height * (1.0 - share) + wiggle)[None, :]
+    out = rgb.copy()
     replaced = below & _sky(rgb)
+    out[replaced] = leaves[replaced]
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _tree_line(height: int, width: int, seed: int) -> Tuple[np.ndarray, np.ndarray]:
+    """The tree line's wiggle about its height (px a column) and its leaves (an RGB image): the same for
+    every photo of one size and seed, so drawn once (some 7000 discs a 640 x 640 photo)."""
+    rng = np.random.default_rng(seed)
+    wiggle = 20.0 * np.sin(np.arange(width) / 23.0 + seed) + rng.normal(0.0, 4.0, width)
     leaves = np.empty((height, width, 3), np.float32)
     leaves[:] = (40.0, 70.0, 25.0)  # the canopy's shade
     for _ in range(height * width // 60):
@@ -269,9 +280,9 @@ def _with_foliage(rgb: np.ndarray, share: float, seed: int) -> np.ndarray:
         cv2.circle(leaves, (int(rng.integers(0, width)), int(rng.integers(0, height))), int(rng.integers(2, 7)),
                    colour, -1)
     leaves = np.clip(cv2.GaussianBlur(leaves, (0, 0), 0.8), 0, 255).astype(np.uint8)
-    out = rgb.copy()
-    out[replaced] = leaves[replaced]
-    return out
+    wiggle.setflags(write=False)
+    leaves.setflags(write=False)
+    return wiggle, leaves
 
 
 def standard_transforms() -> List[ImageTransform]:
