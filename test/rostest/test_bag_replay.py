@@ -103,7 +103,12 @@ class TestBagReplay(unittest.TestCase):
         self.assertAlmostEqual(truth_rate, 100.0, delta=2.0)
         self.assertEqual(truths[0].header.frame_id, "world")
         self.assertTrue(all(d.found for d in detections), "the hover view must see the whole rotor")
-        self.assertEqual(len(defects), len(detections))
+        # one defects message a frame, as one detection truth; neither has a stamp to pair them by, and one
+        # subscription may connect a frame or two after the other (as camera_info's after the image's:
+        # a fresh clone at 412290d got 73 against 74), so only the frames before the later one differ
+        self.assertGreater(len(defects), 40, f"only {len(defects)} defects messages arrived")
+        self.assertLessEqual(abs(len(defects) - len(detections)), 5,
+                             f"{len(defects)} defects messages against {len(detections)} detection truths")
         self.assertEqual([d["kind"] for d in defects[0]], ["erosion", "crack", "lightning"])  # paper_sim's
         self.assertTrue(all({"u", "v", "visible", "pixels_across", "blade"} <= set(d) for d in defects[0]))
 
