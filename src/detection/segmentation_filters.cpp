@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <memory>
 #include <mutex>
 #include <string>
@@ -139,48 +142,117 @@ void requireSize(int size, const char* what) {
   if (size < 1) throw std::invalid_argument(std::string(what) + ": the window must be at least 1 px");
 }
 
-// hsvInRange's pass over the pixels: per pixel the (smoothed) channels, the blue test and
-// inside(r, g, b); one scalar loop without branches, specialised for the smoothing and the blue test
-// (GCC's vectorised form of the table lookups, built through the stack, stalled on every 16 pixels:
-// twice the time)
-template <bool kSmooth, bool kTestBlue, typename Inside>
-void thresholdRows(const cv::Mat& rgb, SmallBoxSum* sums, const std::vector<uint8_t>& mean, int max_blue_excess,
-                   cv::Mat& mask, cv::Mat& neutral, const Inside& inside) {
-  for (int y = 0; y < rgb.rows; ++y) {
-    const uint8_t* raw = rgb.ptr<uint8_t>(y);
-    const uint16_t* summed = kSmooth ? sums->next() : nullptr;
-    uint8_t* out = mask.ptr<uint8_t>(y);
-    uint8_t* blue_ok = kTestBlue ? neutral.ptr<uint8_t>(y) : nullptr;
-#pragma GCC unroll 1
-    for (int x = 0; x < rgb.cols; ++x) {
-      unsigned r, g, b;
-      if (kSmooth) {
-        r = mean[summed[3 * x]];
-        g = mean[summed[3 * x + 1]];
-        b = mean[summed[3 * x + 2]];
-      } else {
-        r = raw[3 * x];
-        g = raw[3 * x + 1];
-        b = raw[3 * x + 2];
-      }
-      // blue - red saturated at 0, compared as an int (max_blue_excess may be any int)
-      if (kTestBlue) blue_ok[x] = static_cast<uint8_t>(-static_cast<int>(static_cast<int>(std::max(b, r) - r) <= max_blue_excess));
-      out[x] = static_cast<uint8_t>(-static_cast<int>(inside(r, g, b)));
+// roundedMean of every sum of n levels as a 16-bit product: (2 sum + n) * multiplier >> shift, the
+// multiplier the largest that fits 16 bits, checked exact for every sum when made (the table
+// lookups it replaces do not vectorise). None (exact false) when 2 sum + n overflows 16 bits
+// (n > 128) or no multiplier is exact.
+struct MeanDivisor {
+  int n = 1;
+  uint16_t multiplier = 0;
+  int shift = 0;
+  bool exact = false;
+
+  explicit MeanDivisor(int count) : n(count) {
+    if (511 * n > 65535) return;
+    for (int s = 31; s >= 16 && !exact; --s) {
+      const uint64_t m = ((uint64_t{1} << s) + 2 * n - 1) / (2 * n);
+      if (m > 65535) continue;
+      multiplier = static_cast<uint16_t>(m);
+      shift = s;
+      exact = true;
+      for (int sum = 0; sum <= 255 * n && exact; ++sum)
+        exact = static_cast<int>(((2 * sum + n) * m) >> s) == roundedMean(sum, n);
     }
+  }
+};
+
+// The rounded means of `count` box sums into `out` (SSE2 eight at a time where there is SSE2)
+void meansOf(const uint16_t* __restrict sums, int count, const MeanDivisor& divisor, uint8_t* __restrict out) {
+  int x = 0;
+#if defined(__SSE2__)
+  const __m128i n = _mm_set1_epi16(static_cast<int16_t>(divisor.n));
+  const __m128i multiplier = _mm_set1_epi16(static_cast<int16_t>(divisor.multiplier));
+  const __m128i shift = _mm_cvtsi32_si128(divisor.shift - 16);
+  for (; x + 16 <= count; x += 16) {
+    __m128i low = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sums + x));
+    __m128i high = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sums + x + 8));
+    low = _mm_srl_epi16(_mm_mulhi_epu16(_mm_add_epi16(_mm_add_epi16(low, low), n), multiplier), shift);
+    high = _mm_srl_epi16(_mm_mulhi_epu16(_mm_add_epi16(_mm_add_epi16(high, high), n), multiplier), shift);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x), _mm_packus_epi16(low, high));
+  }
+#endif
+  for (; x < count; ++x) out[x] = static_cast<uint8_t>(((2u * sums[x] + divisor.n) * divisor.multiplier) >> divisor.shift);
+}
+
+// The (smoothed) channels of an RGB image as three planes, a row at a time: the channels split
+// (cv::split, SIMD), each plane's box sums and their rounded means. A pixel's three channels side by
+// side (as the RGB image holds them) kept every later step scalar; planes let the compiler and
+// meansOf take 16 pixels at a time. (labChannel keeps them side by side: its table lookup sets the
+// pace, and the planes' memory, beside a 32 MB table, cost it a third more.)
+class ChannelRows {
+ public:
+  ChannelRows(const cv::Mat& rgb, int presmooth)
+      : divisor_(presmooth > 1 ? presmooth * presmooth : 1), cols_(rgb.cols) {
+    cv::split(rgb, planes_);
+    if (presmooth <= 1) return;
+    if (!divisor_.exact) mean_ = meanTable(divisor_.n);
+    for (int c = 0; c < 3; ++c) {
+      sums_.emplace_back(planes_[c], presmooth);
+      rows_[c].resize(cols_);
+    }
+  }
+
+  // channel c (0 R, 1 G, 2 B) of row y, after next(y) and for y = 0, 1, 2, ... in turn
+  void next(int y) {
+    for (int c = 0; c < 3; ++c) {
+      if (sums_.empty()) {
+        current_[c] = planes_[c].ptr<uint8_t>(y);
+        continue;
+      }
+      const uint16_t* summed = sums_[c].next();
+      if (divisor_.exact) {
+        meansOf(summed, cols_, divisor_, rows_[c].data());
+      } else {
+        for (int x = 0; x < cols_; ++x) rows_[c][x] = mean_[summed[x]];
+      }
+      current_[c] = rows_[c].data();
+    }
+  }
+  const uint8_t* channel(int c) const { return current_[c]; }
+
+ private:
+  MeanDivisor divisor_;
+  int cols_;
+  std::vector<cv::Mat> planes_;
+  std::vector<SmallBoxSum> sums_;
+  std::vector<uint8_t> mean_;
+  std::array<std::vector<uint8_t>, 3> rows_;
+  std::array<const uint8_t*, 3> current_{};
+};
+
+// 255 where blue minus red (saturated at 0) is at most max_blue_excess (any int), a row of them
+void blueTest(const uint8_t* __restrict r, const uint8_t* __restrict b, int cols, int max_blue_excess,
+              uint8_t* __restrict out) {
+  if (max_blue_excess < 0) {
+    std::fill(out, out + cols, 0);
+    return;
+  }
+  const uint8_t limit = static_cast<uint8_t>(std::min(max_blue_excess, 255));
+  for (int x = 0; x < cols; ++x) {
+    const uint8_t excess = b[x] > r[x] ? static_cast<uint8_t>(b[x] - r[x]) : 0;
+    out[x] = excess <= limit ? 255 : 0;
   }
 }
 
-template <typename Inside>
-void thresholdRows(bool smooth, bool test_blue, const cv::Mat& rgb, SmallBoxSum* sums, const std::vector<uint8_t>& mean,
-                   int max_blue_excess, cv::Mat& mask, cv::Mat& neutral, const Inside& inside) {
-  if (smooth && test_blue) {
-    thresholdRows<true, true>(rgb, sums, mean, max_blue_excess, mask, neutral, inside);
-  } else if (smooth) {
-    thresholdRows<true, false>(rgb, sums, mean, max_blue_excess, mask, neutral, inside);
-  } else if (test_blue) {
-    thresholdRows<false, true>(rgb, sums, mean, max_blue_excess, mask, neutral, inside);
-  } else {
-    thresholdRows<false, false>(rgb, sums, mean, max_blue_excess, mask, neutral, inside);
+// 255 where max - min passes at V (hsvInRange's `passing` table), a row of pixels. Kept scalar: GCC's
+// vectorised form of the lookups, built through the stack, stalled on every 16 pixels (twice the time).
+__attribute__((optimize("no-tree-vectorize"))) void testByValue(const uint8_t* __restrict value,
+                                                                const uint8_t* __restrict spread, int cols,
+                                                                const std::array<uint32_t, 256>& passing,
+                                                                uint8_t* __restrict out) {
+  for (int x = 0; x < cols; ++x) {
+    const uint32_t span = passing[value[x]];
+    out[x] = static_cast<uint8_t>(-static_cast<int>(spread[x] - (span & 0xffffu) <= (span >> 16)));
   }
 }
 
@@ -252,13 +324,10 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
                 int max_blue_excess, cv::Mat& mask, cv::Mat& neutral) {
   requireRgb(rgb, "hsvInRange");
   const bool smooth = presmooth > 1;
-  const int window = smooth ? presmooth * presmooth : 1;
-  if (smooth && window > kSmallBoxMax) throw std::invalid_argument("hsvInRange: presmooth is at most 16 px");
-  std::unique_ptr<SmallBoxSum> sums;
-  if (smooth) sums = std::make_unique<SmallBoxSum>(rgb, presmooth);
+  if (smooth && presmooth * presmooth > kSmallBoxMax) throw std::invalid_argument("hsvInRange: presmooth is at most 16 px");
+  ChannelRows channels(rgb, presmooth);
   const bool test_blue = max_blue_excess < 255;
   const HsvTables& tables = hsvTables();
-  const std::vector<uint8_t> mean = meanTable(window);
   // where every hue passes (the usual case) S and V decide alone: S grows with max - min at a given
   // V, so the pixels passing at V are those with max - min in [lowest[V], highest[V]] (two 256-entry
   // tables that stay in the L1 cache; one 64 K table by (V, max - min) did not, and cost twice as much)
@@ -266,15 +335,22 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
   std::array<uint8_t, 256> lowest, highest;
   lowest.fill(255);
   highest.fill(0);
-  for (int v = 0; any_hue && v < 256; ++v) {
+  for (int v = std::max(low[2], 0); any_hue && v <= std::min(high[2], 255); ++v) {
     bool found = false;
-    for (int diff = 0; diff <= v; ++diff) {
+    for (int diff = 0; diff <= v; ++diff) {  // S does not fall as diff grows: past high[1] none pass
       const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
-      if (!(low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2])) continue;
+      if (s > high[1]) break;
+      if (s < low[1]) continue;
       if (!found) lowest[v] = static_cast<uint8_t>(diff);
       highest[v] = static_cast<uint8_t>(diff);
       found = true;
     }
+  }
+  // per V one entry: the lowest passing max - min (low half), and how many above it pass
+  std::array<uint32_t, 256> passing;
+  for (int v = 0; v < 256; ++v) {
+    passing[v] = lowest[v] <= highest[v] ? lowest[v] | static_cast<uint32_t>(highest[v] - lowest[v]) << 16
+                                         : 0xffffu;  // none: max - min never reaches 65535
   }
   mask.create(rgb.size(), CV_8U);
   if (test_blue) {
@@ -282,40 +358,43 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
   } else {
     neutral.release();
   }
-  if (any_hue) {
-    // per V one entry: the lowest passing max - min (low half), and how many above it pass
-    std::array<uint32_t, 256> passing;
-    for (int v = 0; v < 256; ++v) {
-      passing[v] = lowest[v] <= highest[v] ? lowest[v] | static_cast<uint32_t>(highest[v] - lowest[v]) << 16
-                                           : 0xffffu;  // none: max - min never reaches 65535
+  const int cols = rgb.cols;
+  std::vector<uint8_t> value_row(cols), spread_row(cols);
+  for (int y = 0; y < rgb.rows; ++y) {
+    channels.next(y);
+    const uint8_t *__restrict r = channels.channel(0), *__restrict g = channels.channel(1), *__restrict b = channels.channel(2);
+    uint8_t* __restrict out = mask.ptr<uint8_t>(y);
+    if (test_blue) blueTest(r, b, cols, max_blue_excess, neutral.ptr<uint8_t>(y));
+    if (!any_hue) {
+      for (int x = 0; x < cols; ++x) {
+        // cv::COLOR_RGB2HSV for 8 bits, step by step (its fixed-point tables and rounding)
+        const int red = r[x], green = g[x], blue = b[x];
+        const int v = std::max(red, std::max(green, blue));
+        const int diff = v - std::min(red, std::min(green, blue));
+        const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
+        int h;
+        if (v == red) {
+          h = green - blue;
+        } else if (v == green) {
+          h = blue - red + 2 * diff;
+        } else {
+          h = red - green + 4 * diff;
+        }
+        h = (h * tables.hue[diff] + (1 << (kHsvShift - 1))) >> kHsvShift;
+        if (h < 0) h += 180;
+        out[x] = low[0] <= h && h <= high[0] && low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2] ? 255 : 0;
+      }
+      continue;
     }
-    thresholdRows(smooth, test_blue, rgb, sums.get(), mean, max_blue_excess, mask, neutral, [&](unsigned r, unsigned g,
-                                                                                                unsigned b) {
-      const unsigned v = std::max(r, std::max(g, b));
-      const unsigned diff = v - std::min(r, std::min(g, b));
-      const unsigned span = passing[v];
-      return diff - (span & 0xffffu) <= (span >> 16);
-    });
-    return;
+    // V and max - min for the row (vectorised), then the test by V (a lookup a pixel)
+    uint8_t *__restrict value = value_row.data(), *__restrict spread = spread_row.data();
+    for (int x = 0; x < cols; ++x) {
+      const uint8_t v = std::max(r[x], std::max(g[x], b[x]));
+      value[x] = v;
+      spread[x] = static_cast<uint8_t>(v - std::min(r[x], std::min(g[x], b[x])));
+    }
+    testByValue(value, spread, cols, passing, out);
   }
-  thresholdRows(smooth, test_blue, rgb, sums.get(), mean, max_blue_excess, mask, neutral, [&](int r, int g, int b) {
-    // (called with the unsigned channels, taken as ints: the hue's differences are signed)
-    const int v = std::max(r, std::max(g, b));
-    const int diff = v - std::min(r, std::min(g, b));
-    // cv::COLOR_RGB2HSV for 8 bits, step by step (its fixed-point tables and rounding)
-    const int s = (diff * tables.saturation[v] + (1 << (kHsvShift - 1))) >> kHsvShift;
-    int h;
-    if (v == r) {
-      h = g - b;
-    } else if (v == g) {
-      h = b - r + 2 * diff;
-    } else {
-      h = r - g + 4 * diff;
-    }
-    h = (h * tables.hue[diff] + (1 << (kHsvShift - 1))) >> kHsvShift;
-    if (h < 0) h += 180;
-    return low[0] <= h && h <= high[0] && low[1] <= s && s <= high[1] && low[2] <= v && v <= high[2];
-  });
 }
 
 void labChannel(const cv::Mat& rgb, int presmooth, int channel, const cv::Mat& ignore, cv::Mat& plane,

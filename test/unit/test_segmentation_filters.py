@@ -104,7 +104,8 @@ def images():
     return sample_images()
 
 
-@pytest.mark.parametrize("low,high", [((0, 0, 50), (180, 10, 255)), ((10, 20, 30), (100, 200, 220)),
+@pytest.mark.parametrize("low,high", [((0, 0, 50), (180, 10, 255)), ((0, 20, 30), (179, 200, 220)),
+                                      ((10, 20, 30), (100, 200, 220)),
                                       ((0, 0, 0), (0, 255, 255)), ((170, 0, 0), (179, 255, 255))])
 def test_every_colour_gets_opencvs_hsv_test(low, high):
     colours = every_colour()
@@ -119,7 +120,7 @@ def test_the_blue_test_is_left_out_when_off():
     assert neutral is None and mask.shape == (4, 5) and mask.all()
 
 
-@pytest.mark.parametrize("presmooth", [3, 5])
+@pytest.mark.parametrize("presmooth", [3, 5, 11, 12])  # 12: 144 levels a mean, past the 16-bit product
 def test_the_smoothed_hsv_test_is_opencvs(images, presmooth):
     for image in images:
         mask, neutral = filters.hsv_in_range(image, presmooth, (0, 0, 50), (180, 10, 255), 3)
