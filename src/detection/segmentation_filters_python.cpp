@@ -1,6 +1,7 @@
-// Python bindings of segmentation_filters.h: the module wind_turbine_inspection._segmentation_filters,
+// Python bindings of segmentation_filters.h (with noise_estimate.h and mask_morphology.h): the module wind_turbine_inspection._segmentation_filters,
 // which segmentation.py calls. Inputs are borrowed (a non-contiguous view is copied once by pybind11);
 // results come back as new uint8 arrays.
+#include "wind_turbine_inspection/detection/mask_morphology.h"
 #include "wind_turbine_inspection/detection/noise_estimate.h"
 #include "wind_turbine_inspection/detection/segmentation_filters.h"
 
@@ -76,6 +77,10 @@ py::tuple horizontalRuns(const ByteArray& mask, int run) {
                         py::array_t<int>(static_cast<py::ssize_t>(runs.size()), runs.data()));
 }
 
+py::array_t<uint8_t> closeWithEllipse(const ByteArray& mask, int size) {
+  return toArray(detection::closeWithEllipse(borrowMask(mask, "mask"), size));
+}
+
 double noiseSigma(const ByteArray& rgb, int step, int block, double quantile) {
   return detection::noiseSigma(borrowRgb(rgb, "rgb"), step, block, quantile);
 }
@@ -107,6 +112,8 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         "The mask without its 8-connected pieces of fewer than min_area pixels.");
   m.def("noise_sigma", &noiseSigma, py::arg("rgb"), py::arg("step"), py::arg("block"),
         py::arg("quantile"), "The noise sigma of an RGB uint8 image's grey level, in grey levels (noise_estimate.h).");
+  m.def("close_with_ellipse", &closeWithEllipse, py::arg("mask"), py::arg("size"),
+        "cv2.morphologyEx(mask, MORPH_CLOSE, the (size x size) ellipse) of a 0 / 255 mask, bit for bit (size odd).");
   m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"),
         "(kept, runs) per row of the mask opened by a 1 x run line: its pixels and its runs.");
 }

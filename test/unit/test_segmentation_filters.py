@@ -383,6 +383,28 @@ def test_the_sim_segmentation_is_the_cv2_chains(images):
     assert 0 < refused < len(images)
 
 
+def test_the_closing_with_an_ellipse_is_opencvs(images):
+    """The hub's closing (detector.close_around) against cv2.morphologyEx: random specks and blobs, the
+    sample images' masks and windows cut from them at the image border, discs from 1 to 101 px."""
+    rng = np.random.default_rng(5)
+    masks = []
+    for _ in range(60):
+        height, width = int(rng.integers(1, 90)), int(rng.integers(1, 90))
+        specks = np.where(rng.random((height, width)) < rng.uniform(0.02, 0.9), 255, 0).astype(np.uint8)
+        masks.append(specks)
+        masks.append(cv2.dilate(cv2.bitwise_and(specks, np.where(rng.random((height, width)) < 0.03, 255, 0)
+                                                .astype(np.uint8)), np.ones((5, 5), np.uint8)))
+    config = load_detector_config("sim").segmentation
+    for image in images[:6]:
+        mask = segmentation.segment(image, config)
+        masks += [mask, mask[:40, :70], mask[-50:, -30:]]
+    for mask in masks:
+        for size in (1, 3, 7, 17, 31, 101):
+            disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size))
+            expected = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, disk)
+            assert np.array_equal(filters.close_with_ellipse(mask, size), expected), (mask.shape, size)
+
+
 def test_bad_arguments_are_refused_not_crashed():
     rgb = np.zeros((8, 8, 3), np.uint8)
     with pytest.raises(ValueError, match="H x W x 3"):
@@ -403,3 +425,8 @@ def test_bad_arguments_are_refused_not_crashed():
         filters.channel_histogram(rgb, 3)
     with pytest.raises(ValueError, match="image's size"):
         filters.remove_clipped_glow(rgb, np.zeros((8, 9), np.uint8), 20, 0.2)
+    for size in (0, 4, 257):
+        with pytest.raises(ValueError, match="odd, 1..255"):
+            filters.close_with_ellipse(np.zeros((8, 8), np.uint8), size)
+    with pytest.raises(ValueError, match="H x W uint8"):
+        filters.close_with_ellipse(rgb, 5)

@@ -28,6 +28,7 @@ from typing import List, Optional, Tuple
 import cv2
 import numpy as np
 
+from wind_turbine_inspection import _segmentation_filters
 from wind_turbine_inspection.detection import grouping, lines, segmentation
 from wind_turbine_inspection.detection import hub as hub_geometry
 from wind_turbine_inspection.detection.config import DetectorConfig, load_detector_config
@@ -38,6 +39,7 @@ _CONVERGED_PX = 0.2
 _MAX_ZOOM = 3.0  # the second look at a small rotor enlarges its box at most this much ...
 _ZOOM_MARGIN = 0.15  # ... with this share of the box's longer side round it
 _RESIDUAL_SCALE_PX = 4.0  # confidence falls off with the blade axes' distance from the hub
+_MAX_FAST_CLOSE_PX = 255  # the largest disk mask_morphology closes with (larger ones: cv2)
 
 
 def check_image(rgb) -> np.ndarray:
@@ -341,8 +343,12 @@ def close_around(mask: np.ndarray, point: np.ndarray, size: float) -> np.ndarray
     if x1 - x0 < k or y1 - y0 < k:
         return mask
     out = mask.copy()
-    out[y0:y1, x0:x1] = cv2.morphologyEx(mask[y0:y1, x0:x1], cv2.MORPH_CLOSE,
-                                         cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
+    window = mask[y0:y1, x0:x1]
+    if k <= _MAX_FAST_CLOSE_PX:  # cv2.morphologyEx's closing bit for bit, in a third of its time (mask_morphology.h)
+        out[y0:y1, x0:x1] = _segmentation_filters.close_with_ellipse(window, k)
+    else:
+        disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
+        out[y0:y1, x0:x1] = cv2.morphologyEx(window, cv2.MORPH_CLOSE, disk)
     return out
 
 
