@@ -244,16 +244,36 @@ void blueTest(const uint8_t* __restrict r, const uint8_t* __restrict b, int cols
   }
 }
 
-// 255 where max - min passes at V (hsvInRange's `passing` table), a row of pixels. Kept scalar: GCC's
-// vectorised form of the lookups, built through the stack, stalled on every 16 pixels (twice the time).
+// 255 where max - min passes at V (hsvInRange's `passing` table), a row of pixels. The lookups stay
+// scalar (GCC's vectorised form of them, built through the stack, stalled on every 16 pixels: twice
+// the time); where there is SSE2, 16 pixels at a time are first tested against the bounds over every
+// V (max - min at most `most_spread`, V at least `least_value`), and a block with none inside is 0 at
+// once: the sky, too saturated, is most of a frame.
 __attribute__((optimize("no-tree-vectorize"))) void testByValue(const uint8_t* __restrict value,
                                                                 const uint8_t* __restrict spread, int cols,
                                                                 const std::array<uint32_t, 256>& passing,
+                                                                uint8_t most_spread, uint8_t least_value,
                                                                 uint8_t* __restrict out) {
-  for (int x = 0; x < cols; ++x) {
+  auto test = [&](int x) {
     const uint32_t span = passing[value[x]];
     out[x] = static_cast<uint8_t>(-static_cast<int>(spread[x] - (span & 0xffffu) <= (span >> 16)));
+  };
+  int x = 0;
+#if defined(__SSE2__)
+  const __m128i most = _mm_set1_epi8(static_cast<char>(most_spread)), least = _mm_set1_epi8(static_cast<char>(least_value));
+  for (; x + 16 <= cols; x += 16) {
+    const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(spread + x));
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(value + x));
+    // unsigned s <= most and v >= least: min(s, most) == s and max(v, least) == v
+    const __m128i maybe = _mm_and_si128(_mm_cmpeq_epi8(_mm_min_epu8(s, most), s), _mm_cmpeq_epi8(_mm_max_epu8(v, least), v));
+    if (_mm_movemask_epi8(maybe) == 0) {
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x), _mm_setzero_si128());
+      continue;
+    }
+    for (int i = x; i < x + 16; ++i) test(i);
   }
+#endif
+  for (; x < cols; ++x) test(x);
 }
 
 // L and one other channel of cv::COLOR_RGB2Lab for every 8-bit colour (L in the low byte), indexed by
@@ -346,11 +366,17 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
       found = true;
     }
   }
-  // per V one entry: the lowest passing max - min (low half), and how many above it pass
+  // per V one entry: the lowest passing max - min (low half), and how many above it pass; and the
+  // bounds over every V (none passing: a max - min of at most 0 from V 255)
   std::array<uint32_t, 256> passing;
+  uint8_t most_spread = 0, least_value = 255;
   for (int v = 0; v < 256; ++v) {
-    passing[v] = lowest[v] <= highest[v] ? lowest[v] | static_cast<uint32_t>(highest[v] - lowest[v]) << 16
-                                         : 0xffffu;  // none: max - min never reaches 65535
+    const bool some = lowest[v] <= highest[v];
+    passing[v] = some ? lowest[v] | static_cast<uint32_t>(highest[v] - lowest[v]) << 16
+                      : 0xffffu;  // none: max - min never reaches 65535
+    if (!some) continue;
+    most_spread = std::max(most_spread, highest[v]);
+    least_value = std::min(least_value, static_cast<uint8_t>(v));
   }
   mask.create(rgb.size(), CV_8U);
   if (test_blue) {
@@ -393,7 +419,7 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
       value[x] = v;
       spread[x] = static_cast<uint8_t>(v - std::min(r[x], std::min(g[x], b[x])));
     }
-    testByValue(value, spread, cols, passing, out);
+    testByValue(value, spread, cols, passing, most_spread, least_value, out);
   }
 }
 
