@@ -75,25 +75,28 @@ class PolarMap {
     map_y_.create(height, width, CV_32F);
     for (int i = 0; i < height; ++i) {
       const double cp = cos_[rows[i]], sp = sin_[rows[i]];
-      float* mx = map_x_.ptr<float>(i);
-      float* my = map_y_.ptr<float>(i);
-      for (int c = lo; c < hi; ++c) {
-        if (c < from[i] || c >= to[i]) {
-          mx[c - lo] = my[c - lo] = -16.0f;  // wholly off the image: cheap, and never copied
-        } else {
-          mx[c - lo] = static_cast<float>(radii_[c] * cp + centre_.x);
-          my[c - lo] = static_cast<float>(radii_[c] * sp + centre_.y);
-        }
+      float* __restrict mx = map_x_.ptr<float>(i) - lo;  // indexed by column
+      float* __restrict my = map_y_.ptr<float>(i) - lo;
+      const float* __restrict radii = radii_.data();
+      const double cx = centre_.x, cy = centre_.y;
+      // outside [from, to): wholly off the image, cheap, and never copied; inside, branch-free (vectorised)
+      std::fill(mx + lo, mx + from[i], -16.0f);
+      std::fill(my + lo, my + from[i], -16.0f);
+      for (int c = from[i]; c < to[i]; ++c) {
+        mx[c] = static_cast<float>(radii[c] * cp + cx);
+        my[c] = static_cast<float>(radii[c] * sp + cy);
       }
+      std::fill(mx + to[i], mx + hi, -16.0f);
+      std::fill(my + to[i], my + hi, -16.0f);
     }
     cv::remap(mask, out_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     for (int i = 0; i < height; ++i) {
-      const uint8_t* in = out_.ptr<uint8_t>(i);
-      uint8_t* samples = view.samples.ptr<uint8_t>(rows[i]);
-      uint8_t* binary = view.binary.ptr<uint8_t>(rows[i]);
+      const uint8_t* __restrict in = out_.ptr<uint8_t>(i) - lo;
+      uint8_t* __restrict samples = view.samples.ptr<uint8_t>(rows[i]);
+      uint8_t* __restrict binary = view.binary.ptr<uint8_t>(rows[i]);
       for (int c = from[i]; c < to[i]; ++c) {
-        samples[c] = in[c - lo];
-        binary[c] = samples[c] >= 128 ? 1 : 0;
+        samples[c] = in[c];
+        binary[c] = in[c] >= 128 ? 1 : 0;
       }
     }
   }
