@@ -19,10 +19,13 @@ namespace {
 constexpr double kMinWidthPx = 0.3;               // a circle cutting less coverage has left the arm
 constexpr double kBulgeRatio = 1.25, kBulgePx = 1.5;  // centre points where the width bulges are not used
 
+// (the two middle order statistics by selection, not a sort: the same values in a third of the time)
 double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return 0.5 * (values[(n - 1) / 2] + values[n / 2]);
+  const size_t n = values.size(), upper = n / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(upper), values.end());
+  const double high = values[upper];
+  const double low = n % 2 == 1 ? high : *std::max_element(values.begin(), values.begin() + static_cast<long>(upper));
+  return 0.5 * (low + high);
 }
 
 double mean(const std::vector<double>& values, size_t first, size_t last) {
