@@ -367,7 +367,7 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
     }
   }
   // per V one entry: the lowest passing max - min (low half), and how many above it pass; and the
-  // bounds over every V (none passing: a max - min of at most 0 from V 255)
+  // bounds over every V (when none pass, they let only white through to the table, which refuses it)
   std::array<uint32_t, 256> passing;
   uint8_t most_spread = 0, least_value = 255;
   for (int v = 0; v < 256; ++v) {
