@@ -1,6 +1,6 @@
-// Python bindings of segmentation_filters.h (with noise_estimate.h and mask_morphology.h): the module wind_turbine_inspection._segmentation_filters,
-// which segmentation.py calls. Inputs are borrowed (a non-contiguous view is copied once by pybind11);
-// results come back as new uint8 arrays.
+// Python bindings of segmentation_filters.h (with noise_estimate.h and mask_morphology.h): the module
+// wind_turbine_inspection._segmentation_filters, which segmentation.py and detector.py call. Inputs are
+// borrowed (a non-contiguous view is copied once by pybind11); results come back as new uint8 arrays.
 #include "wind_turbine_inspection/detection/mask_morphology.h"
 #include "wind_turbine_inspection/detection/noise_estimate.h"
 #include "wind_turbine_inspection/detection/segmentation_filters.h"
