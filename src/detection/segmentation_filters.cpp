@@ -125,6 +125,22 @@ inline int nextSet(const uint8_t* row, int from, int to) {
   return x;
 }
 
+// The first x in [from, to) where row[x] is 0, or `to`: eight bytes at a time past set ones (a word
+// has a zero byte when (w - 0x01..01) & ~w & 0x80..80 is not 0)
+inline int nextUnset(const uint8_t* row, int from, int to) {
+  constexpr uint64_t kOnes = 0x0101010101010101ull, kHighs = 0x8080808080808080ull;
+  int x = from;
+  while (x < to && (x & 7) != 0 && row[x]) ++x;
+  if (x < to && !row[x]) return x;
+  for (; x + 8 <= to; x += 8) {
+    uint64_t word;
+    std::memcpy(&word, row + x, 8);
+    if (((word - kOnes) & ~word & kHighs) != 0) break;
+  }
+  while (x < to && row[x]) ++x;
+  return x;
+}
+
 // visit(y, x) for every set pixel of a uint8 mask, row by row (eight unset ones at a time past)
 template <typename Visit>
 void forEachSet(const cv::Mat& mask, Visit&& visit) {
@@ -859,10 +875,10 @@ void horizontalRuns(const cv::Mat& mask, int run, std::vector<int>& kept, std::v
     const uint8_t* in = mask.ptr<uint8_t>(y);
     int x = 0;
     while (x < cols) {
-      while (x < cols && in[x] == 0) ++x;
+      x = nextSet(in, x, cols);
       if (x == cols) break;
       const int a = x;
-      while (x < cols && in[x] != 0) ++x;
+      x = nextUnset(in, x, cols);
       const int b = x - 1;
       const int eroded_from = a == 0 ? 0 : a + before, eroded_to = b == cols - 1 ? cols - 1 : b - after;
       if (eroded_from > eroded_to) continue;
