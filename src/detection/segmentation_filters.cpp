@@ -111,35 +111,26 @@ int largestSmoothSum(int size, double max_step) {
   return largest;
 }
 
-// The first x in [from, to) where row[x] is set, or `to`: eight bytes at a time past unset ones
-inline int nextSet(const uint8_t* row, int from, int to) {
+// The first x in [from, to) where row[x] is set (kSet) or 0 (!kSet), or `to`: eight bytes at a time
+// past the others (a word has a zero byte when (w - 0x01..01) & ~w & 0x80..80 is not 0)
+template <bool kSet>
+inline int nextWhere(const uint8_t* row, int from, int to) {
+  constexpr uint64_t kOnes = 0x0101010101010101ull, kHighs = 0x8080808080808080ull;
+  auto wanted = [](uint8_t v) { return kSet ? v != 0 : v == 0; };
   int x = from;
-  while (x < to && (x & 7) != 0 && !row[x]) ++x;
-  if (x < to && row[x]) return x;
+  while (x < to && (x & 7) != 0 && !wanted(row[x])) ++x;
+  if (x < to && wanted(row[x])) return x;
   for (; x + 8 <= to; x += 8) {
     uint64_t word;
     std::memcpy(&word, row + x, 8);
-    if (word != 0) break;
+    if (kSet ? word != 0 : ((word - kOnes) & ~word & kHighs) != 0) break;
   }
-  while (x < to && !row[x]) ++x;
+  while (x < to && !wanted(row[x])) ++x;
   return x;
 }
 
-// The first x in [from, to) where row[x] is 0, or `to`: eight bytes at a time past set ones (a word
-// has a zero byte when (w - 0x01..01) & ~w & 0x80..80 is not 0)
-inline int nextUnset(const uint8_t* row, int from, int to) {
-  constexpr uint64_t kOnes = 0x0101010101010101ull, kHighs = 0x8080808080808080ull;
-  int x = from;
-  while (x < to && (x & 7) != 0 && row[x]) ++x;
-  if (x < to && !row[x]) return x;
-  for (; x + 8 <= to; x += 8) {
-    uint64_t word;
-    std::memcpy(&word, row + x, 8);
-    if (((word - kOnes) & ~word & kHighs) != 0) break;
-  }
-  while (x < to && row[x]) ++x;
-  return x;
-}
+inline int nextSet(const uint8_t* row, int from, int to) { return nextWhere<true>(row, from, to); }
+inline int nextUnset(const uint8_t* row, int from, int to) { return nextWhere<false>(row, from, to); }
 
 // visit(y, x) for every set pixel of a uint8 mask, row by row (eight unset ones at a time past)
 template <typename Visit>
