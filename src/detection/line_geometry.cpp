@@ -1,5 +1,6 @@
 #include "wind_turbine_inspection/detection/line_geometry.h"
 #include "wind_turbine_inspection/detection/angles.h"
+#include "wind_turbine_inspection/detection/mask_morphology.h"
 #include "wind_turbine_inspection/detection/principal_axis.h"
 
 #include <opencv2/imgproc.hpp>
@@ -17,27 +18,21 @@ namespace {
 constexpr size_t kMaxVoteSegments = 120;  // the vote is quadratic in segments: only the longest take part
 constexpr double kVoteLengthCapPx = 30.0;
 
-// The offsets of OpenCV's elliptical element (2 near + 1) px wide about its centre, nearest first.
-// A vote counts where the mask dilated by it is set; testing only those points, not dilating the
-// whole mask, gives the same bits (the element is symmetric) for a fifth of the vote's time.
-std::vector<cv::Point> ellipseOffsets(int near) {
-  const int size = 2 * near + 1;
-  const cv::Mat element = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size));
-  std::vector<cv::Point> offsets;
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x)
-      if (element.at<uint8_t>(y, x)) offsets.emplace_back(x - near, y - near);
-  std::stable_sort(offsets.begin(), offsets.end(),
-                   [](const cv::Point& a, const cv::Point& b) { return a.dot(a) < b.dot(b); });
-  return offsets;
-}
-
-// Whether the mask is set at (x, y) plus one of the offsets (those beyond the image are not)
-bool nearMask(const cv::Mat& mask, int x, int y, const std::vector<cv::Point>& offsets) {
-  for (const cv::Point& d : offsets) {
-    const int u = x + d.x, v = y + d.y;
-    if (u >= 0 && v >= 0 && u < mask.cols && v < mask.rows && mask.at<uint8_t>(v, u)) return true;
-  }
+// Whether the mask dilated by OpenCV's elliptical element (half_widths: ellipseHalfWidths) is set at
+// (x, y), nothing set beyond the image: a vote counts only there, and testing its point alone, not
+// dilating the whole mask, gives the same bits for a fifth of the vote's time (rows nearest first)
+bool nearMask(const cv::Mat& mask, int x, int y, const std::vector<int>& half_widths) {
+  const int centre = static_cast<int>(half_widths.size()) / 2;
+  auto rowNear = [&](int i) {  // element row i: image row y + i - centre within its half-width of x
+    const int row = y + i - centre, reach = half_widths[i];
+    if (reach < 0 || row < 0 || row >= mask.rows) return false;
+    const uint8_t* in = mask.ptr<uint8_t>(row);
+    for (int u = std::max(0, x - reach); u <= std::min(mask.cols - 1, x + reach); ++u)
+      if (in[u]) return true;
+    return false;
+  };
+  for (int d = 0; d <= centre; ++d)
+    if (rowNear(centre - d) || (d > 0 && rowNear(centre + d))) return true;
   return false;
 }
 
@@ -173,7 +168,7 @@ std::vector<cv::Point2d> voteHubs(const std::vector<SegmentPx>& all_segments, co
                              }),
               found.end());
   if (found.empty()) return guesses;
-  const std::vector<cv::Point> near = ellipseOffsets(static_cast<int>(parameters.near_px));
+  const std::vector<int> near = ellipseHalfWidths(2 * static_cast<int>(parameters.near_px) + 1);
   std::vector<double> capped(segments.size());
   for (size_t k = 0; k < segments.size(); ++k) capped[k] = std::min(length(segments[k]), kVoteLengthCapPx);
   // each pair's vote: min(length_i, length_j) (capped) times the sine of the crossing angle, dropped

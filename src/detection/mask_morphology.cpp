@@ -11,25 +11,6 @@ namespace wind_turbine_inspection {
 namespace detection {
 namespace {
 
-// Per row of OpenCV's elliptical element its half-width about the middle column (-1: an empty row)
-std::vector<int> ellipseHalfWidths(int size) {
-  const cv::Mat element = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size));
-  std::vector<int> half_widths(size, -1);
-  for (int i = 0; i < size; ++i) {
-    const uint8_t* row = element.ptr<uint8_t>(i);
-    const int first = static_cast<int>(std::find_if(row, row + size, [](uint8_t v) { return v != 0; }) - row);
-    if (first == size) continue;
-    const int last = size - 1 - static_cast<int>(std::find_if(std::reverse_iterator<const uint8_t*>(row + size),
-                                                              std::reverse_iterator<const uint8_t*>(row),
-                                                              [](uint8_t v) { return v != 0; }) -
-                                                 std::reverse_iterator<const uint8_t*>(row + size));
-    if (first != size - 1 - last || std::count(row + first, row + last + 1, 0) != 0)
-      throw std::logic_error("closeWithEllipse: OpenCV's ellipse row is not a centred run");
-    half_widths[i] = size / 2 - first;
-  }
-  return half_widths;
-}
-
 // The dilation of the pixels where `set(value)` holds, nothing set beyond the image: 255 where, for
 // some element row i, image row y + i - size / 2 has such a pixel within half_widths[i] columns
 template <typename IsSet>
@@ -66,6 +47,22 @@ cv::Mat dilateByRows(const cv::Mat& mask, const std::vector<int>& half_widths, I
 }
 
 }  // namespace
+
+std::vector<int> ellipseHalfWidths(int size) {
+  const cv::Mat element = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(size, size));
+  std::vector<int> half_widths(size, -1);
+  for (int i = 0; i < size; ++i) {
+    const uint8_t* row = element.ptr<uint8_t>(i);
+    const int first = static_cast<int>(std::find_if(row, row + size, [](uint8_t v) { return v != 0; }) - row);
+    if (first == size) continue;
+    int last = size - 1;
+    while (!row[last]) --last;
+    if (first != size - 1 - last || std::count(row + first, row + last + 1, 0) != 0)
+      throw std::logic_error("ellipseHalfWidths: OpenCV's ellipse row is not a centred run");
+    half_widths[i] = size / 2 - first;
+  }
+  return half_widths;
+}
 
 cv::Mat closeWithEllipse(const cv::Mat& mask, int size) {
   if (mask.type() != CV_8U || mask.empty()) throw std::invalid_argument("closeWithEllipse: expected a uint8 mask");

@@ -12,6 +12,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <vector>
+
 namespace wind_turbine_inspection {
 namespace detection {
 
@@ -19,6 +21,11 @@ namespace detection {
 // mask of 0 and 255, with OpenCV's default anchor and borders (nothing set beyond the image for the
 // dilation, everything for the erosion). size odd, 1..255.
 cv::Mat closeWithEllipse(const cv::Mat& mask, int size);
+
+// Per row of cv::getStructuringElement(MORPH_ELLIPSE, (size, size)) its half-width about the middle
+// column (-1: an empty row): a pixel is in the mask dilated by the element when, for some row i, image
+// row y + i - size / 2 has a set pixel within half_widths[i] columns of x. size odd >= 1.
+std::vector<int> ellipseHalfWidths(int size);
 
 }  // namespace detection
 }  // namespace wind_turbine_inspection
