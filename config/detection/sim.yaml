@@ -23,6 +23,10 @@ segmentation:
   noise_max: 12.0
 grouping:
   accept_residual_px: 3.0
+  # the simulator's inspection views see the rotor within 30 deg of face on (its right blade sets are
+  # all over 0.87 on bench/detect_sim.py's samples); three "blades" only a rotor seen over 75 deg off
+  # face on has are the horizon's band and a blade (rotor_shape.py)
+  min_foreshortening: 0.25
 lines:
   scale: 0.5  # at full resolution (1.0) more segments in clouds: 10-13 % false detections on other scenarios' views
   min_length_px: 10

@@ -203,6 +203,12 @@ class GroupingConfig:
     radial_tolerance_px: float = 6.0  # a blade's root axis passes this close to the hub ...
     radial_tolerance: float = 0.15  # ... plus this fraction of its distance from the hub
     min_blade_separation_deg: float = 12.0  # two blades' directions differ at least this much
+    # two or three blades are kept as one rotor's only if some view of a three-bladed rotor shows them
+    # (rotor_shape.py: three never within a half-plane, two never opposite), one no more foreshortened
+    # than `min_foreshortening` allows (1 face on, cos 75 deg = 0.26; 0: any view, as the photos from
+    # below the hub need: their labels go down to 0.008)
+    rotor_shape: bool = True
+    min_foreshortening: float = 0.0
     min_blade_length_px: float = 18.0  # hub to tip
     min_relative_length: float = 0.15  # a blade shorter than this fraction of the longest is clutter
     min_taper: float = 0.15  # relative narrowing from root to tip a blade needs
@@ -233,6 +239,7 @@ class GroupingConfig:
         require(self.hypotheses >= 1, "hypotheses", "must be >= 1")
         require(self.rays >= 90, "rays", "must be >= 90")
         require(self.min_blade_separation_deg > 0, "min_blade_separation_deg", "must be > 0")
+        require(0 <= self.min_foreshortening < 1, "min_foreshortening", "must be within 0..1 (0: any view)")
         require(0 <= self.min_relative_length < 1, "min_relative_length", "must be within 0..1")
         require(0 <= self.min_mask_fill <= 1, "min_mask_fill", "must be within 0..1")
         require(self.foreshortened_taper >= 0, "foreshortened_taper", "must be >= 0 (0 = off)")

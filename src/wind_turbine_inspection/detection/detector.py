@@ -21,6 +21,7 @@ ones enlarged (`min_work_width`), and a small rotor found nowhere looked at agai
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from typing import List, Optional, Tuple
@@ -133,6 +134,12 @@ class TurbineDetector:
             mask, (max(8, int(round(mask.shape[1] * coarse))), max(8, int(round(mask.shape[0] * coarse)))),
             interpolation=cv2.INTER_AREA)
         slack = grouping_config.first_disk_px * coarse
+        # the half-size view's blade directions are a few degrees rough: a rotor seen from below the hub
+        # (blades near a half-plane; the photos' labels go down to 0.008) fails the rotor test by those
+        # degrees there, which moved the photos' hubs (median 2.83 -> 3.12 px as they are); held to a
+        # bound on the view, the test's margin is wide (the simulator's rotors are all over 0.87)
+        coarse_grouping = (grouping_config if grouping_config.min_foreshortening > 0.0
+                           else dataclasses.replace(grouping_config, rotor_shape=False))
         small_bounds = lines.mask_roi(small, 1)
         candidates = []
         for guess in guesses:
@@ -141,7 +148,7 @@ class TurbineDetector:
             view = grouping.polar_view(small, hub_small, radius, grouping_config, scale=coarse, bounds=small_bounds)
             arms = grouping.measure_arms(view, grouping_config, config.hub, config.angles, scale=coarse)
             grouping.classify_arms(arms, grouping_config, config.tower, slack, scale=coarse)
-            blades = grouping.select_blades(arms, hub_small, grouping_config)
+            blades = grouping.select_blades(arms, hub_small, coarse_grouping)
             if self.trace is not None:
                 self.trace.append(("coarse", np.asarray(guess), [a.scaled(1.0 / coarse) for a in arms]))
             if len(blades) < 2:
@@ -211,6 +218,8 @@ class TurbineDetector:
                 grouping.trace_tip(mask, blade, hub, max_turn=math.radians(config.angles.max_tip_turn_deg))
                 grouping.extend_tip_to_edges(blade, segments, hub)
         hidden = grouping.hidden_blade(blades, arms, hub, config.grouping, config.tower)
+        if hidden is not None and not grouping.can_be_one_rotor(blades + [hidden], hub, config.grouping):
+            hidden = None  # where no rotor has its third blade
         all_blades = blades + ([hidden] if hidden is not None else [])
         # Blades in separate pieces of the mask as segmented (the closing at the hub bridges gaps) make a
         # rotor only when they are the whole of it: two blobs of a cloud are two arms round a hub between

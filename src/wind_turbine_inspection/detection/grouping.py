@@ -31,6 +31,7 @@ take its `scale` and convert them.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from typing import List, Optional, Tuple
 
@@ -38,11 +39,13 @@ import cv2
 import numpy as np
 
 from wind_turbine_inspection import _arm_measurement, _line_geometry
+from wind_turbine_inspection.detection import rotor_shape
 from wind_turbine_inspection.detection.config import AnglesConfig, GroupingConfig, HubConfig, TowerConfig
 
 TWO_PI = 2.0 * math.pi
 DOWN = 1.5 * math.pi  # straight down in the image (v grows)
 _MIN_HUB_DISK_PX = 3.0
+_MAX_RANKED_BLADES = 8  # select_blades looks for a rotor among this many best-scoring blade arms
 
 
 def wrap_pi(angle):
@@ -270,16 +273,55 @@ def _tower_direction(arm: Arm, tower_config: TowerConfig) -> bool:
 
 
 def select_blades(arms: List[Arm], hub: np.ndarray, config: GroupingConfig) -> List[Arm]:
-    """The best-scoring blade arms, at most n_blades, at least min_blade_separation_deg apart."""
+    """The best-scoring blade arms, at most n_blades, at least min_blade_separation_deg apart, if they
+    can be one rotor (`can_be_one_rotor`); else the three, or failing that the two, that can and
+    score most. With a bound on the view (`min_foreshortening` > 0: the rotor seen about face on) the
+    score is weighed by the foreshortening the blades imply: by score alone the horizon's band stayed
+    in, with the two blades it can pass for a rotor with."""
+    ranked = sorted((a for a in arms if a.kind == "blade"), key=lambda a: -a.score())
+    separation = math.radians(config.min_blade_separation_deg)
+
+    def apart(angle: float, others: List[Arm]) -> bool:
+        return all(abs(float(wrap_pi(angle - tip_angle(c, hub)))) >= separation for c in others)
+
     chosen: List[Arm] = []
-    for arm in sorted((a for a in arms if a.kind == "blade"), key=lambda a: -a.score()):
+    for arm in ranked:
         if len(chosen) >= config.n_blades:
             break
-        angle = tip_angle(arm, hub)
-        if all(abs(float(wrap_pi(angle - tip_angle(c, hub)))) >= math.radians(config.min_blade_separation_deg)
-               for c in chosen):
+        if apart(tip_angle(arm, hub), chosen):
             chosen.append(arm)
-    return chosen
+    if can_be_one_rotor(chosen, hub, config):
+        return chosen
+    for size in range(len(chosen), 1, -1):
+        best, best_value = None, 0.0
+        for some in itertools.combinations(ranked[:_MAX_RANKED_BLADES], size):
+            if not all(apart(tip_angle(some[i], hub), list(some[:i])) for i in range(1, size)):
+                continue
+            if not can_be_one_rotor(list(some), hub, config):
+                continue
+            value = sum(a.score() for a in some)
+            if config.min_foreshortening > 0.0:  # views about face on: the more face on, the likelier
+                value *= rotor_foreshortening(list(some), hub)
+            if value > best_value:
+                best, best_value = list(some), value
+        if best is not None:
+            return best
+    return chosen[:1]
+
+
+def can_be_one_rotor(blades: List[Arm], hub: np.ndarray, config: GroupingConfig) -> bool:
+    """False for two or three blades in directions no view of a three-bladed rotor shows, or only one
+    more foreshortened than `grouping.min_foreshortening` (rotor_shape.py): one of them is something
+    else. A single blade, or other rotors than three-bladed ones, are not tested."""
+    if not config.rotor_shape or config.n_blades != 3 or len(blades) not in (2, 3):
+        return True
+    shape = rotor_foreshortening(blades, hub)
+    return shape > 0.0 and shape >= config.min_foreshortening
+
+
+def rotor_foreshortening(blades: List[Arm], hub: np.ndarray) -> float:
+    """rotor_shape.foreshortening of the blades' directions from the hub to their tips."""
+    return rotor_shape.foreshortening([tip_angle(b, hub) for b in blades])
 
 
 def most_joined_blades(mask: np.ndarray, blades: List[Arm]) -> int:
