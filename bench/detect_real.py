@@ -5,7 +5,8 @@ these frames, so the untransformed set alone would reward a detector that learne
 
 Targets (issue 4, untransformed and over all transforms): detection >= 95 %, hub median <= 6 px and
 p90 <= 15 px, angle median <= 3 deg, all three blades >= 90 %; LSD <= 8 ms and Hough <= 5 ms per
-640x640 image (median, one core). The exit status is 1 if a target is missed.
+640x640 image (median, one core: the issue asks it of a 640 x 360 frame, so this holds the photos to
+more). The exit status is 1 if a target is missed.
 
     .build/ws/devel/env.sh .build/venv/bin/python bench/detect_real.py --config outdoor --out .build/bench
     .build/ws/devel/env.sh .build/venv/bin/python bench/detect_real.py --config outdoor --overlays .build/bench/real

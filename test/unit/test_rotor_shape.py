@@ -103,6 +103,13 @@ def test_two_blades_imply_at_most_the_foreshortening_of_the_most_face_on_view():
     assert min(slack) < 0.01
 
 
+def test_directions_that_are_not_numbers_are_no_rotor():
+    nan = float("nan")
+    assert foreshortening([nan, 0.0, 2.0]) == 0.0
+    assert foreshortening([nan, 1.0]) == 0.0
+    assert foreshortening([float("inf"), 0.0, 2.0]) == 0.0
+
+
 def test_only_two_or_three_directions_are_asked():
     with pytest.raises(ValueError, match="two or three blade directions"):
         foreshortening([0.0, 1.0, 2.0, 3.0])
