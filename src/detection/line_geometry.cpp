@@ -294,16 +294,18 @@ LinesMeeting intersectLines(const std::vector<Line>& lines, const std::vector<do
 
 std::vector<ArmEdges> assignSegments(const std::vector<SegmentPx>& segments, const cv::Point2d& hub,
                                      const std::vector<ArmCone>& arms, double arm_margin_rad,
-                                     double radial_tolerance) {
+                                     double radial_tolerance, double max_edge_turn_rad) {
   std::vector<ArmEdges> edges(arms.size());
   if (segments.empty() || arms.empty()) return edges;
   const size_t n = segments.size();
   std::vector<double> lengths(n), r_mid(n), offset(n), theta(n);
+  std::vector<cv::Point2d> unit(n);
   for (size_t k = 0; k < n; ++k) {
     const SegmentPx& s = segments[k];
     const cv::Point2d a(s[0] - hub.x, s[1] - hub.y), b(s[2] - hub.x, s[3] - hub.y);
     const cv::Point2d middle = 0.5 * (a + b), d = b - a;
     lengths[k] = std::max(std::hypot(d.x, d.y), 1e-9);
+    unit[k] = d / lengths[k];
     r_mid[k] = std::hypot(middle.x, middle.y);
     offset[k] = std::abs(a.x * d.y - a.y * d.x) / lengths[k];  // the segment line's distance from the hub
     theta[k] = imageAngle(middle.x, middle.y);
@@ -312,6 +314,8 @@ std::vector<ArmEdges> assignSegments(const std::vector<SegmentPx>& segments, con
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return -arms[x].extent < -arms[y].extent; });
   std::vector<bool> taken(n, false);
+  // at 90 deg or more any line is parallel enough (the test off); the margin keeps exact 90 so
+  const double max_turn = max_edge_turn_rad >= 0.5 * CV_PI ? 2.0 : std::sin(std::max(0.0, max_edge_turn_rad));
   for (const size_t index : order) {
     const ArmCone& arm = arms[index];
     if (!arm.has_axis) continue;
@@ -324,7 +328,9 @@ std::vector<ArmEdges> assignSegments(const std::vector<SegmentPx>& segments, con
       const double cone = std::atan2(half_width, std::max(r_mid[k], 1.0)) + arm_margin_rad;
       const bool along = std::abs(wrapPi(theta[k] - direction)) <= cone && r_mid[k] <= arm.length + 5.0;
       const bool radial = offset[k] <= half_width + radial_tolerance * r_mid[k] + 3.0;
-      if (!(along && radial)) continue;
+      // |sin| of the angle between the segment's line and the axis: an edge runs along its arm
+      const bool parallel = std::abs(unit[k].x * arm.axis_direction.y - unit[k].y * arm.axis_direction.x) <= max_turn;
+      if (!(along && radial && parallel)) continue;
       taken[k] = true;
       mine.segment_ids.push_back(static_cast<int>(k));
       mine.edge_length += lengths[k];

@@ -85,7 +85,7 @@ py::tuple intersectLines(const DoubleArray& points, const DoubleArray& direction
 
 // arms: one row (has_axis, axis_u, axis_v, root_width, length, extent) per arm
 py::list assignSegments(const DoubleArray& segments, const std::array<double, 2>& hub, const DoubleArray& arms,
-                        double arm_margin_rad, double radial_tolerance) {
+                        double arm_margin_rad, double radial_tolerance, double max_edge_turn_rad) {
   std::vector<detection::ArmCone> cones;
   if (arms.size() > 0) {
     if (arms.ndim() != 2 || arms.shape(1) != 6) throw std::invalid_argument("arms: expected an N x 6 array");
@@ -102,7 +102,8 @@ py::list assignSegments(const DoubleArray& segments, const std::array<double, 2>
   }
   py::list out;
   for (const detection::ArmEdges& edges :
-       detection::assignSegments(segmentsOf(segments), pointOf(hub), cones, arm_margin_rad, radial_tolerance)) {
+       detection::assignSegments(segmentsOf(segments), pointOf(hub), cones, arm_margin_rad, radial_tolerance,
+                                 max_edge_turn_rad)) {
     if (!edges.assigned) {
       out.append(py::none());
       continue;
@@ -127,6 +128,6 @@ PYBIND11_MODULE(_line_geometry, m) {
         py::arg("least_squares"), py::arg("outlier_px"),
         "(hub or None, residuals): where the lines meet, the outlier dropped.");
   m.def("assign_segments", &assignSegments, py::arg("segments"), py::arg("hub"), py::arg("arms"),
-        py::arg("arm_margin_rad"), py::arg("radial_tolerance"),
+        py::arg("arm_margin_rad"), py::arg("radial_tolerance"), py::arg("max_edge_turn_rad"),
         "Per arm (rows: has_axis, axis_u, axis_v, root_width, length, extent): (segment ids, edge length) or None.");
 }

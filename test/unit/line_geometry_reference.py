@@ -207,8 +207,8 @@ def _principal_axis(xs: np.ndarray, ys: np.ndarray, w: np.ndarray):
 
 
 def assign_segments(arms: list, segments: np.ndarray, hub: np.ndarray, config) -> None:
-    """Give each arm the edge segments lying along it: within its angular extent seen from the hub and
-    pointing (roughly) at the hub, as a blade's edges do."""
+    """Give each arm the edge segments lying along it: within its angular extent seen from the hub,
+    pointing (roughly) at the hub and running along the arm, as a blade's edges do."""
     if not len(segments) or not arms:
         return
     s = segments.astype(np.float64)
@@ -219,6 +219,9 @@ def assign_segments(arms: list, segments: np.ndarray, hub: np.ndarray, config) -
     r_mid = np.hypot(middle[:, 0], middle[:, 1])
     offset = np.abs(a[:, 0] * d[:, 1] - a[:, 1] * d[:, 0]) / lengths  # the segment line's distance from the hub
     theta = image_angle(middle[:, 0], middle[:, 1])
+    unit = d / lengths[:, None]
+    turn = math.radians(config.max_edge_turn_deg)
+    max_sin = 2.0 if turn >= 0.5 * math.pi else math.sin(turn)
     taken = np.zeros(len(s), bool)
     for arm in sorted(arms, key=lambda x: -x.extent):
         if arm.axis_direction is None:
@@ -228,7 +231,8 @@ def assign_segments(arms: list, segments: np.ndarray, hub: np.ndarray, config) -
         cone = np.arctan2(half_width, np.maximum(r_mid, 1.0)) + math.radians(config.arm_margin_deg)
         along = (np.abs(wrap_pi(theta - direction)) <= cone) & (r_mid <= arm.length + 5.0)
         radial = offset <= half_width + config.radial_tolerance * r_mid + 3.0
-        mine = along & radial & ~taken
+        parallel = np.abs(unit[:, 0] * arm.axis_direction[1] - unit[:, 1] * arm.axis_direction[0]) <= max_sin
+        mine = along & radial & parallel & ~taken
         taken |= mine
         arm.segment_ids = np.nonzero(mine)[0]
         arm.edge_length = float(lengths[mine].sum())

@@ -5,6 +5,7 @@ replaced (line_geometry_reference.py) on random and simulator inputs, against kn
 refusing bad arrays."""
 
 import copy
+import dataclasses
 import math
 
 import cv2
@@ -95,6 +96,25 @@ def test_lines_through_one_point_meet_there_and_parallel_lines_nowhere():
 def _arms_of(mask, centre):
     view = grouping.polar_view(mask, centre, 12.0, CONFIG.grouping)
     return grouping.measure_arms(view, CONFIG.grouping, CONFIG.hub, CONFIG.angles)
+
+
+def test_a_segment_turned_off_the_arm_is_not_its_edge():
+    """Near the hub a line crossing the arm (the horizon through the spinner) lies in its cone and
+    passes near the hub: only its turn from the axis tells it from the blade's edge."""
+    hub = np.array([300.0, 200.0])
+    edge = [320.0, 205.0, 450.0, 203.0]  # along the arm, 1 deg off its axis
+    crossing = [305.0, 197.0, 345.0, 220.0]  # 30 deg off, in the cone, its line 5 px from the hub
+    segments = np.array([edge, crossing])
+
+    def assigned(config):
+        arm = grouping.Arm(index=0, kind="blade", axis_direction=np.array([1.0, 0.0]), root_width=10.0,
+                           length=200.0, extent=190.0)
+        grouping.assign_segments([arm], segments, hub, config)
+        return sorted(int(k) for k in arm.segment_ids)
+
+    assert assigned(CONFIG.grouping) == [0]
+    assert assigned(dataclasses.replace(CONFIG.grouping, max_edge_turn_deg=90.0)) == [0, 1]
+    assert assigned(dataclasses.replace(CONFIG.grouping, max_edge_turn_deg=35.0)) == [0, 1]
 
 
 @pytest.mark.parametrize("seed", range(12))
@@ -199,7 +219,7 @@ def test_bad_arrays_are_refused_with_a_reason():
     with pytest.raises(ValueError, match="one point, direction and weight"):
         _line_geometry.intersect_lines(np.zeros((3, 2)), np.zeros((2, 2)), np.ones(3), True, 6.0)
     with pytest.raises(ValueError, match="N x 6"):
-        _line_geometry.assign_segments(np.zeros((2, 4)), (0.0, 0.0), np.zeros((2, 5)), 0.1, 0.1)
+        _line_geometry.assign_segments(np.zeros((2, 4)), (0.0, 0.0), np.zeros((2, 5)), 0.1, 0.1, 0.3)
     with pytest.raises(ValueError, match="geometry"):
         _arm_measurement.sample_polar(np.zeros((10, 10), np.uint8), 5.0, 5.0, 8.0, 10, 36, 10, 3)
 

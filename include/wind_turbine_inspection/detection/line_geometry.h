@@ -72,10 +72,11 @@ struct ArmEdges {
 };
 
 // Each arm's segments: within its angular cone seen from the hub, no farther than its length, on a
-// line passing near the hub; each segment to the longest-reaching arm (by extent) that takes it.
+// line passing near the hub and turned from the arm's axis by at most `max_edge_turn_rad` (pi / 2:
+// any); each segment to the longest-reaching arm (by extent) that takes it.
 std::vector<ArmEdges> assignSegments(const std::vector<SegmentPx>& segments, const cv::Point2d& hub,
                                      const std::vector<ArmCone>& arms, double arm_margin_rad,
-                                     double radial_tolerance);
+                                     double radial_tolerance, double max_edge_turn_rad);
 
 }  // namespace detection
 }  // namespace wind_turbine_inspection

@@ -228,6 +228,10 @@ class GroupingConfig:
     coarse_scale: float = 0.5  # the guesses are tried on the mask shrunk by this (1 = full resolution)
     min_ray_px: float = 6.0  # an arm's rays reach at least this far beyond the hub disk
     arm_margin_deg: float = 3.0  # an arm's pixels lie within its rays' angles widened by this (curved blades: more)
+    # an edge segment turns from its arm's axis by at most this (a blade's edges converge by a few
+    # degrees; the horizon crossing the hub is no blade's edge: bench/detect_sim.py, 40 scenarios,
+    # Bebop 2 hub p95 5.06 -> 4.72 px, 2026-12-24); 90 = any
+    max_edge_turn_deg: float = 20.0
 
     def validate(self) -> None:
         require(1 <= self.n_blades <= 6, "n_blades", "must be within 1..6")
@@ -243,6 +247,7 @@ class GroupingConfig:
         require(0 <= self.min_relative_length < 1, "min_relative_length", "must be within 0..1")
         require(0 <= self.min_mask_fill <= 1, "min_mask_fill", "must be within 0..1")
         require(self.foreshortened_taper >= 0, "foreshortened_taper", "must be >= 0 (0 = off)")
+        require(0 < self.max_edge_turn_deg <= 90, "max_edge_turn_deg", "must be in (0, 90] (90 = any)")
 
 
 @dataclasses.dataclass(frozen=True)

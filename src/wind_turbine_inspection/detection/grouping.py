@@ -367,9 +367,9 @@ def blade_angle(arm: Arm, source: str, hub: np.ndarray) -> float:
 
 
 def assign_segments(arms: List[Arm], segments: np.ndarray, hub: np.ndarray, config: GroupingConfig) -> None:
-    """Give each arm the edge segments lying along it: within its angular extent seen from the hub and
-    pointing (roughly) at the hub, as a blade's edges do; each segment to the longest-reaching arm
-    that takes it. (C++, src/detection/line_geometry.cpp.)"""
+    """Give each arm the edge segments lying along it: within its angular extent seen from the hub,
+    pointing (roughly) at the hub and running along the arm (`max_edge_turn_deg`), as a blade's edges
+    do; each segment to the longest-reaching arm that takes it. (C++, src/detection/line_geometry.cpp.)"""
     if not len(segments) or not arms:
         return
     cones = np.array([(0.0, 0.0, 0.0, a.root_width, a.length, a.extent) if a.axis_direction is None else
@@ -377,7 +377,8 @@ def assign_segments(arms: List[Arm], segments: np.ndarray, hub: np.ndarray, conf
                       for a in arms], np.float64)
     assigned = _line_geometry.assign_segments(np.asarray(segments, np.float64).reshape(-1, 4),
                                               (float(hub[0]), float(hub[1])), cones,
-                                              math.radians(config.arm_margin_deg), config.radial_tolerance)
+                                              math.radians(config.arm_margin_deg), config.radial_tolerance,
+                                              math.radians(config.max_edge_turn_deg))
     for arm, found in zip(arms, assigned):
         if found is not None:
             arm.segment_ids, arm.edge_length = found
