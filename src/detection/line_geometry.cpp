@@ -314,7 +314,7 @@ std::vector<ArmEdges> assignSegments(const std::vector<SegmentPx>& segments, con
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return -arms[x].extent < -arms[y].extent; });
   std::vector<bool> taken(n, false);
-  // at 90 deg or more any line is parallel enough (the test off); the margin keeps exact 90 so
+  // the bound on |sin| of the turn; from 90 deg on above any |sin|, so every line passes (the test off)
   const double max_turn = max_edge_turn_rad >= 0.5 * CV_PI ? 2.0 : std::sin(std::max(0.0, max_edge_turn_rad));
   for (const size_t index : order) {
     const ArmCone& arm = arms[index];

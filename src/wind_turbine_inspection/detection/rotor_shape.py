@@ -1,4 +1,4 @@
-"""Whether three blade directions seen from the hub can be one three-bladed rotor's.
+"""Whether two or three blade directions seen from the hub can be one three-bladed rotor's.
 
 A rotor's blades leave its hub 120 deg apart in the rotor plane. Any pinhole view maps the rays from
 the hub to rays from the hub's image along the view's derivative there, a 2 x 2 linear map M, so the
@@ -7,7 +7,8 @@ u_i sum to zero, positive multiples of the d_i do too: three directions within o
 gap of 180 deg or more between neighbours) are no rotor, whatever the view. Otherwise M is fixed by
 the directions up to scale and in-plane rotation, and its singular values' ratio is the view's
 foreshortening of the rotor plane: 1 face on, cos(theta) for a plane turned theta away (orthographic;
-the derivative of a perspective view adds at most the off-axis tilt of a wide lens).
+the derivative of a perspective view adds at most the off-axis tilt of a wide lens). Two blades are
+120 deg apart in the plane: their angle in the image bounds how face on the view can be.
 
 The detector's wrong blade sets are of this kind: the horizon's band taken for two blades opposite
 each other round a point on the tower, or a patch of ground and the tower for blades beside a real
