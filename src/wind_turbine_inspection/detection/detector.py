@@ -63,6 +63,14 @@ class TurbineDetector:
         self.config = config if config is not None else load_detector_config("sim")
         self.method = self.config.method_label
         segmentation.prepare(self.config.segmentation)
+        # The coarse pass's grouping. Its half-size view's blade directions are a few degrees rough: a
+        # rotor seen from below the hub (blades near a half-plane; the photos' labels go down to 0.008)
+        # fails the rotor test by those degrees there, which moved the photos' hubs (median 2.83 -> 3.12
+        # px as they are); held to a bound on the view, the test's margin is wide (the simulator's
+        # rotors are all over 0.87)
+        grouping_config = self.config.grouping
+        self._coarse_grouping = (grouping_config if grouping_config.min_foreshortening > 0.0
+                                 else dataclasses.replace(grouping_config, rotor_shape=False))
         self.trace: Optional[list] = None  # set to a list to collect each pass's arms (development aid)
 
     def detect(self, rgb: np.ndarray) -> Detection:
@@ -134,12 +142,6 @@ class TurbineDetector:
             mask, (max(8, int(round(mask.shape[1] * coarse))), max(8, int(round(mask.shape[0] * coarse)))),
             interpolation=cv2.INTER_AREA)
         slack = grouping_config.first_disk_px * coarse
-        # the half-size view's blade directions are a few degrees rough: a rotor seen from below the hub
-        # (blades near a half-plane; the photos' labels go down to 0.008) fails the rotor test by those
-        # degrees there, which moved the photos' hubs (median 2.83 -> 3.12 px as they are); held to a
-        # bound on the view, the test's margin is wide (the simulator's rotors are all over 0.87)
-        coarse_grouping = (grouping_config if grouping_config.min_foreshortening > 0.0
-                           else dataclasses.replace(grouping_config, rotor_shape=False))
         small_bounds = lines.mask_roi(small, 1)
         candidates = []
         for guess in guesses:
@@ -148,7 +150,7 @@ class TurbineDetector:
             view = grouping.polar_view(small, hub_small, radius, grouping_config, scale=coarse, bounds=small_bounds)
             arms = grouping.measure_arms(view, grouping_config, config.hub, config.angles, scale=coarse)
             grouping.classify_arms(arms, grouping_config, config.tower, slack, scale=coarse)
-            blades = grouping.select_blades(arms, hub_small, coarse_grouping)
+            blades = grouping.select_blades(arms, hub_small, self._coarse_grouping)
             if self.trace is not None:
                 self.trace.append(("coarse", np.asarray(guess), [a.scaled(1.0 / coarse) for a in arms]))
             if len(blades) < 2:

@@ -279,29 +279,32 @@ def select_blades(arms: List[Arm], hub: np.ndarray, config: GroupingConfig) -> L
     score is weighed by the foreshortening the blades imply: by score alone the horizon's band stayed
     in, with the two blades it can pass for a rotor with."""
     ranked = sorted((a for a in arms if a.kind == "blade"), key=lambda a: -a.score())
+    angle = {id(a): tip_angle(a, hub) for a in ranked}
     separation = math.radians(config.min_blade_separation_deg)
 
-    def apart(angle: float, others: List[Arm]) -> bool:
-        return all(abs(float(wrap_pi(angle - tip_angle(c, hub)))) >= separation for c in others)
+    def apart(arm: Arm, others) -> bool:
+        return all(abs(float(wrap_pi(angle[id(arm)] - angle[id(c)]))) >= separation for c in others)
 
     chosen: List[Arm] = []
     for arm in ranked:
         if len(chosen) >= config.n_blades:
             break
-        if apart(tip_angle(arm, hub), chosen):
+        if apart(arm, chosen):
             chosen.append(arm)
     if can_be_one_rotor(chosen, hub, config):
         return chosen
+    # here the test is on, for a three-bladed rotor, and `chosen` holds two or three blades
     for size in range(len(chosen), 1, -1):
         best, best_value = None, 0.0
         for some in itertools.combinations(ranked[:_MAX_RANKED_BLADES], size):
-            if not all(apart(tip_angle(some[i], hub), list(some[:i])) for i in range(1, size)):
+            if not all(apart(some[i], some[:i]) for i in range(1, size)):
                 continue
-            if not can_be_one_rotor(list(some), hub, config):
+            shape = rotor_shape.foreshortening([angle[id(a)] for a in some])
+            if not _shape_allowed(shape, config):
                 continue
             value = sum(a.score() for a in some)
             if config.min_foreshortening > 0.0:  # views about face on: the more face on, the likelier
-                value *= rotor_foreshortening(list(some), hub)
+                value *= shape
             if value > best_value:
                 best, best_value = list(some), value
         if best is not None:
@@ -315,13 +318,12 @@ def can_be_one_rotor(blades: List[Arm], hub: np.ndarray, config: GroupingConfig)
     else. A single blade, or other rotors than three-bladed ones, are not tested."""
     if not config.rotor_shape or config.n_blades != 3 or len(blades) not in (2, 3):
         return True
-    shape = rotor_foreshortening(blades, hub)
+    return _shape_allowed(rotor_shape.foreshortening([tip_angle(b, hub) for b in blades]), config)
+
+
+def _shape_allowed(shape: float, config: GroupingConfig) -> bool:
+    """Whether a rotor_shape.foreshortening is a rotor's, within the configured bound on the view."""
     return shape > 0.0 and shape >= config.min_foreshortening
-
-
-def rotor_foreshortening(blades: List[Arm], hub: np.ndarray) -> float:
-    """rotor_shape.foreshortening of the blades' directions from the hub to their tips."""
-    return rotor_shape.foreshortening([tip_angle(b, hub) for b in blades])
 
 
 def most_joined_blades(mask: np.ndarray, blades: List[Arm]) -> int:
