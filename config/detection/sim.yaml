@@ -27,6 +27,11 @@ grouping:
   # all over 0.87 on bench/detect_sim.py's samples); three "blades" only a rotor seen over 75 deg off
   # face on has are the horizon's band and a blade (rotor_shape.py)
   min_foreshortening: 0.25
+  # a blade whose width holds out to mid-span, cut where a cloud merged beside it, read as untapered:
+  # measured past a growth of the width it comes back from within 12 px (bench/detect_sim.py, 40
+  # scenarios: the Bebop 2's random 26#0 found, 98.3 -> 99.2 %, 2026-12-24). Not outdoors: on the
+  # photos' stress set it turned four missed views of clouds into detections 135-233 px off
+  width_bulge_px: 12
 lines:
   scale: 0.5  # at full resolution (1.0) more segments in clouds: 10-13 % false detections on other scenarios' views
   min_length_px: 10

@@ -171,8 +171,46 @@ std::optional<std::pair<double, double>> widthTrend(const std::vector<double>& r
   return fit;
 }
 
-// where the width suddenly grows beyond `jump` x its narrowest so far (a cloud merged with a tip)
-size_t cutAtJump(const std::vector<double>& widths, size_t n, double jump, double jump_px) {
+// The outline across an arm at each radius: `spans`, the width with the gaps between its first and
+// last half-covered rays filled (two things side by side are one span, a blade alone its width), and
+// `lateral`, the coverage-weighted centre, px from the run's middle ray.
+struct CrossSections {
+  std::vector<double> spans, lateral;
+};
+
+CrossSections crossSections(const PolarImage& view, const std::vector<int>& rows, const std::vector<float>& cover,
+                            const std::vector<float>& total, const std::vector<double>& rho,
+                            const std::vector<double>& widths, int columns, size_t n) {
+  const size_t nrows = rows.size();
+  const double middle = static_cast<double>(rows[nrows / 2]) * view.step;
+  std::vector<double> offsets(nrows);  // each ray's angle from the middle one
+  for (size_t i = 0; i < nrows; ++i) offsets[i] = wrapPi(rows[i] * view.step - middle);
+  CrossSections out{std::vector<double>(n), std::vector<double>(n)};
+  for (size_t j = 0; j < n; ++j) {
+    double weighted = 0.0, gaps = 0.0;
+    size_t lo = nrows, hi = 0;
+    for (size_t i = 0; i < nrows; ++i) {
+      const float c = cover[i * columns + j];
+      weighted += offsets[i] * static_cast<double>(c);
+      if (c >= 0.5f) {
+        lo = std::min(lo, i);
+        hi = i;
+      }
+    }
+    for (size_t i = lo + 1; i < hi; ++i) gaps += 1.0 - static_cast<double>(cover[i * columns + j]);
+    out.spans[j] = widths[j] + gaps * rho[j] * view.step;
+    out.lateral[j] = rho[j] * weighted / std::max(static_cast<double>(total[j]), 1e-6);
+  }
+  return out;
+}
+
+// Where the width suddenly grows beyond `jump` x its narrowest so far (a cloud merged with a tip).
+// With `sections` and `bulge` > 0 samples, a growth is passed over when, within `bulge` samples, the
+// arm is one piece no wider than the limit again (two samples running) and its centre is within half
+// its narrowest width of where it was before: the blade goes on past something merged beside it for a
+// stretch, which the horizon's band running on from a blade it crossed, at another angle, does not.
+size_t cutAtJump(const std::vector<double>& widths, size_t n, double jump, double jump_px, size_t bulge = 0,
+                 const CrossSections* sections = nullptr) {
   if (n < 8 || jump <= 0.0) return n;
   std::vector<double> running(n);
   double lowest = HUGE_VAL;
@@ -181,9 +219,42 @@ size_t cutAtJump(const std::vector<double>& widths, size_t n, double jump, doubl
   for (size_t i = start; i < n; ++i) {
     const double limit = jump * running[i - 1] + jump_px;
     const double next = i + 1 < n ? widths[i + 1] : widths[n - 1];
-    if (widths[i] > limit && next > limit) return i;
+    if (widths[i] <= limit || next <= limit) continue;
+    if (!sections || bulge == 0) return i;
+    size_t back = 0;
+    for (size_t j = i + 2; j + 1 < n && j <= i + bulge; ++j) {
+      if (sections->spans[j] <= limit && sections->spans[j + 1] <= limit) {
+        back = std::abs(sections->lateral[j] - sections->lateral[i - 1]) <= 0.5 * running[i - 1] ? j : 0;
+        break;
+      }
+    }
+    if (back == 0) return i;
+    i = back;
   }
   return n;
+}
+
+// the relative change of the width from the root out to `end` by its robust linear trend (negative:
+// the arm narrows), over the radii where the arm has width; 0 without a trend
+double relativeTaper(const std::vector<double>& rho, const std::vector<double>& widths, size_t end, double extent,
+                     double scale, std::vector<char>* ok = nullptr) {
+  const double min_width = kMinWidthPx * scale;
+  std::vector<double> r, w;
+  for (size_t j = 0; j < end; ++j) {
+    if (widths[j] > min_width) {
+      r.push_back(rho[j]);
+      w.push_back(widths[j]);
+    }
+  }
+  const auto trend = widthTrend(r, w);
+  if (!trend) return 0.0;
+  double absolute = 0.0;
+  for (size_t j = 0; j < end; ++j) {
+    const double expected = trend->first + trend->second * rho[j];
+    absolute += std::abs(expected);
+    if (ok) (*ok)[j] = (*ok)[j] && widths[j] <= kBulgeRatio * std::max(expected, 0.0) + kBulgePx * scale;
+  }
+  return trend->second * extent / (absolute / static_cast<double>(end) + 1e-6);
 }
 
 void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>& rows, int first,
@@ -221,7 +292,16 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
     arm.reason = "too small";
     return;
   }
-  const size_t end = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale);
+  size_t end = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale);
+  if (end <= last_present && p.width_bulge_px > 0.0 &&
+      relativeTaper(rho, widths, end, rho[end - 1] - view.disk_radius, scale) > -p.min_taper) {
+    // Cut there, the arm would not taper, but a blade's chord can hold out to mid-span: a blade with
+    // a cloud beside it two thirds of the way out was cut at the cloud and lost as "untapered"
+    // (random scenario 26's Bebop 2 view). Such an arm is measured past a growth it comes back from.
+    const CrossSections sections = crossSections(view, rows, cover, total, rho, widths, columns, last_present + 1);
+    end = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale,
+                    static_cast<size_t>(std::ceil(p.width_bulge_px * scale / view.radius_step)), &sections);
+  }
   widths.resize(end);
   rho.resize(end);
   const double extent = rho.back() - view.disk_radius;
@@ -247,24 +327,7 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
     cx[j] = hub.x + rho[j] * std::cos(angle);
     cy[j] = hub.y - rho[j] * std::sin(angle);
   }
-  {
-    std::vector<double> r, w;
-    for (size_t j = 0; j < end; ++j) {
-      if (ok[j]) {
-        r.push_back(rho[j]);
-        w.push_back(widths[j]);
-      }
-    }
-    if (const auto trend = widthTrend(r, w)) {
-      double absolute = 0.0;
-      for (size_t j = 0; j < end; ++j) {
-        const double expected = trend->first + trend->second * rho[j];
-        absolute += std::abs(expected);
-        ok[j] = ok[j] && widths[j] <= kBulgeRatio * std::max(expected, 0.0) + kBulgePx * scale;
-      }
-      arm.taper = trend->second * extent / (absolute / static_cast<double>(end) + 1e-6);
-    }
-  }
+  arm.taper = relativeTaper(rho, widths, end, extent, scale, &ok);
   std::vector<double> px, py, pw, pr;
   for (size_t j = 0; j < end; ++j) {
     if (ok[j]) {

@@ -68,7 +68,8 @@ py::dict fields(const ArmMeasurement& arm) {
 py::list measureArms(const ByteArray& samples, const ByteArray& binary, const DoubleArray& reach, double hub_u,
                      double hub_v, double disk_radius, double step, double radius_step, int image_width,
                      int image_height, double min_ray_px, double min_length_px, double arm_margin_rad,
-                     double width_jump, double root_fraction, double tip_fraction, double scale) {
+                     double width_jump, double root_fraction, double tip_fraction, double scale,
+                     double width_bulge_px, double min_taper) {
   PolarImage view;
   view.samples = borrowMask(samples, "samples");
   view.binary = borrowMask(binary, "binary");
@@ -89,6 +90,8 @@ py::list measureArms(const ByteArray& samples, const ByteArray& binary, const Do
   p.min_length_px = min_length_px;
   p.arm_margin_rad = arm_margin_rad;
   p.width_jump = width_jump;
+  p.width_bulge_px = width_bulge_px;
+  p.min_taper = min_taper;
   p.root_fraction = root_fraction;
   p.tip_fraction = tip_fraction;
   p.scale = scale;
@@ -152,7 +155,8 @@ PYBIND11_MODULE(_arm_measurement, m) {
   m.def("measure_arms", &measureArms, py::arg("samples"), py::arg("binary"), py::arg("reach"), py::arg("hub_u"),
         py::arg("hub_v"), py::arg("disk_radius"), py::arg("step"), py::arg("radius_step"), py::arg("image_width"),
         py::arg("image_height"), py::arg("min_ray_px"), py::arg("min_length_px"), py::arg("arm_margin_rad"),
-        py::arg("width_jump"), py::arg("root_fraction"), py::arg("tip_fraction"), py::arg("scale"));
+        py::arg("width_jump"), py::arg("root_fraction"), py::arg("tip_fraction"), py::arg("scale"),
+        py::arg("width_bulge_px") = 0.0, py::arg("min_taper") = 0.0);
   m.def("sample_polar", &samplePolar, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"), py::arg("radius"),
         py::arg("columns"), py::arg("rays"), py::arg("start"), py::arg("gap"),
         "(samples, binary, reach): the mask's polar view round the hub, rows counter-clockwise, and each ray's reach.");

@@ -1,6 +1,7 @@
 """The arm measurement (C++, wind_turbine_inspection._arm_measurement) on drawn arms of known shape:
 what grouping.measure_arms and trace_tip promise, measured directly, and refusals of bad arrays."""
 
+import dataclasses
 import math
 
 import blade_drawing  # test/unit's helper
@@ -84,3 +85,56 @@ def test_bad_arrays_are_refused_with_a_reason():
         _arm_measurement.measure_arms(samples, samples, np.zeros(8), **dict(common, step=0.0))
     with pytest.raises(ValueError, match="centre_line"):
         _arm_measurement.trace_tip(samples, 1.0, 1.0, 0.0, 0.0, None, np.zeros((4, 3)), 2.0)
+
+
+def _blade_holding_its_chord(mask, length=170.0, half_width=9.0):
+    """A blade along +u from HUB, 18 px wide out to 60 % of its length, then tapering to 4 px: its root
+    part alone hardly narrows (random scenario 26's blades)."""
+    hub_u, hub_v = HUB
+    outline = np.array([[hub_u, hub_v - half_width], [hub_u + 0.6 * length, hub_v - half_width],
+                        [hub_u + length, hub_v - 2.0], [hub_u + length, hub_v + 2.0],
+                        [hub_u + 0.6 * length, hub_v + half_width], [hub_u, hub_v + half_width]])
+    cv2.fillPoly(mask, [np.round(outline * 16).astype(np.int32)], 255, cv2.LINE_AA, 4)
+    cv2.circle(mask, (int(hub_u), int(hub_v)), 10, 255, -1)
+
+
+def _measure_along_u(mask, width_bulge_px):
+    config = load_detector_config("sim")
+    grouping_config = dataclasses.replace(config.grouping, width_bulge_px=width_bulge_px)
+    view = grouping.polar_view(mask, HUB, 12.0, grouping_config)
+    arms = grouping.measure_arms(view, grouping_config, config.hub, config.angles)
+    assert arms, "no arm measured"
+    return min(arms, key=lambda a: abs(float(grouping.wrap_pi(a.direction))))
+
+
+def test_a_blade_goes_on_past_a_cloud_merged_beside_it():
+    """A cloud beside the blade two thirds of the way out makes its width jump: cut there, the blade
+    would not taper (a blade's chord holds out to mid-span) and was lost; measured past the growth it
+    comes back from (`grouping.width_bulge_px`), it reaches its tip and tapers."""
+    mask = np.zeros((360, 640), np.uint8)
+    _blade_holding_its_chord(mask)
+    cv2.ellipse(mask, (int(HUB[0]) + 110, int(HUB[1]) - 20), (5, 12), 0.0, 0.0, 360.0, 255, -1)
+    config = load_detector_config("sim").grouping
+    cut = _measure_along_u(mask, 0.0)
+    assert cut.extent < 100.0 and cut.taper > -config.min_taper  # the old reading: "does not taper"
+    arm = _measure_along_u(mask, 12.0)
+    assert arm.extent > 150.0 and arm.taper < -config.min_taper
+    assert abs(math.degrees(float(grouping.wrap_pi(arm.direction)))) < 1.0
+
+
+def test_an_arm_does_not_go_on_along_something_else():
+    """Past a growth of its width the arm must be one piece (a band running beside the blade, joined to
+    it by a blob, is not the blade going on) and centred where it was (a band running on alone from a
+    blade that ends, off to one side, is not either): the arm ends at the growth."""
+    beside = np.zeros((360, 640), np.uint8)
+    _blade_holding_its_chord(beside)
+    cv2.rectangle(beside, (int(HUB[0]) + 60, int(HUB[1]) - 30), (int(HUB[0]) + 200, int(HUB[1]) - 22), 255, -1)
+    cv2.ellipse(beside, (int(HUB[0]) + 64, int(HUB[1]) - 15), (5, 10), 0.0, 0.0, 360.0, 255, -1)
+    on_alone = np.zeros((360, 640), np.uint8)
+    _blade_holding_its_chord(on_alone, length=160.0)
+    on_alone[:, int(HUB[0]) + 92:] = 0  # a blunt end at 92 px
+    cv2.rectangle(on_alone, (int(HUB[0]) + 84, int(HUB[1]) - 19), (int(HUB[0]) + 200, int(HUB[1]) - 9), 255, -1)
+    cv2.ellipse(on_alone, (int(HUB[0]) + 88, int(HUB[1])), (5, 20), 0.0, 0.0, 360.0, 255, -1)
+    for mask, growth_px in ((beside, 60.0), (on_alone, 84.0)):
+        arm = _measure_along_u(mask, 12.0)
+        assert arm.extent < growth_px, (growth_px, arm.extent)  # from the 12 px disk: it ends in the growth

@@ -37,6 +37,8 @@ struct ArmParameters {
   double min_length_px = 0.0;      // an arm's longest ray must reach min(this, disk + 3 * scale)
   double arm_margin_rad = 0.0;     // the rays either side of a run taken into its region
   double width_jump = 0.0;         // an arm ends where its width jumps beyond this x its narrowest
+  double width_bulge_px = 0.0;     // ... unless, cut there, it would narrow less than `min_taper` and,
+  double min_taper = 0.0;          // within this many px, it is one piece under the limit again (0 = off)
   double root_fraction = 0.0;      // the root axis: centre points within this share of the extent
   double tip_fraction = 0.0;       // the tip: centre points within this share of the extent from the end
   double scale = 1.0;              // the view's size relative to the full image

@@ -223,6 +223,10 @@ class GroupingConfig:
     ray_step_px: float = 1.0  # radial sampling step
     ray_gap_px: float = 3.0  # rays from the hub cross mask gaps up to this long
     width_jump: float = 1.8  # an arm ends where its width jumps above this x its narrowest so far (0 = off)
+    # ... unless, cut there, the arm would not taper (`min_taper`) and within this many px it is one piece
+    # under the jump's limit again, centred where it was: a cloud merged beside a blade for a stretch
+    # (0 = off; sim.yaml sets it)
+    width_bulge_px: float = 0.0
     hypotheses: int = 3  # hub guesses (vote peaks) tried before refining the best
     accept_residual_px: float = 0.0  # > 0: stop trying guesses once one shows every blade, axes meeting this close
     coarse_scale: float = 0.5  # the guesses are tried on the mask shrunk by this (1 = full resolution)
@@ -248,6 +252,8 @@ class GroupingConfig:
         require(0 <= self.min_mask_fill <= 1, "min_mask_fill", "must be within 0..1")
         require(self.foreshortened_taper >= 0, "foreshortened_taper", "must be >= 0 (0 = off)")
         require(0 < self.max_edge_turn_deg <= 90, "max_edge_turn_deg", "must be in (0, 90] (90 = any)")
+        require(self.width_jump >= 0, "width_jump", "must be >= 0 (0 = off)")
+        require(self.width_bulge_px >= 0, "width_bulge_px", "must be >= 0 (0 = off)")
 
 
 @dataclasses.dataclass(frozen=True)

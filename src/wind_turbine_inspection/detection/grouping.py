@@ -16,7 +16,8 @@ polar image:
   not taper (a straight band through the hub region, like the horizon, is not two blades);
 - where the width bulges above its linear trend something is merged with the arm (the nacelle at
   the root, a cloud at the tip, the horizon crossing): those centre points are left out, and a jump
-  of the width ends the arm;
+  of the width ends the arm (unless, untapered where it would end, the arm comes back from the jump
+  as one piece on its own line: `width_bulge_px`);
 - robust lines through the centre points are the arm's root axis (the hub's evidence) and its full
   axis (its angle, for straight blades); for a straight blade both pass through the true hub
   whatever guess they were measured from, which is why the hub converges in a pass or two.
@@ -192,7 +193,8 @@ def measure_arms(view: PolarView, config: GroupingConfig, hub_config: HubConfig,
         float(view.disk_radius), float(view.step), float(view.radius_step), int(width), int(height),
         min_ray_px=view.min_ray_px, min_length_px=config.min_blade_length_px * scale,
         arm_margin_rad=view.arm_margin_rad, width_jump=config.width_jump,
-        root_fraction=hub_config.root_fraction, tip_fraction=angles_config.tip_fraction, scale=scale)
+        root_fraction=hub_config.root_fraction, tip_fraction=angles_config.tip_fraction, scale=scale,
+        width_bulge_px=config.width_bulge_px, min_taper=config.min_taper)
     return [Arm(**fields) for fields in measured]
 
 
