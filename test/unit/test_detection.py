@@ -306,11 +306,13 @@ def _arm(kind, angle_deg, length, hub=(300.0, 200.0), root_width=0.0, reason="")
 @pytest.mark.parametrize("evidence, expected, length", [
     ("tower", 270.0, 150.0), ("clutter", 257.0, 150.0), ("short clutter", None, None), ("clutter far off", None, None),
     ("tower and an arm beside it", 282.0, 60.0), ("tower and a speck beside it", 270.0, 150.0),
-    ("two towers", 300.0, 80.0), ("tower and the horizon through the hub", 270.0, 150.0)])
+    ("two towers", 300.0, 80.0), ("two towers, the blade the wider", 250.0, 80.0),
+    ("tower and the horizon through the hub", 270.0, 150.0)])
 def test_the_blade_the_tower_hides_or_merges_with(evidence, expected, length):
     """Two blades at 17 and 137 deg: the third hides in the gap. Behind the tower it points where the
     tower does; merged with the tower into clutter it goes where the rotor's symmetry puts it; a
-    separate arm beside the tower (the widest-rooted tower arm) is the blade itself, seen end-on."""
+    separate arm beside the tower (the tower: the one straight down, the simulator's camera being level)
+    is the blade itself, seen end-on."""
     hub = np.array([300.0, 200.0])
     blades = [_arm("blade", 17.0, 150.0), _arm("blade", 137.0, 150.0)]
     tower = _arm("tower", 270.0, 200.0)
@@ -320,6 +322,10 @@ def test_the_blade_the_tower_hides_or_merges_with(evidence, expected, length):
               "tower and a speck beside it": [tower, _arm("clutter", 282.0, 30.0, reason="does not taper")],
               # a blade's sliver that widens where it meets the tower's edge reads as a second tower
               "two towers": [_arm("tower", 270.0, 200.0, root_width=25.0), _arm("tower", 300.0, 80.0, root_width=10.0)],
+              # a blade merged with the tower's side widens like it, and can be the wider at its root: the
+              # simulator's level camera sees the tower straight down (random 26#0's Bebop 2 view)
+              "two towers, the blade the wider": [_arm("tower", 270.0, 200.0, root_width=10.0),
+                                                  _arm("tower", 250.0, 80.0, root_width=25.0)],
               "tower and the horizon through the hub": [tower, _arm(
                   "clutter", 180.0, 250.0, reason="one band with the arm opposite (the horizon through the hub)")]}
     config = load_detector_config("sim")

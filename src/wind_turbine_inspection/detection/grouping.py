@@ -404,7 +404,8 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
     """A blade hidden by the tower, merged with it or seen end-on beside it: one blade missing, and
     in the widest gap the others leave, an arm that is no blade.
 
-    With a tower arm there (it widens downwards like a tower; the widest-rooted one is the tower),
+    With a tower arm there (it widens downwards like a tower; the widest-rooted one is the tower, or,
+    when the tower's direction is bounded, the one nearest straight down),
     another arm in the gap that a blade seen end-on from below would make (short, not tapering, or a
     sliver widening into the tower's edge) is the blade, on its own axis; without one, the blade is
     behind the tower, on the tower's axis. Clutter alone (a blade beside the tower, the two one blob
@@ -436,7 +437,13 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
         # the tower is the widest at its root; another arm in the gap is the blade beside it, seen
         # end-on from below (foreshortened, it neither tapers nor reaches far, or it widens where it
         # meets the tower's edge), on its own axis: the view from below is not symmetric
-        tower = max(towers, key=lambda t: (t[0].root_width, t[0].extent))
+        if tower_config.max_tilt_deg < 90.0:
+            # a level camera (the tower's direction bounded) sees the tower straight down: a blade merged
+            # with its side widens like it and can be the wider at its root (random 26#0's Bebop 2 view:
+            # the third blade put along the tower, 17 deg off)
+            tower = min(towers, key=lambda t: abs(float(wrap_pi(t[1] - DOWN))))
+        else:
+            tower = max(towers, key=lambda t: (t[0].root_width, t[0].extent))
         others = [t for t in in_gap if t[0] is not tower[0] and (t[0].kind == "tower" or t[0].reason in _END_ON)]
         if others:
             arm, direction = max(others, key=lambda t: t[0].extent)
