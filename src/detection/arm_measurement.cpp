@@ -234,26 +234,26 @@ size_t cutAtJump(const std::vector<double>& widths, size_t n, double jump, doubl
   return n;
 }
 
-// the relative change of the width from the root out to `end` by its robust linear trend (negative:
-// the arm narrows), over the radii where the arm has width; 0 without a trend
-double relativeTaper(const std::vector<double>& rho, const std::vector<double>& widths, size_t end, double extent,
-                     double scale, std::vector<char>* ok = nullptr) {
-  const double min_width = kMinWidthPx * scale;
+using Trend = std::optional<std::pair<double, double>>;
+
+// the width's robust linear trend out to `end`, over the radii where the arm has width
+Trend widthTrendTo(const std::vector<double>& rho, const std::vector<double>& widths, size_t end, double scale) {
   std::vector<double> r, w;
   for (size_t j = 0; j < end; ++j) {
-    if (widths[j] > min_width) {
+    if (widths[j] > kMinWidthPx * scale) {
       r.push_back(rho[j]);
       w.push_back(widths[j]);
     }
   }
-  const auto trend = widthTrend(r, w);
+  return widthTrend(r, w);
+}
+
+// the relative change of the width from the root out to `end` by its trend (negative: the arm
+// narrows); 0 without a trend
+double relativeTaper(const Trend& trend, const std::vector<double>& rho, size_t end, double extent) {
   if (!trend) return 0.0;
   double absolute = 0.0;
-  for (size_t j = 0; j < end; ++j) {
-    const double expected = trend->first + trend->second * rho[j];
-    absolute += std::abs(expected);
-    if (ok) (*ok)[j] = (*ok)[j] && widths[j] <= kBulgeRatio * std::max(expected, 0.0) + kBulgePx * scale;
-  }
+  for (size_t j = 0; j < end; ++j) absolute += std::abs(trend->first + trend->second * rho[j]);
   return trend->second * extent / (absolute / static_cast<double>(end) + 1e-6);
 }
 
@@ -293,14 +293,22 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
     return;
   }
   size_t end = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale);
-  if (end <= last_present && p.width_bulge_px > 0.0 &&
-      relativeTaper(rho, widths, end, rho[end - 1] - view.disk_radius, scale) > -p.min_taper) {
-    // Cut there, the arm would not taper, but a blade's chord can hold out to mid-span: a blade with
-    // a cloud beside it two thirds of the way out was cut at the cloud and lost as "untapered"
-    // (random scenario 26's Bebop 2 view). Such an arm is measured past a growth it comes back from.
-    const CrossSections sections = crossSections(view, rows, cover, total, rho, widths, columns, last_present + 1);
-    end = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale,
-                    static_cast<size_t>(std::ceil(p.width_bulge_px * scale / view.radius_step)), &sections);
+  Trend trend;  // the width's trend out to `end`, once `trend_fitted`
+  bool trend_fitted = false;
+  if (end <= last_present && p.width_bulge_px > 0.0) {
+    trend = widthTrendTo(rho, widths, end, scale);
+    trend_fitted = true;
+    if (relativeTaper(trend, rho, end, rho[end - 1] - view.disk_radius) > -p.min_taper) {
+      // Cut there, the arm would not taper, but a blade's chord can hold out to mid-span: a blade with
+      // a cloud beside it two thirds of the way out was cut at the cloud and lost as "untapered"
+      // (random scenario 26's Bebop 2 view). Such an arm is measured past a growth it comes back from.
+      const CrossSections sections = crossSections(view, rows, cover, total, rho, widths, columns, last_present + 1);
+      const size_t past = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale,
+                                    static_cast<size_t>(std::ceil(p.width_bulge_px * scale / view.radius_step)),
+                                    &sections);
+      trend_fitted = past == end;
+      end = past;
+    }
   }
   widths.resize(end);
   rho.resize(end);
@@ -327,7 +335,10 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
     cx[j] = hub.x + rho[j] * std::cos(angle);
     cy[j] = hub.y - rho[j] * std::sin(angle);
   }
-  arm.taper = relativeTaper(rho, widths, end, extent, scale, &ok);
+  if (!trend_fitted) trend = widthTrendTo(rho, widths, end, scale);
+  arm.taper = relativeTaper(trend, rho, end, extent);
+  for (size_t j = 0; trend && j < end; ++j)
+    ok[j] = ok[j] && widths[j] <= kBulgeRatio * std::max(trend->first + trend->second * rho[j], 0.0) + kBulgePx * scale;
   std::vector<double> px, py, pw, pr;
   for (size_t j = 0; j < end; ++j) {
     if (ok[j]) {
