@@ -338,6 +338,19 @@ def test_the_blade_the_tower_hides_or_merges_with(evidence, expected, length):
         assert hidden.length == pytest.approx(length)
 
 
+def test_a_tower_in_any_direction_is_the_widest_rooted_tower_arm():
+    """Photos may be rotated (the tower's direction unbounded): of two tower arms the wider at its root is
+    the tower, whichever points down, and the other the blade beside it."""
+    hub = np.array([300.0, 200.0])
+    blades = [_arm("blade", 17.0, 150.0), _arm("blade", 137.0, 150.0)]
+    config = load_detector_config("sim")
+    unbounded = dataclasses.replace(config.tower, max_tilt_deg=180.0)
+    for tower_angle, beside_angle in ((270.0, 250.0), (250.0, 270.0)):
+        arms = [_arm("tower", tower_angle, 200.0, root_width=25.0), _arm("tower", beside_angle, 80.0, root_width=10.0)]
+        hidden = grouping.hidden_blade(blades, blades + arms, hub, config.grouping, unbounded)
+        assert hidden is not None and angle_difference_deg(math.degrees(hidden.direction), beside_angle) < 0.5
+
+
 def test_a_tip_walk_that_turns_off_the_blade_is_not_taken(monkeypatch):
     """The tip walk of a short blade beside the tower can run down the tower: a walk that turns the
     hub-to-tip line by more than max_turn leaves the measured tip; a blade's own curve is taken."""

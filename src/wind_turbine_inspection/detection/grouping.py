@@ -434,9 +434,9 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
             in_gap.append((arm, angle))
     towers = [(arm, angle) for arm, angle in in_gap if arm.kind == "tower"]
     if towers:
-        # the tower is the widest at its root; another arm in the gap is the blade beside it, seen
-        # end-on from below (foreshortened, it neither tapers nor reaches far, or it widens where it
-        # meets the tower's edge), on its own axis: the view from below is not symmetric
+        # the tower is the widest at its root (or the one straight down); another arm in the gap is the
+        # blade beside it, seen end-on from below (foreshortened, it neither tapers nor reaches far, or
+        # it widens where it meets the tower's edge), on its own axis: the view from below is not symmetric
         if tower_config.max_tilt_deg < 90.0:
             # a level camera (the tower's direction bounded) sees the tower straight down: a blade merged
             # with its side widens like it and can be the wider at its root (random 26#0's Bebop 2 view:
