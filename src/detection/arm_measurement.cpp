@@ -171,35 +171,47 @@ std::optional<std::pair<double, double>> widthTrend(const std::vector<double>& r
   return fit;
 }
 
+// each ray's angle from the run's middle ray, and that middle ray's angle
+std::vector<double> rayOffsets(const PolarImage& view, const std::vector<int>& rows, double& middle) {
+  middle = static_cast<double>(rows[rows.size() / 2]) * view.step;
+  std::vector<double> offsets(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) offsets[i] = wrapPi(rows[i] * view.step - middle);
+  return offsets;
+}
+
+// the coverage-weighted mean of the rays' offsets at radius (column) j: the arm's centre there
+double centreOffset(const std::vector<double>& offsets, const std::vector<float>& cover,
+                    const std::vector<float>& total, int columns, size_t j) {
+  double weighted = 0.0;
+  for (size_t i = 0; i < offsets.size(); ++i) weighted += offsets[i] * static_cast<double>(cover[i * columns + j]);
+  return weighted / (total[j] > 1e-6f ? static_cast<double>(total[j]) : 1.0);
+}
+
 // The outline across an arm at each radius: `spans`, the width with the gaps between its first and
 // last half-covered rays filled (two things side by side are one span, a blade alone its width), and
-// `lateral`, the coverage-weighted centre, px from the run's middle ray.
+// `lateral`, its centre (centreOffset), px from the run's middle ray.
 struct CrossSections {
   std::vector<double> spans, lateral;
 };
 
-CrossSections crossSections(const PolarImage& view, const std::vector<int>& rows, const std::vector<float>& cover,
-                            const std::vector<float>& total, const std::vector<double>& rho,
-                            const std::vector<double>& widths, int columns, size_t n) {
-  const size_t nrows = rows.size();
-  const double middle = static_cast<double>(rows[nrows / 2]) * view.step;
-  std::vector<double> offsets(nrows);  // each ray's angle from the middle one
-  for (size_t i = 0; i < nrows; ++i) offsets[i] = wrapPi(rows[i] * view.step - middle);
+CrossSections crossSections(const PolarImage& view, const std::vector<double>& offsets,
+                            const std::vector<float>& cover, const std::vector<float>& total,
+                            const std::vector<double>& rho, const std::vector<double>& widths, int columns,
+                            size_t n) {
+  const size_t nrows = offsets.size();
   CrossSections out{std::vector<double>(n), std::vector<double>(n)};
   for (size_t j = 0; j < n; ++j) {
-    double weighted = 0.0, gaps = 0.0;
     size_t lo = nrows, hi = 0;
     for (size_t i = 0; i < nrows; ++i) {
-      const float c = cover[i * columns + j];
-      weighted += offsets[i] * static_cast<double>(c);
-      if (c >= 0.5f) {
+      if (cover[i * columns + j] >= 0.5f) {
         lo = std::min(lo, i);
         hi = i;
       }
     }
+    double gaps = 0.0;
     for (size_t i = lo + 1; i < hi; ++i) gaps += 1.0 - static_cast<double>(cover[i * columns + j]);
     out.spans[j] = widths[j] + gaps * rho[j] * view.step;
-    out.lateral[j] = rho[j] * weighted / std::max(static_cast<double>(total[j]), 1e-6);
+    out.lateral[j] = rho[j] * centreOffset(offsets, cover, total, columns, j);
   }
   return out;
 }
@@ -234,9 +246,14 @@ size_t cutAtJump(const std::vector<double>& widths, size_t n, double jump, doubl
   return n;
 }
 
-using Trend = std::optional<std::pair<double, double>>;
+// the width's linear trend along an arm: width = intercept + slope * radius, when `fitted`
+struct Trend {
+  bool fitted = false;
+  double intercept = 0.0, slope = 0.0;
+  double at(double radius) const { return intercept + slope * radius; }
+};
 
-// the width's robust linear trend out to `end`, over the radii where the arm has width
+// the width's robust trend out to `end`, over the radii where the arm has width
 Trend widthTrendTo(const std::vector<double>& rho, const std::vector<double>& widths, size_t end, double scale) {
   std::vector<double> r, w;
   for (size_t j = 0; j < end; ++j) {
@@ -245,16 +262,17 @@ Trend widthTrendTo(const std::vector<double>& rho, const std::vector<double>& wi
       w.push_back(widths[j]);
     }
   }
-  return widthTrend(r, w);
+  const auto fit = widthTrend(r, w);
+  return fit ? Trend{true, fit->first, fit->second} : Trend{};
 }
 
 // the relative change of the width from the root out to `end` by its trend (negative: the arm
 // narrows); 0 without a trend
 double relativeTaper(const Trend& trend, const std::vector<double>& rho, size_t end, double extent) {
-  if (!trend) return 0.0;
+  if (!trend.fitted) return 0.0;
   double absolute = 0.0;
-  for (size_t j = 0; j < end; ++j) absolute += std::abs(trend->first + trend->second * rho[j]);
-  return trend->second * extent / (absolute / static_cast<double>(end) + 1e-6);
+  for (size_t j = 0; j < end; ++j) absolute += std::abs(trend.at(rho[j]));
+  return trend.slope * extent / (absolute / static_cast<double>(end) + 1e-6);
 }
 
 void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>& rows, int first,
@@ -293,21 +311,21 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
     return;
   }
   size_t end = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale);
-  Trend trend;  // the width's trend out to `end`, once `trend_fitted`
-  bool trend_fitted = false;
-  if (end <= last_present && p.width_bulge_px > 0.0) {
-    trend = widthTrendTo(rho, widths, end, scale);
-    trend_fitted = true;
-    if (relativeTaper(trend, rho, end, rho[end - 1] - view.disk_radius) > -p.min_taper) {
-      // Cut there, the arm would not taper, but a blade's chord can hold out to mid-span: a blade with
-      // a cloud beside it two thirds of the way out was cut at the cloud and lost as "untapered"
-      // (random scenario 26's Bebop 2 view). Such an arm is measured past a growth it comes back from.
-      const CrossSections sections = crossSections(view, rows, cover, total, rho, widths, columns, last_present + 1);
-      const size_t past = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale,
-                                    static_cast<size_t>(std::ceil(p.width_bulge_px * scale / view.radius_step)),
-                                    &sections);
-      trend_fitted = past == end;
+  Trend trend = widthTrendTo(rho, widths, end, scale);  // the width's trend out to `end`
+  double middle = 0.0;
+  const std::vector<double> offsets = rayOffsets(view, rows, middle);
+  if (end <= last_present && p.width_bulge_px > 0.0 &&
+      relativeTaper(trend, rho, end, rho[end - 1] - view.disk_radius) > -p.min_taper) {
+    // Cut there, the arm would not taper, but a blade's chord can hold out to mid-span: a blade with
+    // a cloud beside it two thirds of the way out was cut at the cloud and lost as "untapered"
+    // (random scenario 26's Bebop 2 view). Such an arm is measured past a growth it comes back from.
+    const CrossSections sections = crossSections(view, offsets, cover, total, rho, widths, columns, last_present + 1);
+    const size_t past = cutAtJump(widths, last_present + 1, p.width_jump, 2.0 * scale,
+                                  static_cast<size_t>(std::ceil(p.width_bulge_px * scale / view.radius_step)),
+                                  &sections);
+    if (past != end) {
       end = past;
+      trend = widthTrendTo(rho, widths, end, scale);
     }
   }
   widths.resize(end);
@@ -323,22 +341,15 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
   arm.far_width = mean(widths, end - part, end);
   arm.outer_taper = meanWidth(widths, 0.8, 0.95) / std::max(meanWidth(widths, 0.45, 0.55), 1e-6);
   // the centre line: per radius, the coverage-weighted mean angle
-  const double middle = static_cast<double>(rows[nrows / 2]) * view.step;
-  std::vector<double> offsets(nrows);
-  for (size_t i = 0; i < nrows; ++i) offsets[i] = wrapPi(rows[i] * view.step - middle);
   std::vector<double> cx(end), cy(end);
   for (size_t j = 0; j < end; ++j) {
-    double weighted = 0.0;
-    for (size_t i = 0; i < nrows; ++i) weighted += offsets[i] * static_cast<double>(cover[i * columns + j]);
-    const double safe = total[j] > 1e-6f ? static_cast<double>(total[j]) : 1.0;
-    const double angle = middle + weighted / safe;
+    const double angle = middle + centreOffset(offsets, cover, total, columns, j);
     cx[j] = hub.x + rho[j] * std::cos(angle);
     cy[j] = hub.y - rho[j] * std::sin(angle);
   }
-  if (!trend_fitted) trend = widthTrendTo(rho, widths, end, scale);
   arm.taper = relativeTaper(trend, rho, end, extent);
-  for (size_t j = 0; trend && j < end; ++j)
-    ok[j] = ok[j] && widths[j] <= kBulgeRatio * std::max(trend->first + trend->second * rho[j], 0.0) + kBulgePx * scale;
+  for (size_t j = 0; trend.fitted && j < end; ++j)
+    ok[j] = ok[j] && widths[j] <= kBulgeRatio * std::max(trend.at(rho[j]), 0.0) + kBulgePx * scale;
   std::vector<double> px, py, pw, pr;
   for (size_t j = 0; j < end; ++j) {
     if (ok[j]) {

@@ -20,10 +20,11 @@ def draw_blade(mask, angle_deg, length, root_px, tip_px=2.0, hub=HUB):
     return blade_drawing.draw_blade(mask, hub, math.radians(angle_deg), length, root_px, tip_px)
 
 
-def measure(mask, hub=HUB, disk=12.0):
+def measure(mask, hub=HUB, disk=12.0, **grouping_changes):
     config = load_detector_config("sim")
-    view = grouping.polar_view(mask, hub, disk, config.grouping)
-    return grouping.measure_arms(view, config.grouping, config.hub, config.angles)
+    grouping_config = dataclasses.replace(config.grouping, **grouping_changes)
+    view = grouping.polar_view(mask, hub, disk, grouping_config)
+    return grouping.measure_arms(view, grouping_config, config.hub, config.angles)
 
 
 @pytest.mark.parametrize("phase", [0.0, 37.0, 90.0, 151.0, 268.0])
@@ -99,10 +100,7 @@ def _blade_holding_its_chord(mask, length=170.0, half_width=9.0):
 
 
 def _measure_along_u(mask, width_bulge_px):
-    config = load_detector_config("sim")
-    grouping_config = dataclasses.replace(config.grouping, width_bulge_px=width_bulge_px)
-    view = grouping.polar_view(mask, HUB, 12.0, grouping_config)
-    arms = grouping.measure_arms(view, grouping_config, config.hub, config.angles)
+    arms = measure(mask, width_bulge_px=width_bulge_px)
     assert arms, "no arm measured"
     return min(arms, key=lambda a: abs(float(grouping.wrap_pi(a.direction))))
 
