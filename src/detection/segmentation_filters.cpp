@@ -59,11 +59,7 @@ class RunningBoxSum {
 
   // the sums of output row y, for y = 0, 1, 2, ... in turn
   const Sum* next() {
-    if (next_row_ > 0) {
-      Sum* slot = slot_for(next_row_ + k_ - 1);  // the ring slot of the row that leaves (next_row_ - 1)
-      for (int x = 0; x < width_; ++x) column_[x] -= slot[x];
-      enter(next_row_ + k_ - 1);
-    }
+    if (next_row_ > 0) enter(next_row_ + k_ - 1);  // into the ring slot of the row that leaves (next_row_ - 1)
     ++next_row_;
     return column_.data();
   }
@@ -71,16 +67,33 @@ class RunningBoxSum {
  private:
   Sum* slot_for(int padded_row) { return ring_.data() + static_cast<size_t>(padded_row % k_) * width_; }
 
+  // the row's sums along it into its ring slot, and down the columns the change from the slot's last
+  // row to it (one pass over the columns; restrict: byte loads may alias the sums)
   void enter(int padded_row) {
-    Sum* slot = slot_for(padded_row);
-    const uint8_t* in = padded_.ptr<uint8_t>(padded_row);
-    for (int x = 0; x < width_; ++x) slot[x] = in[x];
-    for (int i = 1; i < k_; ++i) {
-      const uint8_t* shifted = in + i * channels_;
-      for (int x = 0; x < width_; ++x) slot[x] += shifted[x];
+    Sum* __restrict slot = slot_for(padded_row);
+    Sum* __restrict column = column_.data();
+    const uint8_t* __restrict in = padded_.ptr<uint8_t>(padded_row);
+    const bool leaving = padded_row >= k_;
+    for (int x0 = 0; x0 < width_; x0 += kStripe) {
+      const int n = std::min(kStripe, width_ - x0);
+      Sum along[kStripe];
+      for (int x = 0; x < n; ++x) along[x] = in[x0 + x];
+      for (int i = 1; i < k_; ++i) {
+        const uint8_t* __restrict shifted = in + x0 + i * channels_;
+        for (int x = 0; x < n; ++x) along[x] = static_cast<Sum>(along[x] + shifted[x]);
+      }
+      Sum* __restrict old = slot + x0;
+      Sum* __restrict down = column + x0;
+      if (leaving) {
+        for (int x = 0; x < n; ++x) down[x] = static_cast<Sum>(down[x] + along[x] - old[x]);
+      } else {
+        for (int x = 0; x < n; ++x) down[x] = static_cast<Sum>(down[x] + along[x]);
+      }
+      for (int x = 0; x < n; ++x) old[x] = along[x];
     }
-    for (int x = 0; x < width_; ++x) column_[x] += slot[x];
   }
+
+  static constexpr int kStripe = 256;  // columns of a row summed at a time, on the stack
 
   cv::Mat padded_;
   int k_, channels_, width_;
@@ -637,13 +650,57 @@ cv::Mat smoothPixelsWhere(const cv::Mat& rgb, const cv::Mat& where, int size, do
     }
     return false;
   };
+#if defined(__SSE2__)
+  // Inside the image, 16 pixels of a row at a time where enough of them are wanted: each direction's
+  // sums for all 16 at once (SSE2: absolute differences of bytes, added up in 16 bits), the smallest
+  // kept. On textured ground (gravel near the camera: a fifth of a frame) every direction is summed
+  // and the early exit of the pixel-by-pixel test saved little.
+  constexpr int kBlock = 16, kDenseBlock = 3;  // at least this many wanted: cheaper as a block (callgrind: 3 < 5 < 1 pixel at a time)
+  const __m128i zero = _mm_setzero_si128(), limit = _mm_set1_epi16(static_cast<int16_t>(std::min(largest, 32767)));
+  auto blockSmooth = [&](int y, int x0, const uint8_t* wanted, uint8_t* out) {
+    const uint8_t* here = gray.ptr<uint8_t>(y) + x0;
+    __m128i best_low = _mm_set1_epi16(-1), best_high = best_low;  // 65535, as unsigned
+    for (int k = 0; k < 4; ++k) {
+      __m128i low = zero, high = zero;
+      for (int i = 0; i < size; ++i) {
+        const uint8_t* a = here + window[k * size + i];
+        const __m128i p = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a));
+        const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + neighbour[k]));
+        const __m128i step = _mm_or_si128(_mm_subs_epu8(p, q), _mm_subs_epu8(q, p));
+        low = _mm_add_epi16(low, _mm_unpacklo_epi8(step, zero));
+        high = _mm_add_epi16(high, _mm_unpackhi_epi8(step, zero));
+      }
+      // unsigned 16-bit minimum from SSE2's signed one: the sums stay under 32768 (size <= 128)
+      best_low = k == 0 ? low : _mm_min_epi16(best_low, low);
+      best_high = k == 0 ? high : _mm_min_epi16(best_high, high);
+    }
+    // smooth: best <= largest, i.e. not best > largest; then only where wanted
+    const __m128i rough = _mm_packs_epi16(_mm_cmpgt_epi16(best_low, limit), _mm_cmpgt_epi16(best_high, limit));
+    const __m128i want = _mm_loadu_si128(reinterpret_cast<const __m128i*>(wanted));
+    const __m128i wanted_mask = _mm_xor_si128(_mm_cmpeq_epi8(want, zero), _mm_set1_epi8(-1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_andnot_si128(rough, wanted_mask));
+  };
+  auto wantedIn = [&](const uint8_t* wanted) {
+    const __m128i want = _mm_loadu_si128(reinterpret_cast<const __m128i*>(wanted));
+    return __builtin_popcount(~_mm_movemask_epi8(_mm_cmpeq_epi8(want, zero)) & 0xffff);
+  };
+  const bool blocks = size <= 128;
+#endif
   for (int y = 0; y < rows; ++y) {
     const uint8_t* wanted = where.ptr<uint8_t>(y);
     uint8_t* out = smooth.ptr<uint8_t>(y);
     // windows and their steps' neighbours inside the image: no reflection, no bounds
     const bool inner_row = y - before - 1 >= 0 && y + after < rows;
+    const int inner_from = inner_row ? before + 1 : cols, inner_to = inner_row ? cols - after - 1 : cols;
     for (int x = nextSet(wanted, 0, cols); x < cols; x = nextSet(wanted, x + 1, cols)) {
-      const bool inner = inner_row && x - before - 1 >= 0 && x + after + 1 < cols;
+#if defined(__SSE2__)
+      if (blocks && x >= inner_from && x + kBlock <= inner_to && wantedIn(wanted + x) >= kDenseBlock) {
+        blockSmooth(y, x, wanted + x, out + x);
+        x += kBlock - 1;
+        continue;
+      }
+#endif
+      const bool inner = x >= inner_from && x < inner_to;
       out[x] = isSmooth(y, x, inner) ? 255 : 0;
     }
   }
@@ -662,8 +719,9 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
   const int min_sum = min_level <= 0 ? 0 : (window * (2 * min_level - 1) + 1) / 2;
   cv::Mat solid(rows, cols, CV_8U);
   for (int y = 0; y < rows; ++y) {
-    const uint16_t* summed = sums.next();
-    uint8_t* out = solid.ptr<uint8_t>(y);
+    // (restrict: a byte store may alias the sums, and the loop was not vectorised without it)
+    const uint16_t* __restrict summed = sums.next();
+    uint8_t* __restrict out = solid.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) out[x] = static_cast<uint8_t>(-static_cast<int>(summed[x] >= min_sum));
   }
   // every part of the core connected to a solid window's core: a flood over the core from its pixels
@@ -675,15 +733,14 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
     uint8_t* out = solid.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) {
       // eight pixels at a time past those with no core pixel outside the solid windows (most of them)
-      if ((x & 7) == 0 && x + 8 <= cols) {
+      while (x + 8 <= cols) {
         uint64_t core_word, solid_word;
         std::memcpy(&core_word, in_core + x, 8);
         std::memcpy(&solid_word, out + x, 8);
-        if ((core_word & ~solid_word) == 0) {
-          x += 7;
-          continue;
-        }
+        if ((core_word & ~solid_word) != 0) break;
+        x += 8;
       }
+      if (x >= cols) break;
       if (!in_core[x] || out[x]) continue;
       bool next_to_solid = false;
       for (int ny = std::max(0, y - 1); ny <= std::min(rows - 1, y + 1) && !next_to_solid; ++ny) {

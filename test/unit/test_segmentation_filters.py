@@ -132,7 +132,8 @@ def test_the_smoothed_hsv_test_is_opencvs(images, presmooth):
 @pytest.mark.parametrize("size,max_step", [(5, 4.0), (3, 2.0), (7, 6.5), (4, 3.0)])
 def test_the_texture_test_where_asked_is_the_whole_images(images, size, max_step):
     """smooth_pixels_where: the whole image's test where the mask is set (the borders, where windows
-    are reflected, included), 0 elsewhere."""
+    are reflected, included), 0 elsewhere; a mask dense enough to be tested 16 pixels at a time, and
+    sparse ones tested pixel by pixel (or both in one row)."""
     rng = np.random.default_rng(size)
     shares = []
     for image in images:
@@ -140,9 +141,10 @@ def test_the_texture_test_where_asked_is_the_whole_images(images, size, max_step
         shares.append(whole.mean() / 255)
         height, width = whole.shape
         for where in (np.full((height, width), 255, np.uint8),
-                      np.where(rng.random((height, width)) < 0.3, 255, 0).astype(np.uint8)):
+                      np.where(rng.random((height, width)) < 0.3, 255, 0).astype(np.uint8),
+                      np.where(rng.random((height, width)) < 0.1, 1, 0).astype(np.uint8)):
             got = filters.smooth_pixels_where(image, where, size, max_step)
-            assert np.array_equal(got, cv2.bitwise_and(whole, where)), image.shape
+            assert np.array_equal(got, np.where(where > 0, whole, 0)), image.shape  # any non-zero is wanted
     assert 0.05 < np.mean(shares) < 0.95  # smooth and rough pixels both: the comparison can fail
     tiny = images[0][:3, :2]  # smaller than the window: every pixel a border one
     assert np.array_equal(filters.smooth_pixels_where(tiny, np.full((3, 2), 255, np.uint8), size, max_step),
