@@ -50,12 +50,17 @@ _MAX_RANKED_BLADES = 8  # select_blades looks for a rotor among this many best-s
 
 
 def wrap_pi(angle):
-    """Angle difference in (-pi, pi]."""
+    """Angle difference in [-pi, pi) (a float for a float: most calls are one angle, where numpy's
+    array round trip cost ten times the arithmetic; the same bits either way)."""
+    if isinstance(angle, float):
+        return (angle + math.pi) % TWO_PI - math.pi
     return (np.asarray(angle) + math.pi) % TWO_PI - math.pi
 
 
 def image_angle(du, dv):
-    """Our angle of an image vector: CCW from +u with v down, in [0, 2 pi)."""
+    """Our angle of an image vector: CCW from +u with v down, in [0, 2 pi) (a float for floats)."""
+    if isinstance(du, float) and isinstance(dv, float):
+        return math.atan2(-dv, du) % TWO_PI
     return np.arctan2(-np.asarray(dv, dtype=np.float64), np.asarray(du, dtype=np.float64)) % TWO_PI
 
 

@@ -25,7 +25,7 @@ import numpy as np
 
 _EVEN = np.array([[math.cos(2.0 * math.pi * k / 3.0) for k in range(2)],
                   [math.sin(2.0 * math.pi * k / 3.0) for k in range(2)]])  # u_0, u_1 as columns
-_EVEN_INVERSE = np.linalg.inv(_EVEN)
+_EVEN_INVERSE = np.linalg.inv(_EVEN).tolist()
 
 
 def foreshortening(angles_rad: Sequence[float]) -> float:
@@ -40,17 +40,33 @@ def foreshortening(angles_rad: Sequence[float]) -> float:
     if len(angles_rad) != 3:
         raise ValueError(f"foreshortening: two or three blade directions, not {len(angles_rad)}")
     ordered = sorted(float(a) % (2.0 * math.pi) for a in angles_rad)
-    d = [np.array([math.cos(a), math.sin(a)]) for a in ordered]
+    d = [(math.cos(a), math.sin(a)) for a in ordered]
     # the weights making sum(w_i d_i) zero: each the 2-D cross product of the other two (an identity)
-    w = np.array([_cross(d[1], d[2]), _cross(d[2], d[0]), _cross(d[0], d[1])])
-    if not (np.all(w > 0.0) or np.all(w < 0.0)):
+    w = [_cross(d[1], d[2]), _cross(d[2], d[0]), _cross(d[0], d[1])]
+    if not (all(x > 0.0 for x in w) or all(x < 0.0 for x in w)):
         return 0.0
-    w = np.abs(w)
     # M u_0 = w_0 d_0 and M u_1 = w_1 d_1 (the sorted directions and the u_k turn the same way); then
-    # M u_2 = w_2 d_2 follows from both sums being zero
-    view = np.column_stack([w[0] * d[0], w[1] * d[1]]) @ _EVEN_INVERSE
-    smallest, largest = np.linalg.svd(view, compute_uv=False)[::-1]
-    return float(smallest / largest) if largest > 0.0 else 0.0
+    # M u_2 = w_2 d_2 follows from both sums being zero. Plain floats, a 2 x 2 at a time: numpy's
+    # small-array calls were most of select_blades' time
+    p, q = abs(w[0]), abs(w[1])
+    m00, m01 = _apply(p * d[0][0], q * d[1][0])
+    m10, m11 = _apply(p * d[0][1], q * d[1][1])
+    smallest, largest = _singular_values(m00, m01, m10, m11)
+    return smallest / largest if largest > 0.0 else 0.0
+
+
+def _apply(first: float, second: float) -> tuple:
+    """The row (first, second) times the inverse of the rotor's own directions u_0, u_1."""
+    return (first * _EVEN_INVERSE[0][0] + second * _EVEN_INVERSE[1][0],
+            first * _EVEN_INVERSE[0][1] + second * _EVEN_INVERSE[1][1])
+
+
+def _singular_values(a: float, b: float, c: float, d: float) -> tuple:
+    """(smallest, largest) singular value of [[a, b], [c, d]]: half the difference and the sum of the
+    lengths of its conformal and anti-conformal parts (closed form, no cancellation)."""
+    conformal = math.hypot(a + d, c - b)
+    anti = math.hypot(a - d, b + c)
+    return 0.5 * abs(conformal - anti), 0.5 * (conformal + anti)
 
 
 def _pair_foreshortening(a: float, b: float) -> float:
@@ -63,5 +79,5 @@ def _pair_foreshortening(a: float, b: float) -> float:
     return min(half / math.sqrt(3.0), math.sqrt(3.0) / half)
 
 
-def _cross(p: np.ndarray, q: np.ndarray) -> float:
-    return float(p[0] * q[1] - p[1] * q[0])
+def _cross(p, q) -> float:
+    return p[0] * q[1] - p[1] * q[0]
