@@ -427,11 +427,10 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
 
 }  // namespace
 
-double hubBlobRadius(const cv::Mat& mask, const cv::Point2d& hub, int window) {
-  if (mask.type() != CV_8U) throw std::invalid_argument("hubBlobRadius: expected a uint8 mask");
-  if (!std::isfinite(hub.x) || !std::isfinite(hub.y) || std::abs(hub.x) > 1e9 || std::abs(hub.y) > 1e9) return 0.0;
-  const int u = static_cast<int>(std::nearbyint(hub.x)), v = static_cast<int>(std::nearbyint(hub.y));
-  if (u < 0 || u >= mask.cols || v < 0 || v >= mask.rows || mask.at<uint8_t>(v, u) < 128) return 0.0;
+namespace {
+
+// The distance transform's value at (u, v) on the window of half-size `window` round it
+double blobDistance(const cv::Mat& mask, int u, int v, int window) {
   const int x0 = std::max(0, u - window), y0 = std::max(0, v - window);
   const int x1 = std::min(mask.cols, u + window + 1), y1 = std::min(mask.rows, v + window + 1);
   cv::Mat patch;
@@ -441,6 +440,28 @@ double hubBlobRadius(const cv::Mat& mask, const cv::Point2d& hub, int window) {
   cv::copyMakeBorder(patch, padded, 1, 1, 1, 1, cv::BORDER_REPLICATE);
   cv::distanceTransform(padded, distance, cv::DIST_L2, 5);
   return distance.at<float>(v - y0 + 1, u - x0 + 1);
+}
+
+// Most hub blobs are small (the simulator's: median 9 px, 99 % within 24): the transform is made on a
+// window of this half-size first (a quarter of the pixels of the usual 48)
+constexpr int kFirstWindow = 24;
+
+}  // namespace
+
+double hubBlobRadius(const cv::Mat& mask, const cv::Point2d& hub, int window) {
+  if (mask.type() != CV_8U) throw std::invalid_argument("hubBlobRadius: expected a uint8 mask");
+  if (!std::isfinite(hub.x) || !std::isfinite(hub.y) || std::abs(hub.x) > 1e9 || std::abs(hub.y) > 1e9) return 0.0;
+  const int u = static_cast<int>(std::nearbyint(hub.x)), v = static_cast<int>(std::nearbyint(hub.y));
+  if (u < 0 || u >= mask.cols || v < 0 || v >= mask.rows || mask.at<uint8_t>(v, u) < 128) return 0.0;
+  if (window > kFirstWindow) {
+    // the chamfer distance (integer steps, exact) to a pixel beyond the small window is at least
+    // kFirstWindow + 1, its replicated border is background only beside its own nearer background,
+    // and within it both windows hold the same pixels: a distance up to kFirstWindow found there is
+    // the large window's too (test_line_geometry.py: a nearer background just beyond it)
+    const double nearby = blobDistance(mask, u, v, kFirstWindow);
+    if (nearby <= kFirstWindow) return nearby;
+  }
+  return blobDistance(mask, u, v, window);
 }
 
 int PolarImage::firstColumn() const {

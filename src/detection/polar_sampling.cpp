@@ -145,8 +145,11 @@ void samplePolarForArms(const cv::Mat& mask, const cv::Point2d& hub, double radi
                         int gap, double disk_radius, const ArmParameters& p, PolarImage& view) {
   checkGeometry(mask, radius, columns, rays, start, gap);
   view.disk_radius = disk_radius;
-  view.samples = cv::Mat::zeros(rays, columns, CV_8U);
-  view.binary = cv::Mat::zeros(rays, columns, CV_8U);
+  // not zeroed here: a ray's samples are written out from `start`, and what lies before that and
+  // past its last sample is zeroed at the end, within the columns kept (zeroing two whole views was
+  // more than their sampling)
+  view.samples.create(rays, columns, CV_8U);
+  view.binary.create(rays, columns, CV_8U);
   view.reach.assign(rays, 0.0);
   view.radius_step = radius / columns;
   view.step = CV_2PI / rays;
@@ -210,6 +213,14 @@ void samplePolarForArms(const cv::Mat& mask, const cv::Point2d& hub, double radi
   // the columns beyond every ray's last sample are dropped (a narrower view, the same radius_step)
   int used = start + 1;
   for (int k = 0; k < rays; ++k) used = std::max(used, std::max(filled[k], needed[k]));
+  for (int k = 0; k < rays; ++k) {
+    const int end = std::min(used, std::max(filled[k], needed[k]));
+    for (cv::Mat* image : {&view.samples, &view.binary}) {
+      uint8_t* row = image->ptr<uint8_t>(k);
+      std::fill(row, row + start, 0);
+      std::fill(row + end, row + used, 0);
+    }
+  }
   view.samples = view.samples.colRange(0, used);
   view.binary = view.binary.colRange(0, used);
 }

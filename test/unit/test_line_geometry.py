@@ -280,3 +280,20 @@ def test_the_hub_blob_radius_is_numpy_s():
             assert grouping.hub_blob_radius(mask, hub_uv) == expected
             checked += expected > 0
     assert checked >= 8
+    # blobs wider than the smaller window the transform is made on first, and a blob filling the
+    # window (no background in it)
+    wide = 0
+    for radius in (22, 26, 35, 45, 90):
+        mask = np.zeros((240, 320), np.uint8)
+        cv2.circle(mask, (150, 110), radius, 255, -1)
+        for hub_uv in (np.array([150.0, 110.0]), np.array([160.3, 105.6])):
+            expected = reference.hub_blob_radius(mask, hub_uv)
+            assert grouping.hub_blob_radius(mask, hub_uv) == expected
+            wide += expected > 24
+    assert wide >= 6
+    # background inside the small window (about 26 px off) but nearer beyond it (25 px below the hub)
+    mask = np.full((240, 320), 255, np.uint8)
+    mask[110 + 25, :] = 0
+    mask[110 + 10, 150 + 24] = 0
+    assert grouping.hub_blob_radius(mask, np.array([150.0, 110.0])) == reference.hub_blob_radius(
+        mask, np.array([150.0, 110.0])) == pytest.approx(25.0)
