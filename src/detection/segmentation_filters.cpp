@@ -719,10 +719,22 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
   const int min_sum = min_level <= 0 ? 0 : (window * (2 * min_level - 1) + 1) / 2;
   cv::Mat solid(rows, cols, CV_8U);
   for (int y = 0; y < rows; ++y) {
-    // (restrict: a byte store may alias the sums, and the loop was not vectorised without it)
-    const uint16_t* __restrict summed = sums.next();
-    uint8_t* __restrict out = solid.ptr<uint8_t>(y);
-    for (int x = 0; x < cols; ++x) out[x] = static_cast<uint8_t>(-static_cast<int>(summed[x] >= min_sum));
+    const uint16_t* summed = sums.next();
+    uint8_t* out = solid.ptr<uint8_t>(y);
+    int x = 0;
+#if defined(__SSE2__)
+    // 16 at a time (GCC left the comparison of 16-bit sums into bytes scalar): sum >= min_sum is
+    // sum > min_sum - 1, unsigned, which SSE2's signed comparison gives with both sides' top bit flipped
+    const __m128i flip = _mm_set1_epi16(static_cast<int16_t>(0x8000));
+    const __m128i below = _mm_set1_epi16(static_cast<int16_t>((min_sum - 1) ^ 0x8000));
+    for (; min_sum > 0 && x + 16 <= cols; x += 16) {
+      const __m128i low = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(summed + x)), flip);
+      const __m128i high = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(summed + x + 8)), flip);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x),
+                       _mm_packs_epi16(_mm_cmpgt_epi16(low, below), _mm_cmpgt_epi16(high, below)));
+    }
+#endif
+    for (; x < cols; ++x) out[x] = static_cast<uint8_t>(-static_cast<int>(summed[x] >= min_sum));
   }
   // every part of the core connected to a solid window's core: a flood over the core from its pixels
   // next to a solid one (what cv::connectedComponents and a label lookup gave, without labelling the

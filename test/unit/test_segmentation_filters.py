@@ -165,7 +165,8 @@ def test_the_texture_test_is_opencvs(images, size, max_step):
 @pytest.mark.parametrize("size,fraction,grow,with_core", [(5, 0.8, True, True), (5, 0.8, False, False),
                                                           (3, 0.5, True, True), (7, 0.9, False, True),
                                                           (4, 1.0, True, True), (16, 0.0, True, True),
-                                                          (2, 0.3, True, True)])
+                                                          (2, 0.3, True, True), (16, 0.9, False, True),
+                                                          (13, 0.6, True, True)])
 def test_the_speckle_filter_is_opencvs(images, size, fraction, grow, with_core):
     for image in images:
         mask = cv2.inRange(cv2.cvtColor(cv2.blur(image, (3, 3)), cv2.COLOR_RGB2HSV), (0, 0, 50), (180, 40, 255))
