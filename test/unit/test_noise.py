@@ -1,6 +1,7 @@
 """The noise estimate and the segmentation's tolerance of noise (detection/noise.py)."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -29,6 +30,33 @@ def _scene(height=360, width=640):
     ground = np.random.default_rng(9).integers(60, 200, (height // 4, width // 4)).astype(np.float32)
     image[int(0.4 * height):] = np.kron(ground, np.ones((4, 4), np.float32))[int(0.4 * height):, :, None]
     return np.clip(image, 0, 255).astype(np.uint8)
+
+
+def _reference_grey_sigma(rgb, step, block, quantile):
+    """The C++ estimate's arithmetic in numpy: the fixed-point grey level of every step-th sample, the
+    absolute difference of two Laplacians, its block means, the quantile's mean scaled (Immerkaer)."""
+    sampled = rgb[::step, ::step].astype(np.int64)
+    grey = (sampled[..., 0] * 4899 + sampled[..., 1] * 9617 + sampled[..., 2] * 1868 + (1 << 13)) >> 14
+    rows, cols = (grey.shape[0] - 2) // block, (grey.shape[1] - 2) // block
+    if rows < 1 or cols < 1:
+        return 0.0
+    second = grey[:, :-2] - 2 * grey[:, 1:-1] + grey[:, 2:]  # along the rows, at samples 1 .. width - 2
+    response = np.abs(second[:-2] - 2 * second[1:-1] + second[2:])[: rows * block, : cols * block]
+    means = (response.reshape(rows, block, cols, block).sum(axis=(1, 3)) / float(block * block)).ravel()
+    k = min(means.size - 1, int(quantile * means.size))
+    return math.sqrt(math.pi / 2.0) / 6.0 * float(np.partition(means, k)[k])
+
+
+def test_the_estimate_is_its_arithmetic_exactly():
+    """Bit for bit (the C++ takes eight responses at a time where it can): images of extreme and of
+    gentle content, sizes that leave a remainder after the blocks and after eight responses."""
+    rng = np.random.default_rng(4)
+    for height, width in [(360, 640), (97, 131), (40, 23), (9, 300), (5, 5)]:
+        for image in (rng.integers(0, 256, (height, width, 3), dtype=np.uint8),
+                      _noisy(np.full((height, width, 3), 128, np.uint8), 3.0, seed=height)):
+            for step, block, quantile in [(2, 8, 0.1), (1, 4, 0.5), (3, 3, 0.0), (1, 1, 1.0)]:
+                assert filters.noise_sigma(image, step, block, quantile) == _reference_grey_sigma(
+                    image, step, block, quantile), (height, width, step, block)
 
 
 @pytest.mark.parametrize("sigma", [2.0, 4.0, 8.0, 14.0])
