@@ -656,10 +656,10 @@ cv::Mat smoothPixelsWhere(const cv::Mat& rgb, const cv::Mat& where, int size, do
   // kept. On textured ground (gravel near the camera: a fifth of a frame) every direction is summed
   // and the early exit of the pixel-by-pixel test saved little.
   constexpr int kBlock = 16, kDenseBlock = 3;  // at least this many wanted: cheaper as a block (callgrind: 3 < 5 < 1 pixel at a time)
-  const __m128i zero = _mm_setzero_si128(), limit = _mm_set1_epi16(static_cast<int16_t>(std::min(largest, 32767)));
+  const __m128i zero = _mm_setzero_si128(), limit = _mm_set1_epi16(static_cast<int16_t>(largest));  // <= 128 x 255
   auto blockSmooth = [&](int y, int x0, const uint8_t* wanted, uint8_t* out) {
     const uint8_t* here = gray.ptr<uint8_t>(y) + x0;
-    __m128i best_low = _mm_set1_epi16(-1), best_high = best_low;  // 65535, as unsigned
+    __m128i best_low = zero, best_high = zero;  // (set by the first direction)
     for (int k = 0; k < 4; ++k) {
       __m128i low = zero, high = zero;
       for (int i = 0; i < size; ++i) {

@@ -329,9 +329,10 @@ def smooth_pixels(rgb: np.ndarray, size: int, max_step: float, where: Optional[n
     means rounded to the nearest level, the box's borders reflected (BORDER_REFLECT_101), in one C++
     pass (src/detection/segmentation_filters.cpp; as four cv2 filters it was a tenth of a detection).
 
-    With `where` (a mask of the image's size) the test is made only there, pixel by pixel, and is 0
-    elsewhere: the same bits where it is made. The colour mask's neutral pixels, all the segmentation
-    asks about, are about 6 % of a simulator frame, and the streamed whole-image pass cost 3 x more.
+    With `where` (a mask of the image's size) the test is made only there (pixel by pixel, or 16
+    pixels at a time where enough of them are wanted), and is 0 elsewhere: the same bits where it is
+    made. The colour mask's neutral pixels, all the segmentation asks about, are 1-18 % of a simulator
+    frame (the gravel near the camera the most), and the streamed whole-image pass cost 3 x more.
     """
     if where is not None:
         return _filters.smooth_pixels_where(rgb, where, size, max_step)
