@@ -656,7 +656,7 @@ cv::Mat smoothPixelsWhere(const cv::Mat& rgb, const cv::Mat& where, int size, do
   // kept. On textured ground (gravel near the camera: a fifth of a frame) every direction is summed
   // and the early exit of the pixel-by-pixel test saved little.
   constexpr int kBlock = 16, kDenseBlock = 3;  // at least this many wanted: cheaper as a block (callgrind: 3 < 5 < 1 pixel at a time)
-  const __m128i zero = _mm_setzero_si128(), limit = _mm_set1_epi16(static_cast<int16_t>(largest));  // <= 128 x 255
+  const __m128i zero = _mm_setzero_si128(), limit = _mm_set1_epi16(static_cast<int16_t>(largest));  // <= 128 x 255 where blocks are used
   auto blockSmooth = [&](int y, int x0, const uint8_t* wanted, uint8_t* out) {
     const uint8_t* here = gray.ptr<uint8_t>(y) + x0;
     __m128i best_low = zero, best_high = zero;  // (set by the first direction)
