@@ -3,6 +3,10 @@
 # Two more tests clean the mask: clouds are bluer than the turbine (max_blue_excess), the grey
 # gravel is textured where the turbine is smooth (max_texture).
 name: sim
+# a rotor whose longest blade is under 8 % of the image's width is not reported: the simulator's
+# inspection views show theirs over 11 % (bench/detect_sim.py, all three samples), the rotor-like blobs
+# of cloud round a pseudo-hub 5-6 % (the false detections a coarser Hough made: 2 of 61 negatives)
+min_rotor_fraction: 0.08
 segmentation:
   median_px: 0
   solid_px: 5

@@ -134,7 +134,8 @@ def test_the_debug_image_shows_the_detection(detector):
                                            "segmentation.clipped_split_max_green_share"),
                                           ({"segmentation": {"otsu_separation_chroma": 30}},
                                            "segmentation.otsu_separation_chroma"),
-                                          ({"small_rotor_px": -1}, "small_rotor_px")])
+                                          ({"small_rotor_px": -1}, "small_rotor_px"),
+                                          ({"min_rotor_fraction": 0.5}, "min_rotor_fraction")])
 def test_bad_configuration_names_the_key(mapping, key):
     with pytest.raises(ConfigError, match=key.split(".")[-1]):
         detector_config_from_mapping(mapping)
@@ -632,3 +633,17 @@ def test_the_guess_whose_fine_passes_explain_most_blades_wins(detector, monkeypa
     assert best is rotors[winner]
     complete = first[0] + first[1] >= 3
     assert refined == ([0] if complete else [0, 1])  # the strongest coarse support goes first
+
+
+def test_a_rotor_too_small_to_plan_from_is_not_reported():
+    """min_rotor_fraction (sim: 8 % of the width): the rotor-like blobs of cloud round a pseudo-hub are
+    5-6 %, the simulator's inspection views' rotors over 11 % (bench/detect_sim.py)."""
+    config = load_detector_config("sim")
+    small, _ = draw_turbine(17.0, blade_px=46.0, root_px=8.0)
+    unlimited = TurbineDetector(dataclasses.replace(config, min_rotor_fraction=0.0)).detect(small)
+    assert unlimited.found
+    assert max(unlimited.blade_lengths_px) < config.min_rotor_fraction * small.shape[1]
+    gated = TurbineDetector(config).detect(small)
+    assert not gated.found and math.isnan(gated.hub_uv[0]) and gated.mask is not None
+    large, _ = draw_turbine(17.0)
+    assert TurbineDetector(config).detect(large).found

@@ -347,6 +347,10 @@ class DetectorConfig:
     # box (with a margin) is looked at again enlarged to it, at most 3 x: a far rotor's blades are too
     # thin for pixel sizes tuned on a near one (0 = never)
     small_rotor_px: int = 0
+    # a rotor whose longest blade (hub to visible tip) is shorter than this share of the image's width is
+    # not reported (0 = off): too far to plan an inspection from, and the size of the rotor-like blobs
+    # clouds make round a pseudo-hub
+    min_rotor_fraction: float = 0.0
     segmentation: SegmentationConfig = SegmentationConfig()
     edges: EdgesConfig = EdgesConfig()
     lines: LinesConfig = LinesConfig()
@@ -363,6 +367,7 @@ class DetectorConfig:
         require(self.work_width == 0 or self.min_work_width <= self.work_width, "min_work_width",
                 "must not exceed work_width")
         require(0 <= self.small_rotor_px <= 4096, "small_rotor_px", "must be within 0..4096 (0 = off)")
+        require(0.0 <= self.min_rotor_fraction < 0.5, "min_rotor_fraction", "must be within 0..0.5 (0 = off)")
 
     @property
     def method_label(self) -> str:

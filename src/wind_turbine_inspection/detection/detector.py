@@ -16,7 +16,8 @@ The pipeline (each stage chosen and tuned in config/detection/*.yaml):
 `detect` never raises on image content (an image without a turbine gives found=False) and raises
 ValueError only for what is not an image. Large images may be shrunk first (`work_width`) and small
 ones enlarged (`min_work_width`), and a small rotor found nowhere looked at again enlarged
-(`small_rotor_px`); every result is in the input's pixels.
+(`small_rotor_px`); a rotor smaller than `min_rotor_fraction` of the image's width is not reported. Every
+result is in the input's pixels.
 """
 
 from __future__ import annotations
@@ -90,6 +91,8 @@ class TurbineDetector:
             detection = self._second_look(image, detection)
         if scale != 1.0:
             detection = _rescaled(detection, 1.0 / scale, rgb.shape[:2])
+        if detection.found and max(detection.blade_lengths_px) < self.config.min_rotor_fraction * rgb.shape[1]:
+            detection = Detection.not_found(self.method, segments=detection.segments, mask=detection.mask)
         return detection.with_elapsed(1000.0 * (time.perf_counter() - started))
 
     def _second_look(self, image: np.ndarray, first: Detection) -> Detection:
