@@ -74,6 +74,10 @@ class RunningBoxSum {
     Sum* __restrict column = column_.data();
     const uint8_t* __restrict in = padded_.ptr<uint8_t>(padded_row);
     const bool leaving = padded_row >= k_;
+    // the usual windows with their row's sums in registers: one pass, no sums stored along the way
+    // (the passes below, one per window column, were half the HSV test's instructions)
+    if (k_ == 3) return enterFixed<3>(in, slot, column, leaving);
+    if (k_ == 5) return enterFixed<5>(in, slot, column, leaving);
     for (int x0 = 0; x0 < width_; x0 += kStripe) {
       const int n = std::min(kStripe, width_ - x0);
       Sum along[kStripe];
@@ -90,6 +94,26 @@ class RunningBoxSum {
         for (int x = 0; x < n; ++x) down[x] = static_cast<Sum>(down[x] + along[x]);
       }
       for (int x = 0; x < n; ++x) old[x] = along[x];
+    }
+  }
+
+  template <int K>
+  void enterFixed(const uint8_t* __restrict in, Sum* __restrict old, Sum* __restrict down, bool leaving) {
+    const int step = channels_;
+    if (leaving) {
+      for (int x = 0; x < width_; ++x) {
+        Sum along = in[x];
+        for (int i = 1; i < K; ++i) along = static_cast<Sum>(along + in[x + i * step]);
+        down[x] = static_cast<Sum>(down[x] + along - old[x]);
+        old[x] = along;
+      }
+    } else {
+      for (int x = 0; x < width_; ++x) {
+        Sum along = in[x];
+        for (int i = 1; i < K; ++i) along = static_cast<Sum>(along + in[x + i * step]);
+        down[x] = static_cast<Sum>(down[x] + along);
+        old[x] = along;
+      }
     }
   }
 
