@@ -794,19 +794,25 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
       frontier.emplace_back(x, y);
     }
   }
+  // the flood a run at a time: a seed's run along its row taken whole, the rows above and below
+  // scanned over it (one pixel wider each side: 8-connected) for one seed a run (a seed a pixel with
+  // its eight neighbours tested was a third of the filter's time)
+  auto open = [&](int y, int x) { return core.ptr<uint8_t>(y)[x] && !solid.ptr<uint8_t>(y)[x]; };
   while (!frontier.empty()) {
     const cv::Point p = frontier.back();
     frontier.pop_back();
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int y = p.y + dy;
+    uint8_t* out = solid.ptr<uint8_t>(p.y);
+    int left = p.x, right = p.x;
+    while (left > 0 && open(p.y, left - 1)) out[--left] = 255;
+    while (right + 1 < cols && open(p.y, right + 1)) out[++right] = 255;
+    for (const int y : {p.y - 1, p.y + 1}) {
       if (y < 0 || y >= rows) continue;
-      const uint8_t* in_core = core.ptr<uint8_t>(y);
-      uint8_t* out = solid.ptr<uint8_t>(y);
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int x = p.x + dx;
-        if (x < 0 || x >= cols || !in_core[x] || out[x]) continue;
-        out[x] = 255;
+      const int end = std::min(cols - 1, right + 1);
+      for (int x = std::max(0, left - 1); x <= end; ++x) {
+        if (!open(y, x)) continue;
+        solid.ptr<uint8_t>(y)[x] = 255;
         frontier.emplace_back(x, y);
+        while (x + 1 <= end && open(y, x + 1)) ++x;  // the rest of this run: the seed's own walk takes it
       }
     }
   }
