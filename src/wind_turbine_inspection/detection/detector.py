@@ -37,7 +37,10 @@ from wind_turbine_inspection.detection.config import DetectorConfig, load_detect
 from wind_turbine_inspection.detection.detection import Detection, Segment, make_detection
 from wind_turbine_inspection.detection.grouping import Arm
 
-_CONVERGED_PX = 0.2
+# a hub the last pass moved less than this is not passed round again (0.2 -> 0.5 px: 36 of the 1618
+# simulator views differ, most by under 0.1 px, the figures only in the 100-scenario Bebop 2's p95,
+# 4.11 -> 3.98 px; 35.52 -> 35.09 M instructions a tum_sim frame)
+_CONVERGED_PX = 0.5
 _MAX_ZOOM = 3.0  # the second look at a small rotor enlarges its box at most this much ...
 _ZOOM_MARGIN = 0.15  # ... with this share of the box's longer side round it
 _RESIDUAL_SCALE_PX = 4.0  # confidence falls off with the blade axes' distance from the hub
