@@ -796,23 +796,23 @@ cv::Mat removeSpeckle(const cv::Mat& mask, const cv::Mat& core, int size, int mi
   }
   // the flood a run at a time: a seed's run along its row taken whole, the rows above and below
   // scanned over it (one pixel wider each side: 8-connected) for one seed a run (a seed a pixel with
-  // its eight neighbours tested was a third of the filter's time)
-  auto open = [&](int y, int x) { return core.ptr<uint8_t>(y)[x] && !solid.ptr<uint8_t>(y)[x]; };
+  // its eight neighbours tested was a third of the filter's instructions)
+  auto unreached = [&](int y, int x) { return core.ptr<uint8_t>(y)[x] && !solid.ptr<uint8_t>(y)[x]; };
   while (!frontier.empty()) {
     const cv::Point p = frontier.back();
     frontier.pop_back();
     uint8_t* out = solid.ptr<uint8_t>(p.y);
     int left = p.x, right = p.x;
-    while (left > 0 && open(p.y, left - 1)) out[--left] = 255;
-    while (right + 1 < cols && open(p.y, right + 1)) out[++right] = 255;
+    while (left > 0 && unreached(p.y, left - 1)) out[--left] = 255;
+    while (right + 1 < cols && unreached(p.y, right + 1)) out[++right] = 255;
     for (const int y : {p.y - 1, p.y + 1}) {
       if (y < 0 || y >= rows) continue;
       const int end = std::min(cols - 1, right + 1);
       for (int x = std::max(0, left - 1); x <= end; ++x) {
-        if (!open(y, x)) continue;
+        if (!unreached(y, x)) continue;
         solid.ptr<uint8_t>(y)[x] = 255;
         frontier.emplace_back(x, y);
-        while (x + 1 <= end && open(y, x + 1)) ++x;  // the rest of this run: the seed's own walk takes it
+        while (x + 1 <= end && unreached(y, x + 1)) ++x;  // the rest of this run: the seed's own walk takes it
       }
     }
   }
