@@ -68,16 +68,16 @@ class RunningBoxSum {
   Sum* slot_for(int padded_row) { return ring_.data() + static_cast<size_t>(padded_row % k_) * width_; }
 
   // the row's sums along it into its ring slot, and down the columns the change from the slot's last
-  // row to it (one pass over the columns; restrict: byte loads may alias the sums)
+  // row to it (one pass over the columns; restrict: byte loads may alias the sums). The ring starts
+  // zeroed, so while the first k rows come in no row leaves: the change is the row's sums.
   void enter(int padded_row) {
     Sum* __restrict slot = slot_for(padded_row);
     Sum* __restrict column = column_.data();
     const uint8_t* __restrict in = padded_.ptr<uint8_t>(padded_row);
-    const bool leaving = padded_row >= k_;
     // the usual windows with their row's sums in registers: one pass, no sums stored along the way
     // (the passes below, one per window column, were half the HSV test's instructions)
-    if (k_ == 3) return enterFixed<3>(in, slot, column, leaving);
-    if (k_ == 5) return enterFixed<5>(in, slot, column, leaving);
+    if (k_ == 3) return enterFixed<3>(in, slot, column);
+    if (k_ == 5) return enterFixed<5>(in, slot, column);
     for (int x0 = 0; x0 < width_; x0 += kStripe) {
       const int n = std::min(kStripe, width_ - x0);
       Sum along[kStripe];
@@ -88,32 +88,19 @@ class RunningBoxSum {
       }
       Sum* __restrict old = slot + x0;
       Sum* __restrict down = column + x0;
-      if (leaving) {
-        for (int x = 0; x < n; ++x) down[x] = static_cast<Sum>(down[x] + along[x] - old[x]);
-      } else {
-        for (int x = 0; x < n; ++x) down[x] = static_cast<Sum>(down[x] + along[x]);
-      }
+      for (int x = 0; x < n; ++x) down[x] = static_cast<Sum>(down[x] + along[x] - old[x]);
       for (int x = 0; x < n; ++x) old[x] = along[x];
     }
   }
 
   template <int K>
-  void enterFixed(const uint8_t* __restrict in, Sum* __restrict old, Sum* __restrict down, bool leaving) {
+  void enterFixed(const uint8_t* __restrict in, Sum* __restrict old, Sum* __restrict down) {
     const int step = channels_;
-    if (leaving) {
-      for (int x = 0; x < width_; ++x) {
-        Sum along = in[x];
-        for (int i = 1; i < K; ++i) along = static_cast<Sum>(along + in[x + i * step]);
-        down[x] = static_cast<Sum>(down[x] + along - old[x]);
-        old[x] = along;
-      }
-    } else {
-      for (int x = 0; x < width_; ++x) {
-        Sum along = in[x];
-        for (int i = 1; i < K; ++i) along = static_cast<Sum>(along + in[x + i * step]);
-        down[x] = static_cast<Sum>(down[x] + along);
-        old[x] = along;
-      }
+    for (int x = 0; x < width_; ++x) {
+      Sum along = in[x];
+      for (int i = 1; i < K; ++i) along = static_cast<Sum>(along + in[x + i * step]);
+      down[x] = static_cast<Sum>(down[x] + along - old[x]);
+      old[x] = along;
     }
   }
 
