@@ -97,19 +97,21 @@ target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 # --- Detection: the arm measurement, edge segments (and the probabilistic Hough), line geometry and segmentation filters (ROS-free C++), and their Python modules ---
 # grouping.py imports wind_turbine_inspection._arm_measurement: it is built into the devel
 # space's package folder, beside the generated msg and srv modules.
-add_library(${PROJECT_NAME}_detection STATIC src/detection/area_shrink.cpp src/detection/arm_measurement.cpp
-  src/detection/edge_segments.cpp src/detection/heap_policy.cpp
-  src/detection/line_geometry.cpp src/detection/mask_morphology.cpp src/detection/noise_estimate.cpp
-  src/detection/polar_sampling.cpp src/detection/probabilistic_hough.cpp src/detection/segmentation_filters.cpp)
+add_library(${PROJECT_NAME}_detection STATIC src/detection/area_shrink.cpp src/detection/arm_classification.cpp
+  src/detection/arm_grouping.cpp src/detection/arm_measurement.cpp src/detection/edge_segments.cpp
+  src/detection/heap_policy.cpp src/detection/line_geometry.cpp src/detection/mask_morphology.cpp
+  src/detection/noise_estimate.cpp src/detection/polar_sampling.cpp src/detection/probabilistic_hough.cpp
+  src/detection/rotor_shape.cpp src/detection/segmentation_filters.cpp)
 set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_detection PRIVATE -Wall -Wextra)
 
-# The Python modules wind_turbine_inspection._<name> (grouping.py: arm_measurement, line_geometry;
+# The Python modules wind_turbine_inspection._<name> (grouping.py: arm_grouping, arm_measurement, line_geometry;
+# rotor_shape.py: arm_grouping;
 # hub.py: line_geometry; lines.py: edge_segments; segmentation.py: segmentation_filters), each from
 # src/detection/<name>_python.cpp; a plain add_library (not pybind11_add_module) so that catkin_lint
 # sees the targets
-foreach(stem arm_measurement edge_segments line_geometry segmentation_filters)
+foreach(stem arm_grouping arm_measurement edge_segments line_geometry segmentation_filters)
   add_library(_${stem} MODULE src/detection/${stem}_python.cpp)
   target_link_libraries(_${stem} PRIVATE pybind11::module ${PROJECT_NAME}_detection)
   target_compile_options(_${stem} PRIVATE -Wall -Wextra)

@@ -2,6 +2,7 @@
 // grouping.py calls with its PolarView's arrays. Arrays are borrowed, never copied in.
 #include "wind_turbine_inspection/detection/arm_measurement.h"
 
+#include "python_arm_fields.h"
 #include "python_arrays.h"
 
 #include <pybind11/numpy.h>
@@ -11,59 +12,16 @@
 #include <stdexcept>
 
 namespace py = pybind11;
-using wind_turbine_inspection::detection::ArmMeasurement;
 using wind_turbine_inspection::detection::ArmParameters;
 using wind_turbine_inspection::detection::PolarImage;
 
 namespace {
 
+using wind_turbine_inspection::detection::python::armFields;
 using wind_turbine_inspection::detection::python::borrowMask;
 using wind_turbine_inspection::detection::python::ByteArray;
 using wind_turbine_inspection::detection::python::toArray;
-using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-py::array_t<double> points(const std::vector<cv::Point2d>& line) {
-  py::array_t<double> out({static_cast<py::ssize_t>(line.size()), static_cast<py::ssize_t>(2)});
-  auto view = out.mutable_unchecked<2>();
-  for (size_t i = 0; i < line.size(); ++i) {
-    view(i, 0) = line[i].x;
-    view(i, 1) = line[i].y;
-  }
-  return out;
-}
-
-py::object pointOrNone(bool present, const cv::Point2d& p) {
-  if (!present) return py::none();
-  py::array_t<double> out(2);
-  out.mutable_at(0) = p.x;
-  out.mutable_at(1) = p.y;
-  return std::move(out);
-}
-
-// the fields grouping.Arm takes, by its names
-py::dict fields(const ArmMeasurement& arm) {
-  py::dict d;
-  d["index"] = arm.index;
-  d["reason"] = arm.reason;
-  d["reach"] = arm.reach;
-  d["extent"] = arm.extent;
-  d["fill"] = arm.fill;
-  d["root_width"] = arm.root_width;
-  d["far_width"] = arm.far_width;
-  d["outer_taper"] = arm.outer_taper;
-  d["taper"] = arm.taper;
-  d["reaches_border"] = arm.reaches_border;
-  d["centre_line"] = arm.centre_line.empty() ? py::object(py::none()) : py::object(points(arm.centre_line));
-  d["tip"] = pointOrNone(arm.has_tip, arm.tip);
-  d["length"] = arm.length;
-  d["axis_point"] = pointOrNone(arm.has_axis, arm.axis_point);
-  d["axis_direction"] = pointOrNone(arm.has_axis, arm.axis_direction);
-  d["full_direction"] = pointOrNone(arm.has_axis, arm.full_direction);
-  d["direction"] = arm.direction;
-  d["hub_offset"] = arm.hub_offset;
-  d["axis_weight"] = arm.axis_weight;
-  return d;
-}
+using wind_turbine_inspection::detection::python::DoubleArray;
 
 py::list measureArms(const ByteArray& samples, const ByteArray& binary, const DoubleArray& reach, double hub_u,
                      double hub_v, double disk_radius, double step, double radius_step, int image_width,
@@ -96,7 +54,7 @@ py::list measureArms(const ByteArray& samples, const ByteArray& binary, const Do
   p.tip_fraction = tip_fraction;
   p.scale = scale;
   py::list out;
-  for (const auto& arm : wind_turbine_inspection::detection::measureArms(view, p)) out.append(fields(arm));
+  for (const auto& arm : wind_turbine_inspection::detection::measureArms(view, p)) out.append(armFields(arm));
   return out;
 }
 

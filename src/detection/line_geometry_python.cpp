@@ -18,17 +18,9 @@ namespace detection = wind_turbine_inspection::detection;
 
 namespace {
 
-using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 using detection::python::ByteArray;
-
-std::vector<detection::SegmentPx> segmentsOf(const DoubleArray& array) {
-  if (array.size() == 0) return {};
-  if (array.ndim() != 2 || array.shape(1) != 4) throw std::invalid_argument("segments: expected an N x 4 array");
-  std::vector<detection::SegmentPx> segments(static_cast<size_t>(array.shape(0)));
-  auto view = array.unchecked<2>();
-  for (py::ssize_t k = 0; k < array.shape(0); ++k) segments[k] = {view(k, 0), view(k, 1), view(k, 2), view(k, 3)};
-  return segments;
-}
+using detection::python::DoubleArray;
+using detection::python::segmentsOf;
 
 std::vector<cv::Point2d> pointsOf(const DoubleArray& array, const char* name) {
   if (array.size() == 0) return {};

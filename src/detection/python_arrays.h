@@ -9,12 +9,24 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace wind_turbine_inspection {
 namespace detection {
 namespace python {
 
 using ByteArray = pybind11::array_t<uint8_t, pybind11::array::c_style | pybind11::array::forcecast>;
+using DoubleArray = pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>;
+
+// an N x 4 array of segments (u1, v1, u2, v2) as a vector (line_geometry.h's SegmentPx); none for an empty one
+inline std::vector<cv::Vec4d> segmentsOf(const DoubleArray& array) {
+  if (array.size() == 0) return {};
+  if (array.ndim() != 2 || array.shape(1) != 4) throw std::invalid_argument("segments: expected an N x 4 array");
+  std::vector<cv::Vec4d> segments(static_cast<size_t>(array.shape(0)));
+  auto view = array.unchecked<2>();
+  for (pybind11::ssize_t k = 0; k < array.shape(0); ++k) segments[k] = {view(k, 0), view(k, 1), view(k, 2), view(k, 3)};
+  return segments;
+}
 
 // an H x W uint8 array as a CV_8U Mat over its data
 inline cv::Mat borrowMask(const ByteArray& array, const char* name) {

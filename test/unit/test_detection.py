@@ -512,17 +512,32 @@ def test_a_band_across_the_tower_is_not_taken_for_a_blade(detector):
 
 
 def test_only_opposite_arms_of_like_width_make_a_band():
-    def arm(direction_deg, width=8.0, extent=300.0, kind="blade"):
-        return grouping.Arm(index=0, kind=kind, direction=math.radians(direction_deg), root_width=width,
-                            extent=extent)
+    config = load_detector_config("sim")
+    tower = dataclasses.replace(config.tower, max_tilt_deg=180.0)  # a tower may point any way here
 
-    band = arm(2.0)
-    assert grouping._band_through_the_hub(band, [band, arm(180.0, kind="clutter")])
-    assert not grouping._band_through_the_hub(band, [band, arm(182.0 + 10.0)])  # not opposite
-    assert not grouping._band_through_the_hub(band, [band, arm(180.0, width=16.0)])  # unlike widths
-    assert not grouping._band_through_the_hub(band, [band, arm(182.0, kind="tower")])  # the tower widens
-    assert not grouping._band_through_the_hub(band, [band, arm(182.0, extent=50.0)])  # a short stub
-    assert not grouping._band_through_the_hub(band, [band, arm(122.0), arm(242.0)])  # a rotor
+    def arm(direction_deg, width=8.0, extent=300.0, kind="blade"):
+        """A blade by every test but the band's (it points at the hub, is long, tapers, is filled)."""
+        a = grouping.Arm(index=0, direction=math.radians(direction_deg), root_width=width, extent=extent,
+                         length=extent + 10.0, far_width=0.5 * width, taper=-0.5, fill=1.0)
+        if kind == "clutter":
+            a.reason = "patchy along its axis"
+        elif kind == "tower":
+            a.taper = 0.3  # widens away from the hub
+        return a
+
+    def band_taken(others):
+        band = arm(2.0)
+        grouping.classify_arms([band] + others, config.grouping, tower)
+        assert band.kind in ("blade", "clutter"), band.kind
+        return band.kind == "clutter" and "one band" in band.reason
+
+    assert band_taken([arm(180.0, kind="clutter")])
+    assert band_taken([arm(183.0)])
+    assert not band_taken([arm(182.0 + 10.0)])  # not opposite
+    assert not band_taken([arm(180.0, width=16.0)])  # unlike widths
+    assert not band_taken([arm(182.0, kind="tower")])  # the tower widens
+    assert not band_taken([arm(182.0, extent=50.0)])  # a short stub
+    assert not band_taken([arm(122.0), arm(242.0)])  # a rotor
 
 
 def _band_config(min_span=0.5):

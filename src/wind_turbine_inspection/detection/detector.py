@@ -76,9 +76,16 @@ class TurbineDetector:
         # fails the rotor test by those degrees there, which moved the photos' hubs (median 2.83 -> 3.12
         # px as they are); held to a bound on the view, the test's margin is wide (the simulator's
         # rotors are all over 0.87)
-        grouping_config = self.config.grouping
-        self._coarse_grouping = (grouping_config if grouping_config.min_foreshortening > 0.0
-                                 else dataclasses.replace(grouping_config, rotor_shape=False))
+        config = self.config
+        coarse_selection = (config.grouping if config.grouping.min_foreshortening > 0.0
+                            else dataclasses.replace(config.grouping, rotor_shape=False))
+        # each pass's parameters, built once: the coarse pass on the mask shrunk by `coarse_scale`, its
+        # radial test as wide as the first guess's uncertainty
+        coarse = config.grouping.coarse_scale
+        self._coarse_pass = grouping.pass_parameters(config.grouping, config.hub, config.angles, config.tower,
+                                                     scale=coarse, slack_px=config.grouping.first_disk_px * coarse,
+                                                     select_config=coarse_selection)
+        self._fine_pass = grouping.pass_parameters(config.grouping, config.hub, config.angles, config.tower)
         self.trace: Optional[list] = None  # set to a list to collect each pass's arms (development aid)
 
     def detect(self, rgb: np.ndarray) -> Detection:
@@ -157,10 +164,7 @@ class TurbineDetector:
         for guess in guesses:
             hub_small = (np.asarray(guess, np.float64) + 0.5) * coarse - 0.5
             radius = max(slack, self.config.hub.hub_blob_factor * grouping.hub_blob_radius(small, hub_small) + coarse)
-            view = grouping.polar_view(small, hub_small, radius, grouping_config, scale=coarse, bounds=small_bounds)
-            arms = grouping.measure_arms(view, grouping_config, config.hub, config.angles, scale=coarse)
-            grouping.classify_arms(arms, grouping_config, config.tower, slack, scale=coarse)
-            blades = grouping.select_blades(arms, hub_small, self._coarse_grouping)
+            arms, blades = grouping.group_arms(small, hub_small, radius, self._coarse_pass, bounds=small_bounds)
             if self.trace is not None:
                 self.trace.append(("coarse", np.asarray(guess), [a.scaled(1.0 / coarse) for a in arms]))
             if len(blades) < 2:
@@ -297,14 +301,11 @@ class TurbineDetector:
     def _blades_around(self, hub: np.ndarray, radius: float, segments: np.ndarray, mask: np.ndarray,
                        max_radius: Optional[float] = None, bounds=None) -> Tuple[List[Arm], List[Arm]]:
         """One full-resolution pass: the arms around `hub`, classified, and the blades among them."""
-        config = self.config
-        view = grouping.polar_view(mask, hub, radius, config.grouping, max_radius=max_radius, bounds=bounds)
-        arms = grouping.measure_arms(view, config.grouping, config.hub, config.angles)
-        grouping.assign_segments(arms, segments, hub, config.grouping)
-        grouping.classify_arms(arms, config.grouping, config.tower)
+        arms, blades = grouping.group_arms(mask, hub, radius, self._fine_pass, max_radius=max_radius, bounds=bounds,
+                                           segments=segments)
         if self.trace is not None:
             self.trace.append(("fine", np.asarray(hub), arms))
-        return arms, grouping.select_blades(arms, hub, config.grouping)
+        return arms, blades
 
     def _hub_from(self, blades: List[Arm], segments: np.ndarray, arms: Optional[List[Arm]] = None):
         points, directions, weights = [], [], []

@@ -32,21 +32,17 @@ take its `scale` and convert them.
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
 from typing import List, Optional, Tuple
 
 import cv2
 import numpy as np
 
-from wind_turbine_inspection import _arm_measurement, _line_geometry
-from wind_turbine_inspection.detection import rotor_shape
+from wind_turbine_inspection import _arm_grouping, _arm_measurement, _line_geometry
 from wind_turbine_inspection.detection.config import AnglesConfig, GroupingConfig, HubConfig, TowerConfig
 
 TWO_PI = 2.0 * math.pi
 DOWN = 1.5 * math.pi  # straight down in the image (v grows)
-_MIN_HUB_DISK_PX = 3.0
-_MAX_RANKED_BLADES = 8  # select_blades looks for a rotor among this many best-scoring blade arms
 
 
 def wrap_pi(angle):
@@ -155,22 +151,9 @@ def polar_view(mask: np.ndarray, hub: np.ndarray, disk_radius: float, config: Gr
     """
     height, width = mask.shape[:2]
     hub = np.asarray(hub, np.float64)
-    corners = np.array([[0, 0], [width - 1, 0], [0, height - 1], [width - 1, height - 1]], np.float64)
-    radius = float(np.hypot(*(corners - hub).T).max()) + 2.0
-    if max_radius is not None:
-        radius = min(radius, max(8.0, float(max_radius)))
-    step_px = max(0.5, config.ray_step_px * scale) if scale < 1.0 else config.ray_step_px
-    columns = max(4, int(math.ceil(radius / step_px)))
-    if bounds is not None:
-        x0, y0, x1, y1 = bounds
-        box = np.array([[x0, y0], [x1, y0], [x0, y1], [x1, y1]], np.float64)
-        needed = float(np.hypot(*(box - hub).T).max()) + 2.0
-        kept = max(4, min(columns, int(math.ceil(needed * columns / radius)) + 1))
-        radius, columns = radius * kept / columns, kept
-    radius_step = radius / columns
-    disk_radius = max(_MIN_HUB_DISK_PX * scale, float(disk_radius))
-    start = min(columns - 1, int(math.ceil(disk_radius / radius_step)))
-    gap = max(1, int(round(config.ray_gap_px * scale / radius_step)))
+    radius, columns, radius_step, disk_radius, start, gap = _arm_grouping.polar_geometry(
+        height, width, float(hub[0]), float(hub[1]), float(disk_radius), config.rays, config.ray_step_px,
+        config.ray_gap_px, scale, None if max_radius is None else float(max_radius), bounds)
     min_ray_px, arm_margin_rad = config.min_ray_px * scale, math.radians(config.arm_margin_deg)
     # warpPolar's samples, the rows turned counter-clockwise, the binary and the reach in one C++ call
     geometry = (mask, float(hub[0]), float(hub[1]), float(radius), columns, config.rays, start, gap)
@@ -203,134 +186,92 @@ def measure_arms(view: PolarView, config: GroupingConfig, hub_config: HubConfig,
     return [Arm(**fields) for fields in measured]
 
 
+def classify_parameters(config: GroupingConfig, tower_config: TowerConfig, slack_px: float = 0.0,
+                        scale: float = 1.0) -> _arm_grouping.ClassifyParameters:
+    """classify_arms' tests in the view's pixels (`scale`), the radial one widened by `slack_px`."""
+    return _arm_grouping.ClassifyParameters(
+        slack_px=slack_px, radial_tolerance_px=config.radial_tolerance_px * scale,
+        radial_tolerance=config.radial_tolerance, min_blade_length_px=config.min_blade_length_px * scale,
+        min_taper=config.min_taper, min_mask_fill=config.min_mask_fill, max_width_ratio=config.max_width_ratio,
+        foreshortened_taper=config.foreshortened_taper, min_relative_length=config.min_relative_length,
+        foreshortened_min_relative=config.foreshortened_min_relative, reject_tower=tower_config.reject,
+        tower_min_widening=tower_config.min_widening, tower_max_tilt_rad=math.radians(tower_config.max_tilt_deg))
+
+
+def select_parameters(config: GroupingConfig) -> _arm_grouping.SelectParameters:
+    return _arm_grouping.SelectParameters(n_blades=config.n_blades,
+                                          min_separation_rad=math.radians(config.min_blade_separation_deg),
+                                          rotor_shape=config.rotor_shape, min_foreshortening=config.min_foreshortening)
+
+
+def pass_parameters(config: GroupingConfig, hub_config: HubConfig, angles_config: AnglesConfig,
+                    tower_config: TowerConfig, scale: float = 1.0, slack_px: float = 0.0,
+                    select_config: Optional[GroupingConfig] = None) -> _arm_grouping.GroupingParameters:
+    """What one `group_arms` pass needs, built once per configuration: the polar view's, measure_arms',
+    classify_arms' (`slack_px`) and select_blades' (`select_config`, default `config`) parameters, on a
+    mask `scale` times the full image's size."""
+    return _arm_grouping.GroupingParameters(
+        rays=config.rays, ray_step_px=config.ray_step_px, ray_gap_px=config.ray_gap_px, scale=scale,
+        min_ray_px=config.min_ray_px * scale, min_length_px=config.min_blade_length_px * scale,
+        arm_margin_rad=math.radians(config.arm_margin_deg), width_jump=config.width_jump,
+        width_bulge_px=config.width_bulge_px, min_taper=config.min_taper, root_fraction=hub_config.root_fraction,
+        tip_fraction=angles_config.tip_fraction, classify=classify_parameters(config, tower_config, slack_px, scale),
+        select=select_parameters(select_config if select_config is not None else config),
+        radial_tolerance=config.radial_tolerance, max_edge_turn_rad=math.radians(config.max_edge_turn_deg))
+
+
+def group_arms(mask: np.ndarray, hub: np.ndarray, disk_radius: float, parameters: _arm_grouping.GroupingParameters,
+               max_radius: Optional[float] = None, bounds: Optional[Tuple[int, int, int, int]] = None,
+               segments: Optional[np.ndarray] = None) -> Tuple[List[Arm], List[Arm]]:
+    """(arms, blades): one pass round the hub, as polar_view, measure_arms, assign_segments (with
+    `segments`), classify_arms and select_blades would make it, in one C++ call
+    (src/detection/arm_grouping.cpp: the steps' dozen Python calls a pass cost more than the
+    classification and selection themselves)."""
+    fields, chosen, _ = _arm_grouping.group_arms(
+        mask, float(hub[0]), float(hub[1]), float(disk_radius), parameters,
+        None if max_radius is None else float(max_radius), bounds,
+        None if segments is None else np.asarray(segments, np.float64).reshape(-1, 4))
+    arms = [Arm(**f) for f in fields]
+    return arms, [arms[k] for k in chosen]
+
+
 def classify_arms(arms: List[Arm], config: GroupingConfig, tower_config: TowerConfig, slack_px: float = 0.0,
                   scale: float = 1.0) -> None:
-    """Blade, tower or clutter. `slack_px` (in the view's pixels) widens the "points at the hub" test
-    by the uncertainty of the hub guess."""
-    end_on = set()  # ids of the blades accepted though wide for their length (pointing at the camera)
-    for arm in arms:
-        if arm.reason:
-            arm.kind = "clutter"
-            continue
-        near_end = max(0.0, arm.length - arm.extent)
-        radial_limit = slack_px + config.radial_tolerance_px * scale + config.radial_tolerance * (
-            near_end + 0.5 * arm.extent)
-        if tower_config.reject and arm.taper >= tower_config.min_widening and _tower_direction(arm, tower_config):
-            arm.kind, arm.reason = "tower", "widens away from the hub"
-        elif arm.hub_offset > radial_limit:
-            arm.reason = f"does not point at the hub ({arm.hub_offset:.0f} px off)"
-        elif arm.length < config.min_blade_length_px * scale:
-            arm.reason = "too short"
-        elif arm.taper > -config.min_taper:
-            arm.reason = "does not taper"
-        elif arm.reaches_border and arm.outer_taper >= _BAND_OUTER_TAPER:
-            # a band of even width running out of the image (the hazy horizon, a road): a blade
-            # cut by the border still narrows all the way out
-            arm.reason = "an even band to the image border"
-        elif arm.fill < config.min_mask_fill:
-            arm.reason = "patchy along its axis"
-        elif arm.root_width > config.max_width_ratio * arm.extent and not _foreshortened(arm, config):
-            arm.reason = "too wide for its length"
-        else:
-            arm.kind = "blade"
-            if arm.root_width > config.max_width_ratio * arm.extent:
-                end_on.add(id(arm))
-    for arm in arms:
-        if arm.kind == "blade" and _band_through_the_hub(arm, arms):
-            arm.kind, arm.reason = "clutter", "one band with the arm opposite (the horizon through the hub)"
-    longest = max((a.length for a in arms if a.kind == "blade"), default=0.0)
-    for arm in arms:
-        if arm.kind == "blade" and arm.length < config.min_relative_length * longest:
-            arm.kind, arm.reason = "clutter", "much shorter than the longest blade"
-        elif id(arm) in end_on and arm.length < config.foreshortened_min_relative * longest:
-            arm.kind, arm.reason = "clutter", "too wide for its length"
+    """Blade, tower or clutter (each arm's kind, and for what is no blade its reason). `slack_px` (in
+    the view's pixels) widens the "points at the hub" test by the uncertainty of the hub guess.
 
-
-def _band_through_the_hub(arm: Arm, arms: List[Arm]) -> bool:
-    """Whether `arm` and an arm opposite it are one straight band of even width across the hub region:
-    the smooth distant ground at the horizon, where it crosses the tower, reads as two long thin arms
-    (random scenarios 20 and 39: the band was taken for a blade and the hub put 13-50 px low on it).
-    A rotor's blades are never opposite (120 deg apart, and far more foreshortened than an inspection
-    view is before two of them line up), and the tower widens away, unlike a band."""
-    for other in arms:
-        if other is arm or other.kind == "tower" or other.extent <= 0 or other.root_width <= 0:
-            continue
-        opposite = abs(float(wrap_pi(other.direction - arm.direction - math.pi))) <= _BAND_OPPOSITE
-        similar = 1.0 / _BAND_WIDTH_RATIO <= arm.root_width / other.root_width <= _BAND_WIDTH_RATIO
-        thin = min(arm.extent, other.extent) >= _BAND_THINNESS * max(arm.root_width, other.root_width)
-        if opposite and similar and thin:
-            return True
-    return False
-
-
-_BAND_OPPOSITE = math.radians(4.0)
-_BAND_WIDTH_RATIO = 1.4
-_BAND_THINNESS = 10.0  # both arms at least this many times as long as they are wide
-
-
-def _foreshortened(arm: Arm, config: GroupingConfig) -> bool:
-    """A blade pointing at the camera: short, its root as wide as the spinner it grows from, but
-    narrowing to a tip like any blade (a blob or the nacelle does not)."""
-    return config.foreshortened_taper > 0 and arm.taper <= -config.foreshortened_taper \
-        and arm.far_width <= config.max_width_ratio * arm.extent
-
-
-def _tower_direction(arm: Arm, tower_config: TowerConfig) -> bool:
-    return abs(float(wrap_pi(arm.direction - DOWN))) <= math.radians(tower_config.max_tilt_deg)
+    The tests, in order (C++, src/detection/arm_classification.cpp):
+    - the tower widens away from the hub (`tower.min_widening`), pointing down within `tower.max_tilt_deg`;
+    - a blade's root axis points at the hub (within `radial_tolerance_px` and `radial_tolerance` of its
+      distance), it is long enough, it tapers (`min_taper`), it is no even band to the image border
+      (its outer part keeps 85 % of its width), the mask fills its axis (`min_mask_fill`), it is not too
+      wide for its length unless, seen end-on, it narrows to a tip (`foreshortened_taper`);
+    - a blade and an arm opposite it (within 4 deg), as wide as it within 1.4 x and both ten times as long
+      as they are wide, are one band through the hub region: the smooth distant ground at the horizon
+      where it crosses the tower (random scenarios 20 and 39: the band was taken for a blade and the hub
+      put 13-50 px low on it). A rotor's blades are never opposite, and the tower widens away;
+    - a blade much shorter than the longest (`min_relative_length`), or an end-on one shorter than
+      `foreshortened_min_relative` of it, is clutter.
+    """
+    _arm_grouping.classify_arms(arms, classify_parameters(config, tower_config, slack_px, scale))
 
 
 def select_blades(arms: List[Arm], hub: np.ndarray, config: GroupingConfig) -> List[Arm]:
     """The best-scoring blade arms, at most n_blades, at least min_blade_separation_deg apart, if they
     can be one rotor (`can_be_one_rotor`); else the three, or failing that the two, that can and
-    score most. With a bound on the view (`min_foreshortening` > 0: the rotor seen about face on) the
-    score is weighed by the foreshortening the blades imply: by score alone the horizon's band stayed
-    in, with the two blades it can pass for a rotor with."""
-    ranked = sorted((a for a in arms if a.kind == "blade"), key=lambda a: -a.score())
-    angle = {id(a): tip_angle(a, hub) for a in ranked}
-    separation = math.radians(config.min_blade_separation_deg)
-
-    def apart(arm: Arm, others) -> bool:
-        return all(abs(float(wrap_pi(angle[id(arm)] - angle[id(c)]))) >= separation for c in others)
-
-    chosen: List[Arm] = []
-    for arm in ranked:
-        if len(chosen) >= config.n_blades:
-            break
-        if apart(arm, chosen):
-            chosen.append(arm)
-    if can_be_one_rotor(chosen, hub, config):
-        return chosen
-    # here the test is on, for a three-bladed rotor, and `chosen` holds two or three blades
-    for size in range(len(chosen), 1, -1):
-        best, best_value = None, 0.0
-        for some in itertools.combinations(ranked[:_MAX_RANKED_BLADES], size):
-            if not all(apart(some[i], some[:i]) for i in range(1, size)):
-                continue
-            shape = rotor_shape.foreshortening([angle[id(a)] for a in some])
-            if not _shape_allowed(shape, config):
-                continue
-            value = sum(a.score() for a in some)
-            if config.min_foreshortening > 0.0:  # views about face on: the more face on, the likelier
-                value *= shape
-            if value > best_value:
-                best, best_value = list(some), value
-        if best is not None:
-            return best
-    return chosen[:1]
+    score most (among the eight best). With a bound on the view (`min_foreshortening` > 0: the rotor
+    seen about face on) the score is weighed by the foreshortening the blades imply: by score alone the
+    horizon's band stayed in, with the two blades it can pass for a rotor with. (C++,
+    src/detection/arm_classification.cpp.)"""
+    chosen = _arm_grouping.select_blades(arms, float(hub[0]), float(hub[1]), select_parameters(config))
+    return [arms[k] for k in chosen]
 
 
 def can_be_one_rotor(blades: List[Arm], hub: np.ndarray, config: GroupingConfig) -> bool:
     """False for two or three blades in directions no view of a three-bladed rotor shows, or only one
     more foreshortened than `grouping.min_foreshortening` (rotor_shape.py): one of them is something
     else. A single blade, or other rotors than three-bladed ones, are not tested."""
-    if not config.rotor_shape or config.n_blades != 3 or len(blades) not in (2, 3):
-        return True
-    return _shape_allowed(rotor_shape.foreshortening([tip_angle(b, hub) for b in blades]), config)
-
-
-def _shape_allowed(shape: float, config: GroupingConfig) -> bool:
-    """Whether a rotor_shape.foreshortening is a rotor's, within the configured bound on the view."""
-    return shape > 0.0 and shape >= config.min_foreshortening
+    return _arm_grouping.can_be_one_rotor([tip_angle(b, hub) for b in blades], select_parameters(config))
 
 
 def most_joined_blades(mask: np.ndarray, blades: List[Arm]) -> int:
@@ -469,7 +410,6 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
                tip=hub + direction_vector(direction) * length, inferred=True)
 
 
-_BAND_OUTER_TAPER = 0.85  # an arm to the border whose outer part keeps this share of its width is no blade
 _HIDDEN_BLADE_TOLERANCE_DEG = 30.0  # clutter this far from the symmetric direction can hide a blade
 _BESIDE_EXTENT = 0.25  # an arm beside the tower this long (x the shortest blade) is the blade itself
 # why a blade seen end-on is clutter (not a band, a patchy run or something passing the hub)

@@ -1,0 +1,231 @@
+// Python bindings of arm_grouping.h, arm_classification.h and rotor_shape.h: the module
+// wind_turbine_inspection._arm_grouping, which grouping.py and rotor_shape.py call. The parameters
+// are built once per configuration (grouping.pass_parameters); arms go out as grouping.Arm's fields,
+// and classify_arms / select_blades also take grouping.Arm objects (by their attributes).
+#include "wind_turbine_inspection/detection/arm_classification.h"
+#include "wind_turbine_inspection/detection/arm_grouping.h"
+#include "wind_turbine_inspection/detection/rotor_shape.h"
+
+#include "python_arm_fields.h"
+#include "python_arrays.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+namespace detection = wind_turbine_inspection::detection;
+
+namespace {
+
+using detection::Arm;
+using detection::ArmKind;
+using detection::ClassifyParameters;
+using detection::GroupingParameters;
+using detection::SelectParameters;
+using detection::python::ByteArray;
+using detection::python::DoubleArray;
+
+ArmKind kindOf(const std::string& name) {
+  if (name == "blade") return ArmKind::kBlade;
+  if (name == "tower") return ArmKind::kTower;
+  if (name == "clutter") return ArmKind::kClutter;
+  throw std::invalid_argument("arm kind: expected blade, tower or clutter, got '" + name + "'");
+}
+
+// what the decisions read of a grouping.Arm
+Arm armOf(const py::handle& object) {
+  Arm arm;
+  arm.reason = object.attr("reason").cast<std::string>();
+  arm.kind = kindOf(object.attr("kind").cast<std::string>());
+  auto number = [&](const char* name) { return object.attr(name).cast<double>(); };
+  arm.length = number("length");
+  arm.extent = number("extent");
+  arm.taper = number("taper");
+  arm.direction = number("direction");
+  arm.hub_offset = number("hub_offset");
+  arm.outer_taper = number("outer_taper");
+  arm.fill = number("fill");
+  arm.root_width = number("root_width");
+  arm.far_width = number("far_width");
+  arm.edge_length = number("edge_length");
+  arm.reaches_border = object.attr("reaches_border").cast<bool>();
+  const py::object tip = object.attr("tip");
+  if (!tip.is_none()) {
+    const auto t = tip.cast<DoubleArray>();
+    if (t.size() != 2) throw std::invalid_argument("arm tip: expected (u, v)");
+    arm.has_tip = true;
+    arm.tip = {t.data()[0], t.data()[1]};
+  }
+  return arm;
+}
+
+std::vector<Arm> armsOf(const py::sequence& objects) {
+  std::vector<Arm> arms;
+  for (const py::handle object : objects) arms.push_back(armOf(object));
+  return arms;
+}
+
+void classifyArms(const py::sequence& objects, const ClassifyParameters& parameters) {
+  std::vector<Arm> arms = armsOf(objects);
+  detection::classifyArms(arms, parameters);
+  for (size_t k = 0; k < arms.size(); ++k) {
+    objects[k].attr("kind") = detection::armKindName(arms[k].kind);
+    objects[k].attr("reason") = arms[k].reason;
+  }
+}
+
+std::vector<int> selectBlades(const py::sequence& objects, double hub_u, double hub_v,
+                              const SelectParameters& parameters) {
+  return detection::selectBlades(armsOf(objects), {hub_u, hub_v}, parameters);
+}
+
+std::optional<detection::MaskBounds> boundsOf(const std::optional<std::array<int, 4>>& bounds) {
+  if (!bounds) return std::nullopt;
+  const auto& b = *bounds;
+  return detection::MaskBounds(b[0], b[1], b[2], b[3]);
+}
+
+py::tuple polarGeometry(int height, int width, double hub_u, double hub_v, double disk_radius, int rays,
+                        double ray_step_px, double ray_gap_px, double scale, std::optional<double> max_radius,
+                        const std::optional<std::array<int, 4>>& bounds) {
+  detection::PolarParameters p;
+  p.rays = rays;
+  p.ray_step_px = ray_step_px;
+  p.ray_gap_px = ray_gap_px;
+  p.scale = scale;
+  const detection::PolarGeometry g =
+      detection::polarGeometry({width, height}, {hub_u, hub_v}, disk_radius, p, max_radius, boundsOf(bounds));
+  return py::make_tuple(g.radius, g.columns, g.radius_step, g.disk_radius, g.start, g.gap);
+}
+
+py::tuple groupArms(const ByteArray& mask, double hub_u, double hub_v, double disk_radius,
+                    const GroupingParameters& parameters, std::optional<double> max_radius,
+                    const std::optional<std::array<int, 4>>& bounds, const std::optional<DoubleArray>& segments) {
+  const cv::Mat borrowed = detection::python::borrowMask(mask, "mask");
+  std::vector<detection::SegmentPx> lines;
+  if (segments) lines = detection::python::segmentsOf(*segments);
+  const detection::ArmsAroundHub found = detection::groupArms(
+      borrowed, {hub_u, hub_v}, disk_radius, parameters, max_radius, boundsOf(bounds), segments ? &lines : nullptr);
+  py::list arms;
+  for (const Arm& arm : found.arms) {
+    py::dict fields = detection::python::armFields(arm);
+    fields["kind"] = detection::armKindName(arm.kind);
+    py::array_t<py::ssize_t> ids(static_cast<py::ssize_t>(arm.segment_ids.size()));
+    for (size_t k = 0; k < arm.segment_ids.size(); ++k) ids.mutable_at(k) = arm.segment_ids[k];
+    fields["segment_ids"] = ids;
+    fields["edge_length"] = arm.edge_length;
+    arms.append(fields);
+  }
+  return py::make_tuple(arms, found.blades, found.disk_radius);
+}
+
+ClassifyParameters classifyParameters(double slack_px, double radial_tolerance_px, double radial_tolerance,
+                                      double min_blade_length_px, double min_taper, double min_mask_fill,
+                                      double max_width_ratio, double foreshortened_taper, double min_relative_length,
+                                      double foreshortened_min_relative, bool reject_tower, double tower_min_widening,
+                                      double tower_max_tilt_rad) {
+  ClassifyParameters p;
+  p.slack_px = slack_px;
+  p.radial_tolerance_px = radial_tolerance_px;
+  p.radial_tolerance = radial_tolerance;
+  p.min_blade_length_px = min_blade_length_px;
+  p.min_taper = min_taper;
+  p.min_mask_fill = min_mask_fill;
+  p.max_width_ratio = max_width_ratio;
+  p.foreshortened_taper = foreshortened_taper;
+  p.min_relative_length = min_relative_length;
+  p.foreshortened_min_relative = foreshortened_min_relative;
+  p.reject_tower = reject_tower;
+  p.tower_min_widening = tower_min_widening;
+  p.tower_max_tilt_rad = tower_max_tilt_rad;
+  return p;
+}
+
+SelectParameters selectParameters(int n_blades, double min_separation_rad, bool rotor_shape,
+                                  double min_foreshortening) {
+  if (n_blades < 1) throw std::invalid_argument("n_blades must be at least 1");
+  SelectParameters p;
+  p.n_blades = n_blades;
+  p.min_separation_rad = min_separation_rad;
+  p.rotor_shape = rotor_shape;
+  p.min_foreshortening = min_foreshortening;
+  return p;
+}
+
+GroupingParameters groupingParameters(int rays, double ray_step_px, double ray_gap_px, double scale,
+                                      double min_ray_px, double min_length_px, double arm_margin_rad,
+                                      double width_jump, double width_bulge_px, double min_taper,
+                                      double root_fraction, double tip_fraction, const ClassifyParameters& classify,
+                                      const SelectParameters& select, double radial_tolerance,
+                                      double max_edge_turn_rad) {
+  if (rays < 4) throw std::invalid_argument("rays must be at least 4");
+  if (!(ray_step_px > 0.0) || !(scale > 0.0)) throw std::invalid_argument("ray_step_px and scale must be positive");
+  GroupingParameters p;
+  p.polar.rays = rays;
+  p.polar.ray_step_px = ray_step_px;
+  p.polar.ray_gap_px = ray_gap_px;
+  p.polar.scale = scale;
+  p.arms.min_ray_px = min_ray_px;
+  p.arms.min_length_px = min_length_px;
+  p.arms.arm_margin_rad = arm_margin_rad;
+  p.arms.width_jump = width_jump;
+  p.arms.width_bulge_px = width_bulge_px;
+  p.arms.min_taper = min_taper;
+  p.arms.root_fraction = root_fraction;
+  p.arms.tip_fraction = tip_fraction;
+  p.arms.scale = scale;
+  p.classify = classify;
+  p.select = select;
+  p.radial_tolerance = radial_tolerance;
+  p.max_edge_turn_rad = max_edge_turn_rad;
+  return p;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_arm_grouping, m) {
+  m.doc() = "One grouping pass round a hub guess, the arms' classification, the blades' selection (arm_grouping.h).";
+  py::class_<ClassifyParameters>(m, "ClassifyParameters")
+      .def(py::init(&classifyParameters), py::kw_only(), py::arg("slack_px"), py::arg("radial_tolerance_px"),
+           py::arg("radial_tolerance"), py::arg("min_blade_length_px"), py::arg("min_taper"), py::arg("min_mask_fill"),
+           py::arg("max_width_ratio"), py::arg("foreshortened_taper"), py::arg("min_relative_length"),
+           py::arg("foreshortened_min_relative"), py::arg("reject_tower"), py::arg("tower_min_widening"),
+           py::arg("tower_max_tilt_rad"))
+      .def_readonly("slack_px", &ClassifyParameters::slack_px)
+      .def_readonly("min_blade_length_px", &ClassifyParameters::min_blade_length_px);
+  py::class_<SelectParameters>(m, "SelectParameters")
+      .def(py::init(&selectParameters), py::kw_only(), py::arg("n_blades"), py::arg("min_separation_rad"),
+           py::arg("rotor_shape"), py::arg("min_foreshortening"))
+      .def_readonly("n_blades", &SelectParameters::n_blades)
+      .def_readonly("rotor_shape", &SelectParameters::rotor_shape);
+  py::class_<GroupingParameters>(m, "GroupingParameters")
+      .def(py::init(&groupingParameters), py::kw_only(), py::arg("rays"), py::arg("ray_step_px"),
+           py::arg("ray_gap_px"), py::arg("scale"), py::arg("min_ray_px"), py::arg("min_length_px"),
+           py::arg("arm_margin_rad"), py::arg("width_jump"), py::arg("width_bulge_px"), py::arg("min_taper"),
+           py::arg("root_fraction"), py::arg("tip_fraction"), py::arg("classify"), py::arg("select"),
+           py::arg("radial_tolerance"), py::arg("max_edge_turn_rad"))
+      .def_readonly("classify", &GroupingParameters::classify)
+      .def_readonly("select", &GroupingParameters::select);
+  m.def("foreshortening", &detection::rotorForeshortening, py::arg("angles"),
+        "The foreshortening of the most face-on view of a three-bladed rotor with blades in these directions.");
+  m.def("can_be_one_rotor", &detection::canBeOneRotor, py::arg("tip_angles"), py::arg("parameters"));
+  m.def("classify_arms", &classifyArms, py::arg("arms"), py::arg("parameters"),
+        "Sets each grouping.Arm's kind and reason.");
+  m.def("select_blades", &selectBlades, py::arg("arms"), py::arg("hub_u"), py::arg("hub_v"), py::arg("parameters"),
+        "Indices of the blades kept among the grouping.Arm objects, best first.");
+  m.def("polar_geometry", &polarGeometry, py::arg("height"), py::arg("width"), py::arg("hub_u"), py::arg("hub_v"),
+        py::arg("disk_radius"), py::arg("rays"), py::arg("ray_step_px"), py::arg("ray_gap_px"), py::arg("scale"),
+        py::arg("max_radius") = py::none(), py::arg("bounds") = py::none(),
+        "(radius, columns, radius_step, disk_radius, start, gap) of the polar view round the hub.");
+  m.def("group_arms", &groupArms, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"), py::arg("disk_radius"),
+        py::arg("parameters"), py::arg("max_radius") = py::none(), py::arg("bounds") = py::none(),
+        py::arg("segments") = py::none(),
+        "(arms as grouping.Arm's fields, indices of the blades best first, the disk radius): one pass round the hub.");
+}
