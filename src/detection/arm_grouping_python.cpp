@@ -1,9 +1,11 @@
-// Python bindings of arm_grouping.h, arm_classification.h and rotor_shape.h: the module
-// wind_turbine_inspection._arm_grouping, which grouping.py and rotor_shape.py call. The parameters
-// are built once per configuration (grouping.pass_parameters); arms go out as grouping.Arm's fields,
-// and classify_arms / select_blades also take grouping.Arm objects (by their attributes).
+// Python bindings of arm_grouping.h, arm_classification.h, rotor_shape.h and hub_search.h: the module
+// wind_turbine_inspection._arm_grouping, which grouping.py, rotor_shape.py and detector.py call. The
+// parameters are built once per configuration (grouping.pass_parameters, detector.py); arms go out as
+// grouping.Arm's fields, and classify_arms / select_blades also take grouping.Arm objects (by their
+// attributes).
 #include "wind_turbine_inspection/detection/arm_classification.h"
 #include "wind_turbine_inspection/detection/arm_grouping.h"
+#include "wind_turbine_inspection/detection/hub_search.h"
 #include "wind_turbine_inspection/detection/rotor_shape.h"
 
 #include "python_arm_fields.h"
@@ -105,6 +107,23 @@ py::tuple polarGeometry(int height, int width, double hub_u, double hub_v, doubl
   return py::make_tuple(g.radius, g.columns, g.radius_step, g.disk_radius, g.start, g.gap);
 }
 
+// grouping.Arm's fields, with the kind and the edge segments the decisions gave
+py::dict groupedArmFields(const Arm& arm) {
+  py::dict fields = detection::python::armFields(arm);
+  fields["kind"] = detection::armKindName(arm.kind);
+  py::array_t<py::ssize_t> ids(static_cast<py::ssize_t>(arm.segment_ids.size()));
+  for (size_t k = 0; k < arm.segment_ids.size(); ++k) ids.mutable_at(k) = arm.segment_ids[k];
+  fields["segment_ids"] = ids;
+  fields["edge_length"] = arm.edge_length;
+  return fields;
+}
+
+py::list armsFields(const std::vector<Arm>& arms) {
+  py::list out;
+  for (const Arm& arm : arms) out.append(groupedArmFields(arm));
+  return out;
+}
+
 py::tuple groupArms(const ByteArray& mask, double hub_u, double hub_v, double disk_radius,
                     const GroupingParameters& parameters, std::optional<double> max_radius,
                     const std::optional<std::array<int, 4>>& bounds, const std::optional<DoubleArray>& segments) {
@@ -113,17 +132,69 @@ py::tuple groupArms(const ByteArray& mask, double hub_u, double hub_v, double di
   if (segments) lines = detection::python::segmentsOf(*segments);
   const detection::ArmsAroundHub found = detection::groupArms(
       borrowed, {hub_u, hub_v}, disk_radius, parameters, max_radius, boundsOf(bounds), segments ? &lines : nullptr);
-  py::list arms;
-  for (const Arm& arm : found.arms) {
-    py::dict fields = detection::python::armFields(arm);
-    fields["kind"] = detection::armKindName(arm.kind);
-    py::array_t<py::ssize_t> ids(static_cast<py::ssize_t>(arm.segment_ids.size()));
-    for (size_t k = 0; k < arm.segment_ids.size(); ++k) ids.mutable_at(k) = arm.segment_ids[k];
-    fields["segment_ids"] = ids;
-    fields["edge_length"] = arm.edge_length;
-    arms.append(fields);
+  return py::make_tuple(armsFields(found.arms), found.blades, found.disk_radius);
+}
+
+py::object pairOf(const cv::Point2d& p) { return py::make_tuple(p.x, p.y); }
+
+py::object tracedFields(const std::vector<detection::TracedPass>& trace) {
+  py::list out;
+  for (const detection::TracedPass& pass : trace) out.append(py::make_tuple(pairOf(pass.hub), armsFields(pass.arms)));
+  return std::move(out);
+}
+
+// ([(support, (u, v), reach, root_width)], the passes traced or None)
+py::tuple coarseCandidates(const ByteArray& mask, const ByteArray& small, const std::vector<std::array<double, 2>>& guesses,
+                           const DoubleArray& segments, const GroupingParameters& coarse_pass,
+                           const detection::HubSearchParameters& parameters,
+                           const std::optional<std::array<int, 4>>& small_bounds, bool trace) {
+  std::vector<cv::Point2d> points;
+  for (const auto& g : guesses) points.emplace_back(g[0], g[1]);
+  std::vector<detection::TracedPass> traced;
+  const auto candidates = detection::coarseCandidates(
+      detection::python::borrowMask(mask, "mask"), detection::python::borrowMask(small, "small"), points,
+      detection::python::segmentsOf(segments), coarse_pass, parameters, boundsOf(small_bounds),
+      trace ? &traced : nullptr);
+  py::list out;
+  for (const detection::HubCandidate& c : candidates)
+    out.append(py::make_tuple(c.support, pairOf(c.hub), c.reach, c.root_width));
+  return py::make_tuple(out, trace ? tracedFields(traced) : py::object(py::none()));
+}
+
+// (None or ((u, v), arms, blades, blades_in_arms, blade_indices, residuals), the passes traced or None)
+py::tuple refineHub(const ByteArray& mask, double hub_u, double hub_v, double max_radius,
+                    const std::optional<std::array<int, 4>>& bounds, const DoubleArray& segments,
+                    const GroupingParameters& fine_pass, const detection::HubSearchParameters& parameters, bool trace) {
+  std::vector<detection::TracedPass> traced;
+  const auto refined = detection::refineHub(detection::python::borrowMask(mask, "mask"), {hub_u, hub_v}, max_radius,
+                                            boundsOf(bounds), detection::python::segmentsOf(segments), fine_pass,
+                                            parameters, trace ? &traced : nullptr);
+  py::object result = py::none();
+  if (refined) {
+    py::array_t<double> residuals(static_cast<py::ssize_t>(refined->residuals.size()), refined->residuals.data());
+    result = py::make_tuple(pairOf(refined->hub), armsFields(refined->arms), armsFields(refined->blades),
+                            refined->blades_in_arms, refined->blade_indices, residuals);
   }
-  return py::make_tuple(arms, found.blades, found.disk_radius);
+  return py::make_tuple(result, trace ? tracedFields(traced) : py::object(py::none()));
+}
+
+detection::HubSearchParameters hubSearchParameters(bool axis_from_edges, bool least_squares, double tower_axis_weight,
+                                                   double hub_blob_factor, int iterations, int n_blades,
+                                                   int min_blades_seen, double accept_residual_px, double coarse_scale,
+                                                   double coarse_slack_px) {
+  if (!(coarse_scale > 0.0)) throw std::invalid_argument("coarse_scale must be positive");
+  detection::HubSearchParameters p;
+  p.axis_from_edges = axis_from_edges;
+  p.least_squares = least_squares;
+  p.tower_axis_weight = tower_axis_weight;
+  p.hub_blob_factor = hub_blob_factor;
+  p.iterations = iterations;
+  p.n_blades = n_blades;
+  p.min_blades_seen = min_blades_seen;
+  p.accept_residual_px = accept_residual_px;
+  p.coarse_scale = coarse_scale;
+  p.coarse_slack_px = coarse_slack_px;
+  return p;
 }
 
 ClassifyParameters classifyParameters(double slack_px, double radial_tolerance_px, double radial_tolerance,
@@ -213,6 +284,25 @@ PYBIND11_MODULE(_arm_grouping, m) {
            py::arg("radial_tolerance"), py::arg("max_edge_turn_rad"))
       .def_readonly("classify", &GroupingParameters::classify)
       .def_readonly("select", &GroupingParameters::select);
+  py::class_<detection::HubSearchParameters>(m, "HubSearchParameters")
+      .def(py::init(&hubSearchParameters), py::kw_only(), py::arg("axis_from_edges"), py::arg("least_squares"),
+           py::arg("tower_axis_weight"), py::arg("hub_blob_factor"), py::arg("iterations"), py::arg("n_blades"),
+           py::arg("min_blades_seen"), py::arg("accept_residual_px"), py::arg("coarse_scale"),
+           py::arg("coarse_slack_px"))
+      .def_readonly("iterations", &detection::HubSearchParameters::iterations);
+  m.def("coarse_candidates", &coarseCandidates, py::arg("mask"), py::arg("small"), py::arg("guesses"),
+        py::arg("segments"), py::arg("coarse_pass"), py::arg("parameters"), py::arg("small_bounds"),
+        py::arg("trace") = false,
+        "([(support, (u, v), reach, root_width)], traced passes or None): the first guesses looked at on the shrunk "
+        "mask.");
+  m.def("refine_hub", &refineHub, py::arg("mask"), py::arg("hub_u"), py::arg("hub_v"), py::arg("max_radius"),
+        py::arg("bounds"), py::arg("segments"), py::arg("fine_pass"), py::arg("parameters"), py::arg("trace") = false,
+        "(None or ((u, v), arms, blades, blades_in_arms, blade_indices, residuals), traced passes or None): "
+        "full-resolution passes from a candidate's hub.");
+  m.def("mask_near", [](const ByteArray& mask, double u, double v, int radius) {
+          return detection::maskNear(detection::python::borrowMask(mask, "mask"), {u, v}, radius);
+        }, py::arg("mask"), py::arg("u"), py::arg("v"), py::arg("radius"),
+        "Whether the mask has a pixel within `radius` of (u, v).");
   m.def("foreshortening", &detection::rotorForeshortening, py::arg("angles"),
         "The foreshortening of the most face-on view of a three-bladed rotor with blades in these directions.");
   m.def("can_be_one_rotor", &detection::canBeOneRotor, py::arg("tip_angles"), py::arg("parameters"));

@@ -30,17 +30,13 @@ from typing import List, Optional, Tuple
 import cv2
 import numpy as np
 
-from wind_turbine_inspection import _segmentation_filters
+from wind_turbine_inspection import _arm_grouping, _segmentation_filters
 from wind_turbine_inspection.detection import grouping, lines, segmentation
 from wind_turbine_inspection.detection import hub as hub_geometry
 from wind_turbine_inspection.detection.config import DetectorConfig, load_detector_config
 from wind_turbine_inspection.detection.detection import Detection, Segment, make_detection
 from wind_turbine_inspection.detection.grouping import Arm
 
-# a hub the last pass moved less than this is not passed round again (0.2 -> 0.5 px: 36 of the 1618
-# simulator views differ, most by under 0.1 px, the figures only in the 100-scenario Bebop 2's p95,
-# 4.11 -> 3.98 px; 35.52 -> 35.09 M instructions a tum_sim frame)
-_CONVERGED_PX = 0.5
 _MAX_ZOOM = 3.0  # the second look at a small rotor enlarges its box at most this much ...
 _ZOOM_MARGIN = 0.15  # ... with this share of the box's longer side round it
 _RESIDUAL_SCALE_PX = 4.0  # confidence falls off with the blade axes' distance from the hub
@@ -86,6 +82,13 @@ class TurbineDetector:
                                                      scale=coarse, slack_px=config.grouping.first_disk_px * coarse,
                                                      select_config=coarse_selection)
         self._fine_pass = grouping.pass_parameters(config.grouping, config.hub, config.angles, config.tower)
+        # the hub search round the passes (src/detection/hub_search.cpp)
+        self._hub_search = _arm_grouping.HubSearchParameters(
+            axis_from_edges=config.hub.axis_from == "edges", least_squares=config.hub.method == "least_squares",
+            tower_axis_weight=config.hub.tower_axis_weight, hub_blob_factor=config.hub.hub_blob_factor,
+            iterations=config.hub.iterations, n_blades=config.grouping.n_blades,
+            min_blades_seen=config.grouping.min_blades_seen, accept_residual_px=config.grouping.accept_residual_px,
+            coarse_scale=coarse, coarse_slack_px=config.grouping.first_disk_px * coarse)
         self.trace: Optional[list] = None  # set to a list to collect each pass's arms (development aid)
 
     def detect(self, rgb: np.ndarray) -> Detection:
@@ -158,26 +161,12 @@ class TurbineDetector:
         small = mask if coarse >= 1.0 else cv2.resize(
             mask, (max(8, int(round(mask.shape[1] * coarse))), max(8, int(round(mask.shape[0] * coarse)))),
             interpolation=cv2.INTER_AREA)
-        slack = grouping_config.first_disk_px * coarse
-        small_bounds = lines.mask_roi(small, 1)
-        candidates = []
-        for guess in guesses:
-            hub_small = (np.asarray(guess, np.float64) + 0.5) * coarse - 0.5
-            radius = max(slack, self.config.hub.hub_blob_factor * grouping.hub_blob_radius(small, hub_small) + coarse)
-            arms, blades = grouping.group_arms(small, hub_small, radius, self._coarse_pass, bounds=small_bounds)
-            if self.trace is not None:
-                self.trace.append(("coarse", np.asarray(guess), [a.scaled(1.0 / coarse) for a in arms]))
-            if len(blades) < 2:
-                continue
-            blades = [b.scaled(1.0 / coarse) for b in blades]
-            refined, residuals = self._hub_from(blades, segments)
-            if refined is None or not mask_near(mask, refined, 6):
-                continue
-            reach = max(b.reach for b in blades)
-            root = float(np.median([b.root_width for b in blades]))
-            candidates.append((self._support(blades, residuals), refined, reach, root))
-            if self._all_blades_meet(blades, residuals):
-                break  # every blade found and their axes meet: the other guesses cannot do better
+        found, traced = _arm_grouping.coarse_candidates(
+            mask, small, guesses, np.asarray(segments, np.float64).reshape(-1, 4), self._coarse_pass, self._hub_search,
+            lines.mask_roi(small, 1), trace=self.trace is not None)
+        if traced is not None:
+            self.trace.extend(("coarse", np.asarray(hub), [Arm(**f) for f in arms]) for hub, arms in traced)
+        candidates = [(support, np.array(hub), reach, root) for support, hub, reach, root in found]
         if not candidates:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
         finished = self._best_rotor(mask, candidates, segments)
@@ -252,87 +241,18 @@ class TurbineDetector:
         config = self.config
         if config.hub.close_factor > 0:
             mask = close_hub(mask, hub, config.hub.close_factor * root_width)
-        max_radius = 1.3 * reach + 20.0
-        bounds = lines.mask_roi(mask, 1)
-        support, arms, blades, residuals = -1.0, [], [], np.zeros(0)
-        for _ in range(max(1, config.hub.iterations)):
-            new_arms, new_blades = self._blades_around(hub, self._disk_radius(mask, hub), segments, mask, max_radius,
-                                                       bounds)
-            if support >= 0.0:
-                # the arms round the hub that is kept (the blades stay those that made it): the hidden
-                # blade's tower shows round the right hub, not always round a hub 30 px off
-                arms = new_arms
-            if len(new_blades) < 2:
-                break
-            new_hub, new_residuals = self._hub_from(new_blades, segments, new_arms)
-            if new_hub is None or not mask_near(mask, new_hub, 6):
-                break
-            new_support = self._support(new_blades, new_residuals)
-            if new_support < support:
-                break
-            moved = float(np.hypot(*(new_hub - hub)))
-            support, hub, arms, blades, residuals = new_support, new_hub, new_arms, new_blades, new_residuals
-            if moved < _CONVERGED_PX:
-                break
-        if len(blades) < config.grouping.min_blades_seen:
+        refined, traced = _arm_grouping.refine_hub(
+            mask, float(hub[0]), float(hub[1]), 1.3 * reach + 20.0, lines.mask_roi(mask, 1),
+            np.asarray(segments, np.float64).reshape(-1, 4), self._fine_pass, self._hub_search,
+            trace=self.trace is not None)
+        if traced is not None:
+            self.trace.extend(("fine", np.asarray(hub), [Arm(**f) for f in arms]) for hub, arms in traced)
+        if refined is None:
             return None
-        return mask, hub, arms, blades, residuals
-
-    def _all_blades_meet(self, blades: List[Arm], residuals: np.ndarray) -> bool:
-        """Whether every blade is there and their axes meet within `grouping.accept_residual_px`."""
-        n = self.config.grouping.n_blades
-        finite = residuals[np.isfinite(residuals)]
-        accept = self.config.grouping.accept_residual_px
-        return accept > 0 and len(blades) >= n and len(finite) >= n and float(finite.max()) <= accept
-
-    def _support(self, blades: List[Arm], residuals: np.ndarray) -> float:
-        """How strongly a set of blades supports its hub: their number first, then their size and
-        how well their axes meet."""
-        if not blades:
-            return 0.0
-        finite = residuals[np.isfinite(residuals)] if len(residuals) else residuals
-        spread = float(np.max(finite)) if len(finite) else 10.0
-        quality = sum(b.score() for b in blades) * math.exp(-spread / _RESIDUAL_SCALE_PX)
-        return len(blades) * 1e6 + quality
-
-    def _disk_radius(self, mask: np.ndarray, hub: np.ndarray) -> float:
-        return self.config.hub.hub_blob_factor * grouping.hub_blob_radius(mask, hub) + 1.0
-
-    def _blades_around(self, hub: np.ndarray, radius: float, segments: np.ndarray, mask: np.ndarray,
-                       max_radius: Optional[float] = None, bounds=None) -> Tuple[List[Arm], List[Arm]]:
-        """One full-resolution pass: the arms around `hub`, classified, and the blades among them."""
-        arms, blades = grouping.group_arms(mask, hub, radius, self._fine_pass, max_radius=max_radius, bounds=bounds,
-                                           segments=segments)
-        if self.trace is not None:
-            self.trace.append(("fine", np.asarray(hub), arms))
-        return arms, blades
-
-    def _hub_from(self, blades: List[Arm], segments: np.ndarray, arms: Optional[List[Arm]] = None):
-        points, directions, weights = [], [], []
-        for blade in blades:
-            axis = None
-            if self.config.hub.axis_from == "edges":
-                axis = grouping.edge_axis(blade, segments)
-            if axis is None and blade.axis_point is not None:
-                axis = (blade.axis_point, blade.axis_direction)
-            if axis is not None:
-                points.append(axis[0])
-                directions.append(axis[1])
-                weights.append(blade.axis_weight)
-        if len(points) < 2:
-            return None, np.zeros(0)
-        tower_weight = self.config.hub.tower_axis_weight
-        towers = [a for a in arms or () if a.kind == "tower" and a.axis_point is not None]
-        if tower_weight > 0 and towers:
-            # the tower's axis runs up through the nacelle to the hub when the rotor faces the camera
-            # (or the camera looks up from below): one more line, as strong as `tower_weight` blades
-            tower = max(towers, key=lambda a: a.extent)
-            points.append(tower.axis_point)
-            directions.append(tower.axis_direction)
-            weights.append(tower_weight * float(np.mean(weights)))
-            point, residuals = hub_geometry.intersect_lines(points, directions, weights, self.config.hub.method)
-            return point, residuals[:-1] if len(residuals) == len(points) else residuals
-        return hub_geometry.intersect_lines(points, directions, weights, self.config.hub.method)
+        hub, arm_fields, blade_fields, blades_in_arms, blade_indices, residuals = refined
+        arms = [Arm(**f) for f in arm_fields]
+        blades = [arms[k] for k in blade_indices] if blades_in_arms else [Arm(**f) for f in blade_fields]
+        return mask, np.array(hub), arms, blades, residuals
 
     def _confidence(self, blades: List[Arm], hidden: Optional[Arm], residuals: np.ndarray) -> float:
         n = self.config.grouping.n_blades
@@ -388,15 +308,9 @@ def close_hub(mask: np.ndarray, hub: np.ndarray, size: float) -> np.ndarray:
 
 
 def mask_near(mask: np.ndarray, point: np.ndarray, radius: int) -> bool:
-    """Whether the mask has a pixel within `radius` of `point` (a hub must sit on the turbine)."""
-    height, width = mask.shape[:2]
-    u, v = float(point[0]), float(point[1])
-    if not (math.isfinite(u) and math.isfinite(v)) or not (-radius <= u < width + radius and -radius <= v < height
-                                                             + radius):
-        return False
-    x0, y0 = max(0, int(u) - radius), max(0, int(v) - radius)
-    x1, y1 = min(width, int(u) + radius + 1), min(height, int(v) + radius + 1)
-    return bool(x1 > x0 and y1 > y0 and mask[y0:y1, x0:x1].any())
+    """Whether the mask has a pixel within `radius` of `point` (a hub must sit on the turbine; C++,
+    hub_search.cpp, which the hub search asks of every hub it finds)."""
+    return _arm_grouping.mask_near(mask, float(point[0]), float(point[1]), int(radius))
 
 
 def _segments(segments: np.ndarray, owner: dict) -> Tuple[Segment, ...]:
