@@ -1,6 +1,7 @@
 #include "wind_turbine_inspection/detection/arm_classification.h"
 
 #include "wind_turbine_inspection/detection/angles.h"
+#include "wind_turbine_inspection/detection/python_hypot.h"
 #include "wind_turbine_inspection/detection/rotor_shape.h"
 
 #include <algorithm>
@@ -137,7 +138,7 @@ void classifyArms(std::vector<Arm>& arms, const ClassifyParameters& p) {
 double tipAngle(const Arm& arm, const cv::Point2d& hub) {
   if (arm.has_tip) {
     const double du = arm.tip.x - hub.x, dv = arm.tip.y - hub.y;
-    if (std::hypot(du, dv) > 1e-6) return imageAngle(du, dv);
+    if (pythonHypot(du, dv) > 1e-6) return imageAngle(du, dv);
   }
   return arm.direction;
 }

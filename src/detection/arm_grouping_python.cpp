@@ -6,6 +6,9 @@
 #include "wind_turbine_inspection/detection/arm_classification.h"
 #include "wind_turbine_inspection/detection/arm_grouping.h"
 #include "wind_turbine_inspection/detection/hub_search.h"
+#include "wind_turbine_inspection/detection/mask_morphology.h"
+#include "wind_turbine_inspection/detection/python_hypot.h"
+#include "wind_turbine_inspection/detection/rotor_completion.h"
 #include "wind_turbine_inspection/detection/rotor_shape.h"
 
 #include "python_arm_fields.h"
@@ -41,14 +44,22 @@ ArmKind kindOf(const std::string& name) {
   throw std::invalid_argument("arm kind: expected blade, tower or clutter, got '" + name + "'");
 }
 
-// what the decisions read of a grouping.Arm
+cv::Point2d pointOf(const py::object& value, const char* name) {
+  const auto p = value.cast<DoubleArray>();
+  if (p.size() != 2) throw std::invalid_argument(std::string("arm ") + name + ": expected (u, v)");
+  return {p.data()[0], p.data()[1]};
+}
+
+// a grouping.Arm as the C++ sees it (by its attributes)
 Arm armOf(const py::handle& object) {
   Arm arm;
+  arm.index = object.attr("index").cast<int>();
   arm.reason = object.attr("reason").cast<std::string>();
   arm.kind = kindOf(object.attr("kind").cast<std::string>());
   auto number = [&](const char* name) { return object.attr(name).cast<double>(); };
   arm.length = number("length");
   arm.extent = number("extent");
+  arm.reach = number("reach");
   arm.taper = number("taper");
   arm.direction = number("direction");
   arm.hub_offset = number("hub_offset");
@@ -57,15 +68,38 @@ Arm armOf(const py::handle& object) {
   arm.root_width = number("root_width");
   arm.far_width = number("far_width");
   arm.edge_length = number("edge_length");
+  arm.axis_weight = number("axis_weight");
   arm.reaches_border = object.attr("reaches_border").cast<bool>();
+  arm.inferred = object.attr("inferred").cast<bool>();
   const py::object tip = object.attr("tip");
   if (!tip.is_none()) {
-    const auto t = tip.cast<DoubleArray>();
-    if (t.size() != 2) throw std::invalid_argument("arm tip: expected (u, v)");
     arm.has_tip = true;
-    arm.tip = {t.data()[0], t.data()[1]};
+    arm.tip = pointOf(tip, "tip");
   }
+  const py::object axis_point = object.attr("axis_point"), axis_direction = object.attr("axis_direction");
+  if (!axis_point.is_none() && !axis_direction.is_none()) {
+    arm.has_axis = true;
+    arm.axis_point = pointOf(axis_point, "axis_point");
+    arm.axis_direction = pointOf(axis_direction, "axis_direction");
+    const py::object full = object.attr("full_direction");  // none: the tip walk goes without one
+    arm.full_direction = full.is_none() ? cv::Point2d(0.0, 0.0) : pointOf(full, "full_direction");
+  }
+  const py::object line = object.attr("centre_line");
+  if (!line.is_none()) {
+    const auto c = line.cast<DoubleArray>();
+    if (c.size() > 0 && (c.ndim() != 2 || c.shape(1) != 2))
+      throw std::invalid_argument("arm centre_line: expected an N x 2 array");
+    for (py::ssize_t i = 0; c.size() > 0 && i < c.shape(0); ++i) arm.centre_line.emplace_back(c.at(i, 0), c.at(i, 1));
+  }
+  const auto ids = object.attr("segment_ids").cast<py::array_t<py::ssize_t, py::array::c_style | py::array::forcecast>>();
+  for (py::ssize_t i = 0; i < ids.size(); ++i) arm.segment_ids.push_back(static_cast<int>(ids.data()[i]));
   return arm;
+}
+
+// the tip and length a tip's walk or extension gave, written back to the grouping.Arm
+void setTip(const py::handle& object, const Arm& arm) {
+  object.attr("tip") = detection::python::pointOrNone(arm.has_tip, arm.tip);
+  object.attr("length") = arm.length;
 }
 
 std::vector<Arm> armsOf(const py::sequence& objects) {
@@ -115,6 +149,7 @@ py::dict groupedArmFields(const Arm& arm) {
   for (size_t k = 0; k < arm.segment_ids.size(); ++k) ids.mutable_at(k) = arm.segment_ids[k];
   fields["segment_ids"] = ids;
   fields["edge_length"] = arm.edge_length;
+  fields["inferred"] = arm.inferred;
   return fields;
 }
 
@@ -259,6 +294,82 @@ GroupingParameters groupingParameters(int rays, double ray_step_px, double ray_g
   return p;
 }
 
+detection::RotorParameters rotorParameters(double close_factor, bool trace_tip, double max_tip_turn_rad,
+                                           bool infer_hidden_blade, double tower_max_tilt_deg,
+                                           const SelectParameters& select, int min_blades_seen) {
+  detection::RotorParameters p;
+  p.close_factor = close_factor;
+  p.trace_tip = trace_tip;
+  p.max_tip_turn_rad = max_tip_turn_rad;
+  p.infer_hidden_blade = infer_hidden_blade;
+  p.tower_max_tilt_deg = tower_max_tilt_deg;
+  p.select = select;
+  p.min_blades_seen = min_blades_seen;
+  return p;
+}
+
+py::object hiddenBlade(const py::sequence& blades, const py::sequence& arms, double hub_u, double hub_v,
+                       const detection::RotorParameters& parameters) {
+  const auto hidden = detection::hiddenBlade(armsOf(blades), armsOf(arms), {hub_u, hub_v}, parameters);
+  return hidden ? py::object(groupedArmFields(*hidden)) : py::object(py::none());
+}
+
+void followTip(const ByteArray& mask, const py::handle& object, double hub_u, double hub_v, double max_turn,
+               double step_px, int max_steps) {
+  Arm arm = armOf(object);
+  detection::followTip(detection::python::borrowMask(mask, "mask"), arm, {hub_u, hub_v}, max_turn, step_px, max_steps);
+  setTip(object, arm);
+}
+
+void extendTipToEdges(const py::handle& object, const DoubleArray& segments, double hub_u, double hub_v) {
+  Arm arm = armOf(object);
+  const std::vector<detection::SegmentPx> lines = detection::python::segmentsOf(segments);
+  for (int id : arm.segment_ids)
+    if (id < 0 || static_cast<size_t>(id) >= lines.size()) throw std::invalid_argument("arm segment_ids: out of range");
+  detection::extendTipToEdges(arm, lines, {hub_u, hub_v});
+  setTip(object, arm);
+}
+
+// (None or (closed mask, (u, v), blades, hidden or None, residuals), coarse passes, fine passes (None
+// untraced))
+py::tuple findRotor(const ByteArray& mask, const ByteArray& small, const std::vector<std::array<double, 2>>& guesses,
+                    const DoubleArray& segments, const GroupingParameters& coarse_pass,
+                    const GroupingParameters& fine_pass, const detection::HubSearchParameters& search,
+                    const detection::RotorParameters& rotor_parameters,
+                    const std::optional<std::array<int, 4>>& small_bounds, bool trace) {
+  const cv::Mat image = detection::python::borrowMask(mask, "mask");
+  const std::vector<detection::SegmentPx> lines = detection::python::segmentsOf(segments);
+  std::vector<cv::Point2d> points;
+  for (const auto& g : guesses) points.emplace_back(g[0], g[1]);
+  std::vector<detection::TracedPass> coarse_trace, fine_trace;
+  const auto candidates =
+      detection::coarseCandidates(image, detection::python::borrowMask(small, "small"), points, lines, coarse_pass,
+                                  search, boundsOf(small_bounds), trace ? &coarse_trace : nullptr);
+  const auto rotor = detection::bestRotor(image, candidates, lines, fine_pass, search, rotor_parameters,
+                                          trace ? &fine_trace : nullptr);
+  py::object result = py::none();
+  if (rotor) {
+    py::array_t<double> residuals(static_cast<py::ssize_t>(rotor->residuals.size()), rotor->residuals.data());
+    // the closed mask: the input's own array when nothing was closed
+    const py::object closed = rotor->mask.data == image.data ? py::object(mask) : py::object(detection::python::toArray(rotor->mask));
+    result = py::make_tuple(closed, pairOf(rotor->hub), armsFields(rotor->blades),
+                            rotor->hidden ? py::object(groupedArmFields(*rotor->hidden)) : py::object(py::none()),
+                            residuals);
+  }
+  py::object none = py::none();
+  return py::make_tuple(result, trace ? tracedFields(coarse_trace) : none, trace ? tracedFields(fine_trace) : none);
+}
+
+py::array_t<uint8_t> closeAround(const ByteArray& mask, double u, double v, double size) {
+  const cv::Mat image = detection::python::borrowMask(mask, "mask");
+  return detection::python::toArray(detection::closeAround(image, {u, v}, size));
+}
+
+py::array_t<uint8_t> closeHub(const ByteArray& mask, double u, double v, double size) {
+  const cv::Mat image = detection::python::borrowMask(mask, "mask");
+  return detection::python::toArray(detection::closeHub(image, {u, v}, size));
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_arm_grouping, m) {
@@ -299,6 +410,47 @@ PYBIND11_MODULE(_arm_grouping, m) {
         py::arg("bounds"), py::arg("segments"), py::arg("fine_pass"), py::arg("parameters"), py::arg("trace") = false,
         "(None or ((u, v), arms, blades, blades_in_arms, blade_indices, residuals), traced passes or None): "
         "full-resolution passes from a candidate's hub.");
+  py::class_<detection::RotorParameters>(m, "RotorParameters")
+      .def(py::init(&rotorParameters), py::kw_only(), py::arg("close_factor"), py::arg("trace_tip"),
+           py::arg("max_tip_turn_rad"), py::arg("infer_hidden_blade"), py::arg("tower_max_tilt_deg"),
+           py::arg("select"), py::arg("min_blades_seen"));
+  m.def("find_rotor", &findRotor, py::arg("mask"), py::arg("small"), py::arg("guesses"), py::arg("segments"),
+        py::arg("coarse_pass"), py::arg("fine_pass"), py::arg("search"), py::arg("rotor"), py::arg("small_bounds"),
+        py::arg("trace") = false,
+        "(None or (closed mask, (u, v), blades, hidden or None, residuals), coarse passes, fine passes): the hub "
+        "search and the rotor made of its best candidate.");
+  m.def("choose_rotor", [](const std::vector<double>& supports, const std::vector<std::optional<int>>& counts,
+                           int n_blades) {
+          if (counts.size() != supports.size()) throw std::invalid_argument("one blade count a candidate");
+          std::vector<size_t> tried;
+          const auto chosen = detection::chooseRotor(supports, n_blades, [&](size_t i) -> std::optional<detection::Rotor> {
+            tried.push_back(i);
+            if (!counts[i]) return std::nullopt;
+            detection::Rotor rotor;
+            rotor.hub = {static_cast<double>(i), 0.0};
+            rotor.blades.resize(static_cast<size_t>(std::max(0, *counts[i])));
+            return rotor;
+          });
+          return py::make_tuple(chosen ? py::object(py::int_(static_cast<size_t>(chosen->hub.x))) : py::object(py::none()),
+                                tried);
+        }, py::arg("supports"), py::arg("counts"), py::arg("n_blades"),
+        "(the winner or None, the candidates tried in order): find_rotor's choice among candidates whose rotors "
+        "account for `counts` blades (None: no rotor).");
+  m.def("hidden_blade", &hiddenBlade, py::arg("blades"), py::arg("arms"), py::arg("hub_u"), py::arg("hub_v"),
+        py::arg("parameters"), "grouping.Arm's fields of the blade hidden by the tower, or None.");
+  m.def("follow_tip", &followTip, py::arg("mask"), py::arg("arm"), py::arg("hub_u"), py::arg("hub_v"),
+        py::arg("max_turn"), py::arg("step_px") = 2.0, py::arg("max_steps") = 2000,
+        "The grouping.Arm's tip walked out along the mask (its tip and length set).");
+  m.def("extend_tip_to_edges", &extendTipToEdges, py::arg("arm"), py::arg("segments"), py::arg("hub_u"),
+        py::arg("hub_v"), "The grouping.Arm's tip moved out along its edge segments (its tip and length set).");
+  m.def("most_joined_blades", [](const ByteArray& mask, const py::sequence& blades) {
+          return detection::mostJoinedBlades(detection::python::borrowMask(mask, "mask"), armsOf(blades));
+        }, py::arg("mask"), py::arg("blades"), "How many of the blades the mask holds in one piece.");
+  m.def("close_around", &closeAround, py::arg("mask"), py::arg("u"), py::arg("v"), py::arg("size"),
+        "The mask closed by an ellipse `size` px across in a window round (u, v).");
+  m.def("close_hub", &closeHub, py::arg("mask"), py::arg("u"), py::arg("v"), py::arg("size"),
+        "close_around, with larger ellipses while the hub is in a hole.");
+  m.def("hypot", &detection::pythonHypot, py::arg("x"), py::arg("y"), "math.hypot's value, from the C++ (python_hypot.h).");
   m.def("mask_near", [](const ByteArray& mask, double u, double v, int radius) {
           return detection::maskNear(detection::python::borrowMask(mask, "mask"), {u, v}, radius);
         }, py::arg("mask"), py::arg("u"), py::arg("v"), py::arg("radius"),

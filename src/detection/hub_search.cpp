@@ -1,7 +1,5 @@
 #include "wind_turbine_inspection/detection/hub_search.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 
@@ -106,18 +104,6 @@ double bladeSupport(const std::vector<Arm>& blades, const std::vector<double>& r
   double score = 0.0;
   for (const Arm& blade : blades) score += blade.score();
   return static_cast<double>(blades.size()) * 1e6 + score * std::exp(-spread / kResidualScalePx);
-}
-
-bool maskNear(const cv::Mat& mask, const cv::Point2d& point, int radius) {
-  const double u = point.x, v = point.y;
-  if (!std::isfinite(u) || !std::isfinite(v)) return false;
-  if (!(-radius <= u && u < mask.cols + radius && -radius <= v && v < mask.rows + radius)) return false;
-  // Python's int(): towards zero
-  const int x0 = std::max(0, static_cast<int>(u) - radius), y0 = std::max(0, static_cast<int>(v) - radius);
-  const int x1 = std::min(mask.cols, static_cast<int>(u) + radius + 1);
-  const int y1 = std::min(mask.rows, static_cast<int>(v) + radius + 1);
-  if (x1 <= x0 || y1 <= y0) return false;
-  return cv::countNonZero(mask(cv::Rect(x0, y0, x1 - x0, y1 - y0))) > 0;
 }
 
 Arm scaledArm(const Arm& arm, double factor) {

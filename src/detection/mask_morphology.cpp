@@ -3,13 +3,17 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <stdexcept>
 #include <vector>
 
 namespace wind_turbine_inspection {
 namespace detection {
 namespace {
+
+constexpr int kMaxEllipse = 255;  // the largest element closeWithEllipse takes (its row distances are 8-bit)
 
 // The dilation of the pixels where `set(value)` holds, nothing set beyond the image: 255 where, for
 // some element row i, image row y + i - size / 2 has such a pixel within half_widths[i] columns
@@ -66,7 +70,7 @@ std::vector<int> ellipseHalfWidths(int size) {
 
 cv::Mat closeWithEllipse(const cv::Mat& mask, int size) {
   if (mask.type() != CV_8U || mask.empty()) throw std::invalid_argument("closeWithEllipse: expected a uint8 mask");
-  if (size < 1 || size > 255 || size % 2 == 0) throw std::invalid_argument("closeWithEllipse: the size is odd, 1..255");
+  if (size < 1 || size > kMaxEllipse || size % 2 == 0) throw std::invalid_argument("closeWithEllipse: the size is odd, 1..255");
   const std::vector<int> half_widths = ellipseHalfWidths(size);
   const cv::Mat dilated = dilateByRows(mask, half_widths, [](uint8_t v) { return v != 0; });
   // the erosion is the dilation of what is unset, beyond the image nothing unset (OpenCV's border
@@ -74,6 +78,58 @@ cv::Mat closeWithEllipse(const cv::Mat& mask, int size) {
   cv::Mat closed = dilateByRows(dilated, half_widths, [](uint8_t v) { return v == 0; });
   cv::bitwise_not(closed, closed);
   return closed;
+}
+
+cv::Mat closeAround(const cv::Mat& mask, const cv::Point2d& point, double size) {
+  // Python's int(round(x)): half to even, as nearbyint in the default rounding mode
+  const int k = static_cast<int>(std::nearbyint(size)) | 1;
+  if (k < 3) return mask;
+  const int half = 3 * k;
+  const int u = static_cast<int>(std::nearbyint(point.x)), v = static_cast<int>(std::nearbyint(point.y));
+  const int x0 = std::max(0, u - half), y0 = std::max(0, v - half);
+  const int x1 = std::min(mask.cols, u + half + 1), y1 = std::min(mask.rows, v + half + 1);
+  if (x1 - x0 < k || y1 - y0 < k) return mask;
+  cv::Mat out = mask.clone();
+  const cv::Rect window(x0, y0, x1 - x0, y1 - y0);
+  if (k <= kMaxEllipse) {
+    closeWithEllipse(mask(window), k).copyTo(out(window));
+  } else {
+    // cv::morphologyEx on a copy: on a view of the mask it would read the pixels beyond the window as
+    // its border, where the detector's numpy window had none
+    cv::Mat closed;
+    cv::morphologyEx(mask(window).clone(), closed, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+    closed.copyTo(out(window));
+  }
+  return out;
+}
+
+cv::Mat closeHub(const cv::Mat& mask, const cv::Point2d& hub, double size) {
+  cv::Mat closed = closeAround(mask, hub, size);
+  for (double factor : {1.5, 2.0, 2.5}) {
+    if (maskNear(closed, hub, 1)) break;
+    closed = closeAround(mask, hub, factor * size);
+  }
+  return closed;
+}
+
+bool maskNear(const cv::Mat& mask, const cv::Point2d& point, int radius) {
+  const double u = point.x, v = point.y;
+  if (!std::isfinite(u) || !std::isfinite(v)) return false;
+  if (!(-radius <= u && u < mask.cols + radius && -radius <= v && v < mask.rows + radius)) return false;
+  // Python's int(): towards zero
+  const int x0 = std::max(0, static_cast<int>(u) - radius), y0 = std::max(0, static_cast<int>(v) - radius);
+  const int x1 = std::min(mask.cols, static_cast<int>(u) + radius + 1);
+  const int y1 = std::min(mask.rows, static_cast<int>(v) + radius + 1);
+  if (x1 <= x0 || y1 <= y0) return false;
+  return cv::countNonZero(mask(cv::Rect(x0, y0, x1 - x0, y1 - y0))) > 0;
+}
+
+cv::Vec4i maskBounds(const cv::Mat& mask, int margin) {
+  const cv::Rect box = cv::boundingRect(mask);
+  if (box.width == 0 || box.height == 0) return {0, 0, 0, 0};
+  return {std::max(0, box.x - margin), std::max(0, box.y - margin), std::min(mask.cols, box.x + box.width + margin),
+          std::min(mask.rows, box.y + box.height + margin)};
 }
 
 }  // namespace detection

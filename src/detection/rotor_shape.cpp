@@ -1,6 +1,7 @@
 #include "wind_turbine_inspection/detection/rotor_shape.h"
 
 #include "wind_turbine_inspection/detection/angles.h"
+#include "wind_turbine_inspection/detection/python_hypot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -54,7 +55,7 @@ double rotorForeshortening(const std::vector<double>& angles) {
   const double m10 = p * dy[0] * 1.0 + q * dy[1] * 0.0, m11 = p * dy[0] * inverse01 + q * dy[1] * inverse11;
   // singular values: half the difference and the sum of the lengths of the conformal and
   // anti-conformal parts (closed form, no cancellation)
-  const double conformal = std::hypot(m00 + m11, m10 - m01), anti = std::hypot(m00 - m11, m01 + m10);
+  const double conformal = pythonHypot(m00 + m11, m10 - m01), anti = pythonHypot(m00 - m11, m01 + m10);
   const double smallest = 0.5 * std::abs(conformal - anti), largest = 0.5 * (conformal + anti);
   return largest > 0.0 ? smallest / largest : 0.0;
 }

@@ -105,15 +105,31 @@ def test_the_selection_is_python_s(selection):
         assert fallbacks > 100  # the rotor test changed the choice often enough to have been tested
 
 
-def test_the_foreshortening_is_python_s_within_its_rounding():
-    """std::hypot where Python's math.hypot was: 228 of 200000 random sets differ, in the last bits
-    (at most 5e-14 relative); a rotor's test is never that close."""
+def test_the_hypot_is_python_s_to_the_bit():
+    """python_hypot.h: CPython's math.hypot, not the C library's (which differs in the last bit for
+    about 4 in 1000 pairs): pixel distances, tiny, huge, subnormal, infinite and NaN ones."""
+    rng = np.random.default_rng(8)
+    values = np.concatenate([rng.uniform(-1000, 1000, 40000),
+                             rng.uniform(-1, 1, 10000) * 10.0 ** rng.uniform(-300, 300, 10000),
+                             rng.uniform(-1, 1, 2000) * 1e-310, [0.0, -0.0, np.inf, -np.inf, np.nan, 5e-324, 1.7e308]])
+    pairs = [(float(x), float(y)) for x, y in zip(values, rng.permutation(values))]
+    pairs += [(x, x * (1.0 + 1e-9)) for x in values[:2000]]
+    libm_differs = 0
+    for x, y in pairs:
+        expected = math.hypot(x, y)
+        found = _arm_grouping.hypot(x, y)
+        assert found == expected or (math.isnan(found) and math.isnan(expected)), (x, y)
+        libm_differs += float(np.hypot(x, y)) != expected and not math.isnan(expected)
+    assert libm_differs > 20  # the C library's would not have passed
+
+
+def test_the_foreshortening_is_python_s_to_the_bit():
+    """The C++ uses CPython's own hypot (python_hypot.h), not the C library's, which rounds otherwise
+    now and then: with std::hypot 228 of 200000 random sets differed in their last bits."""
     rng = np.random.default_rng(7)
     for _ in range(20000):
         angles = list(rng.uniform(-10, 10, int(rng.choice([2, 3]))))
-        expected, found = reference.foreshortening(angles), foreshortening(angles)
-        assert (found == 0.0) == (expected == 0.0)
-        assert found == pytest.approx(expected, rel=1e-12, abs=1e-15)
+        assert foreshortening(angles) == reference.foreshortening(angles), angles
 
 
 def _drawn_rotor(seed):

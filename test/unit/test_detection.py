@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import sim_views  # test/unit's helper
 
+from wind_turbine_inspection import _arm_grouping
 from wind_turbine_inspection.detection import (
     TurbineDetector,
     detector_config_from_mapping,
@@ -352,21 +353,30 @@ def test_a_tower_in_any_direction_is_the_widest_rooted_tower_arm():
         assert hidden is not None and angle_difference_deg(math.degrees(hidden.direction), beside_angle) < 0.5
 
 
-def test_a_tip_walk_that_turns_off_the_blade_is_not_taken(monkeypatch):
+def test_a_tip_walk_that_turns_off_the_blade_is_not_taken():
     """The tip walk of a short blade beside the tower can run down the tower: a walk that turns the
-    hub-to-tip line by more than max_turn leaves the measured tip; a blade's own curve is taken."""
+    hub-to-tip line by more than max_turn leaves the measured tip; a blade's own curve is taken. The
+    blade measured to 100 px along 240 deg, its mask going on as an arc turning by `bend`."""
     hub = np.array([300.0, 200.0])
-    mask = np.zeros((400, 600), np.uint8)
-    for turn_deg, taken in ((8.0, True), (40.0, False)):
+    along = np.array([math.cos(math.radians(240.0)), -math.sin(math.radians(240.0))])
+    for bend_deg, max_turn_deg, taken in ((30.0, 20.0, True), (100.0, 20.0, False), (100.0, 180.0, True)):
+        mask = np.zeros((500, 700), np.uint8)
+        point, heading = hub + 100.0 * along, 240.0
+        cv2.line(mask, (300, 200), tuple(int(x) for x in np.round(point)), 255, 7)
+        for _ in range(80):  # the arc: 160 px, turning evenly
+            heading += bend_deg / 80
+            step = point + 2.0 * np.array([math.cos(math.radians(heading)), -math.sin(math.radians(heading))])
+            cv2.line(mask, tuple(int(x) for x in np.round(point)), tuple(int(x) for x in np.round(step)), 255, 7)
+            point = step
         arm = _arm("blade", 240.0, 100.0)
-        arm.full_direction, arm.far_width = np.array([math.cos(math.radians(240.0)), 0.866]), 6.0
-        walked = hub + 180.0 * np.array([math.cos(math.radians(240.0 + turn_deg)),
-                                         -math.sin(math.radians(240.0 + turn_deg))])
-        monkeypatch.setattr(grouping._arm_measurement, "trace_tip", lambda *args, _w=walked: (_w[0], _w[1]))
+        arm.full_direction, arm.far_width = along.copy(), 6.0
         measured = arm.tip.copy()
-        grouping.trace_tip(mask, arm, hub, max_turn=math.radians(20.0))
-        assert np.allclose(arm.tip, walked if taken else measured), turn_deg
-        assert arm.length == pytest.approx(180.0 if taken else 100.0)
+        grouping.trace_tip(mask, arm, hub, max_turn=math.radians(max_turn_deg))
+        if taken:  # walked to the arc's end (within the blade's half-width)
+            assert np.hypot(*(arm.tip - point)) < 6.0, (bend_deg, arm.tip, point)
+            assert arm.length == pytest.approx(math.hypot(*(arm.tip - hub)))
+        else:  # the hub-to-tip line would turn by 31 deg
+            assert np.array_equal(arm.tip, measured) and arm.length == 100.0, bend_deg
 
 
 def test_a_blade_pointing_at_the_camera_is_short_and_wide_at_the_spinner_but_kept():
@@ -607,27 +617,21 @@ def test_the_pieces_of_the_mask_the_blades_lie_on_are_counted():
     assert grouping.most_joined_blades(np.zeros_like(mask), [left, right]) == 0
 
 
-def test_two_arms_in_separate_pieces_are_no_rotor(detector, monkeypatch):
+def test_two_arms_in_separate_pieces_are_no_rotor(detector):
     """Bebop 2's bench (random scenario 31, a view of the sky): two blobs of a cloud, a few pixels apart,
     were read as two blades of a hub between them (1 false detection in 61, target 1 %)."""
     assert detector.detect(_two_blades_cut_at_the_hub(0)).found  # the drawing is a detectable rotor
     assert not detector.detect(_two_blades_cut_at_the_hub(3)).found
-    # what makes the difference: without the test the cut pair is taken for a rotor
-    monkeypatch.setattr(grouping, "most_joined_blades", lambda mask, blades: len(blades))
-    assert detector.detect(_two_blades_cut_at_the_hub(3)).found
-
-
-def _rotor_of(blades, hidden):
-    """What TurbineDetector._rotor returns for a candidate: (mask, hub, blades, all_blades, hidden, residuals)."""
-    hub = np.array([300.0, 200.0])
-    arms = [_arm("blade", a, 120.0) for a in blades]
-    hidden_arm = _arm("blade", 270.0, 100.0) if hidden else None
-    return None, hub, arms, arms + ([hidden_arm] if hidden_arm else []), hidden_arm, np.zeros(len(arms))
+    # what makes the difference: asked for one blade in one piece (not two), the cut pair is a rotor
+    config = load_detector_config("sim")
+    one = TurbineDetector(dataclasses.replace(config, grouping=dataclasses.replace(config.grouping, min_blades_seen=1)))
+    assert one.detect(_two_blades_cut_at_the_hub(3)).found
 
 
 @pytest.mark.parametrize("first, second, winner", [
-    # the coarse favourite's fine passes keep two blades and nothing behind the tower; the other guess
-    # keeps two and infers the third: the other wins (Bebop 2 bench, random scenario 20)
+    # blade counts (seen + inferred) of the rotors the two candidates' fine passes make, the first the
+    # coarse favourite. Its passes keep two blades and nothing behind the tower; the other guess keeps two
+    # and infers the third: the other wins (Bebop 2 bench, random scenario 20)
     ((2, False), (2, True), 1),
     ((2, False), (3, False), 1),
     # a tie keeps the coarse order
@@ -636,18 +640,17 @@ def _rotor_of(blades, hidden):
     # that is the tower does not beat the one inferred behind it)
     ((2, True), (3, False), 0),
     ((3, False), (3, False), 0),
+    # a candidate without a rotor never wins
+    ((None, False), (2, False), 1),
+    ((None, False), (None, False), None),
 ])
-def test_the_guess_whose_fine_passes_explain_most_blades_wins(detector, monkeypatch, first, second, winner):
-    rotors = [_rotor_of([20.0, 140.0, 260.0][:first[0]], first[1]), _rotor_of([25.0, 145.0, 265.0][:second[0]],
-                                                                              second[1])]
-    refined = []
-    monkeypatch.setattr(detector, "_refine", lambda mask, hub, *rest: refined.append(int(hub[0])) or int(hub[0]))
-    monkeypatch.setattr(detector, "_rotor", lambda mask, k, segments: rotors[k])
-    candidates = [(2e6, np.array([1.0, 0.0]), 100.0, 10.0), (4e6, np.array([0.0, 0.0]), 100.0, 10.0)]
-    best = detector._best_rotor(None, candidates, np.zeros((0, 4)))
-    assert best is rotors[winner]
-    complete = first[0] + first[1] >= 3
-    assert refined == ([0] if complete else [0, 1])  # the strongest coarse support goes first
+def test_the_guess_whose_fine_passes_explain_most_blades_wins(first, second, winner):
+    counts = [None if c[0] is None else c[0] + c[1] for c in (first, second)]
+    # the second candidate listed first, weaker: the strongest coarse support goes first all the same
+    chosen, tried = _arm_grouping.choose_rotor([2e6, 4e6], counts[::-1], 3)
+    assert chosen == (None if winner is None else 1 - winner)
+    complete = counts[0] is not None and counts[0] >= 3
+    assert tried == ([1] if complete else [1, 0])
 
 
 def test_a_rotor_too_small_to_plan_from_is_not_reported():

@@ -4,81 +4,34 @@ grouping.py's single steps), to the bit, on simulator views and drawn rotors und
 configurations; and bad input refused."""
 
 import dataclasses
-import math
 
-import cv2
 import hub_search_reference as reference  # test/unit's helper
 import numpy as np
 import pytest
-import sim_views  # test/unit's helper
-from blade_drawing import draw_blade  # test/unit's helper
+import search_inputs  # test/unit's helper
 
 from wind_turbine_inspection import _arm_grouping
-from wind_turbine_inspection.detection import TurbineDetector, lines, segmentation
+from wind_turbine_inspection.detection import TurbineDetector, lines
 from wind_turbine_inspection.detection import detector as detector_module
-from wind_turbine_inspection.detection import hub as hub_geometry
 from wind_turbine_inspection.detection.config import load_detector_config
 
 SIM = load_detector_config("sim")
 
 
-def _configs():
-    sim, outdoor = SIM, load_detector_config("outdoor")
-    return {
-        "sim": sim,
-        "outdoor": outdoor,  # the tower's axis as one more line, any rotor shape
-        "sim, tower axis, intersections, mask axes": dataclasses.replace(
-            sim, hub=dataclasses.replace(sim.hub, tower_axis_weight=1.5, method="intersections", axis_from="mask",
-                                         iterations=5),
-            grouping=dataclasses.replace(sim.grouping, accept_residual_px=0.0)),
-    }
-
-
-def _drawn(seed):
-    """A rotor of three tapering blades, the tower, a cloud touching a blade and specks, in colour."""
-    rng = np.random.default_rng(seed)
-    mask = np.zeros((360, 640), np.uint8)
-    centre = np.array([rng.uniform(200, 440), rng.uniform(120, 200)])
-    phase = rng.uniform(0, 2 * math.pi)
-    for k in range(3):
-        draw_blade(mask, centre, phase + 2 * math.pi * k / 3, rng.uniform(90, 150), rng.uniform(10, 18), 3.0)
-    draw_blade(mask, centre, 1.5 * math.pi + rng.normal(0, 0.05), 359 - centre[1], 8.0, 22.0)
-    cv2.circle(mask, tuple(int(x) for x in centre), 9, 255, -1)
-    cv2.ellipse(mask, (int(rng.uniform(0, 640)), int(rng.uniform(0, 120))), (40, 14), 0, 0, 360, 255, -1)
-    for _ in range(4):
-        cv2.circle(mask, (int(rng.integers(0, 640)), int(rng.integers(0, 360))), int(rng.integers(2, 6)), 255, -1)
-    image = np.full((360, 640, 3), (90, 140, 200), np.uint8)  # sky
-    image[mask >= 128] = (235, 235, 235)
-    return image
-
-
 @pytest.fixture(scope="module")
 def images():
-    views = [image for image, _ in sim_views.detection_views("tum_sim", shifts_m=(0.0, -6.0, 5.0))]
-    views += [image for image, _ in sim_views.detection_views("bebop2", shifts_m=(3.0,))]
-    return views + [_drawn(seed) for seed in range(6)]
+    return search_inputs.views()
 
 
-def _inputs(config, image):
-    mask = segmentation.segment(image, config.segmentation)
-    segments = lines.detect_segments(cv2.cvtColor(image, cv2.COLOR_RGB2GRAY), mask, config.edges, config.lines)
-    g = config.grouping
-    guesses = hub_geometry.vote_hubs(segments, mask, g.min_cross_deg, g.vote_cell_px, g.hypotheses,
-                                     separation_px=g.first_disk_px)
-    small = cv2.resize(mask, (max(8, int(round(mask.shape[1] * g.coarse_scale))),
-                              max(8, int(round(mask.shape[0] * g.coarse_scale)))), interpolation=cv2.INTER_AREA)
-    return mask, segments, guesses, small
-
-
-@pytest.mark.parametrize("name", list(_configs()))
+@pytest.mark.parametrize("name", list(search_inputs.configs()))
 def test_the_search_is_python_s_to_the_bit(name, images):
-    config = _configs()[name]
+    config = search_inputs.configs()[name]
     detector = TurbineDetector(config)
     coarse_selection = (config.grouping if config.grouping.min_foreshortening > 0.0
                         else dataclasses.replace(config.grouping, rotor_shape=False))
     refined_count = 0
     for image in images:
-        mask, segments, guesses, small = _inputs(config, image)
+        mask, segments, guesses, small = search_inputs.inputs(config, image)
         segments64 = np.asarray(segments, np.float64).reshape(-1, 4)
         expected = reference.coarse_candidates(config, coarse_selection, mask, small, guesses, segments)
         found, traced = _arm_grouping.coarse_candidates(mask, small, guesses, segments64, detector._coarse_pass,

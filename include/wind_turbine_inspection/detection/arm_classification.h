@@ -29,6 +29,7 @@ struct Arm : ArmMeasurement {
   ArmKind kind = ArmKind::kClutter;
   std::vector<int> segment_ids;
   double edge_length = 0.0;
+  bool inferred = false;  // a blade not seen but inferred (hidden behind the tower: rotor_completion.h)
 
   double score() const { return length * (0.5 + fill) + 0.25 * edge_length; }
 };

@@ -12,6 +12,7 @@
 #include "wind_turbine_inspection/detection/arm_classification.h"
 #include "wind_turbine_inspection/detection/arm_grouping.h"
 #include "wind_turbine_inspection/detection/line_geometry.h"
+#include "wind_turbine_inspection/detection/mask_morphology.h"
 
 #include <opencv2/core.hpp>
 
@@ -46,9 +47,6 @@ HubFromBlades hubFromBlades(const std::vector<Arm>& blades, const std::vector<Se
 
 // How strongly blades support their hub: their number first, then their size and how well their axes meet.
 double bladeSupport(const std::vector<Arm>& blades, const std::vector<double>& residuals);
-
-// Whether the mask has a pixel within `radius` of `point` (a hub must sit on the turbine).
-bool maskNear(const cv::Mat& mask, const cv::Point2d& point, int radius);
 
 // The arm's geometry in an image `factor` times larger (pixel centres kept): grouping.Arm.scaled.
 Arm scaledArm(const Arm& arm, double factor);

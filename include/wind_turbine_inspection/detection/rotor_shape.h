@@ -4,9 +4,7 @@
 //
 // C++ because the blade selection (arm_classification.h) asks it of every pair and triple it
 // weighs, a few dozen times a detection; rotor_shape.py calls this one too. Its arithmetic is the
-// Python's, but std::hypot where that had math.hypot (CPython's own, differently rounded): of 200000
-// random sets 228 differ in the last bits, at most 5e-14 relative (test_arm_grouping.py); no blade
-// choice on the simulator's or the photos' views changed.
+// Python's it replaced, to the bit (test_arm_grouping.py).
 //
 // Knows nothing of ROS or Python.
 #pragma once

@@ -40,7 +40,6 @@ from wind_turbine_inspection.detection.grouping import Arm
 _MAX_ZOOM = 3.0  # the second look at a small rotor enlarges its box at most this much ...
 _ZOOM_MARGIN = 0.15  # ... with this share of the box's longer side round it
 _RESIDUAL_SCALE_PX = 4.0  # confidence falls off with the blade axes' distance from the hub
-_MAX_FAST_CLOSE_PX = 255  # the largest disk mask_morphology closes with (larger ones: cv2)
 
 
 def check_image(rgb) -> np.ndarray:
@@ -82,6 +81,8 @@ class TurbineDetector:
                                                      scale=coarse, slack_px=config.grouping.first_disk_px * coarse,
                                                      select_config=coarse_selection)
         self._fine_pass = grouping.pass_parameters(config.grouping, config.hub, config.angles, config.tower)
+        # the rotor made of the search's best candidate (src/detection/rotor_completion.cpp)
+        self._rotor = grouping.rotor_parameters(config.grouping, config.tower, config.hub, config.angles)
         # the hub search round the passes (src/detection/hub_search.cpp)
         self._hub_search = _arm_grouping.HubSearchParameters(
             axis_from_edges=config.hub.axis_from == "edges", least_squares=config.hub.method == "least_squares",
@@ -161,18 +162,20 @@ class TurbineDetector:
         small = mask if coarse >= 1.0 else cv2.resize(
             mask, (max(8, int(round(mask.shape[1] * coarse))), max(8, int(round(mask.shape[0] * coarse)))),
             interpolation=cv2.INTER_AREA)
-        found, traced = _arm_grouping.coarse_candidates(
-            mask, small, guesses, np.asarray(segments, np.float64).reshape(-1, 4), self._coarse_pass, self._hub_search,
-            lines.mask_roi(small, 1), trace=self.trace is not None)
-        if traced is not None:
-            self.trace.extend(("coarse", np.asarray(hub), [Arm(**f) for f in arms]) for hub, arms in traced)
-        candidates = [(support, np.array(hub), reach, root) for support, hub, reach, root in found]
-        if not candidates:
-            return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
-        finished = self._best_rotor(mask, candidates, segments)
+        finished, coarse_passes, fine_passes = _arm_grouping.find_rotor(
+            mask, small, guesses, np.asarray(segments, np.float64).reshape(-1, 4), self._coarse_pass, self._fine_pass,
+            self._hub_search, self._rotor, lines.mask_roi(small, 1), trace=self.trace is not None)
+        if self.trace is not None:
+            self.trace.extend((stage, np.asarray(hub), [Arm(**f) for f in arms])
+                              for stage, passes in (("coarse", coarse_passes), ("fine", fine_passes))
+                              for hub, arms in passes)
         if finished is None:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
-        mask, hub, blades, all_blades, hidden, residuals = finished
+        mask, hub, blade_fields, hidden_fields, residuals = finished
+        hub = np.array(hub)
+        blades = [Arm(**f) for f in blade_fields]
+        hidden = Arm(**hidden_fields) if hidden_fields is not None else None
+        all_blades = blades + ([hidden] if hidden is not None else [])
         angles = [grouping.blade_angle(b, config.angles.source, hub) for b in all_blades]
         lengths = [float(np.hypot(*(b.tip - hub))) if b.tip is not None else b.length for b in all_blades]
         confidence = self._confidence(blades, hidden, residuals)
@@ -187,72 +190,6 @@ class TurbineDetector:
                                   inferred=[b.inferred for b in all_blades])
         except ValueError:
             return Detection.not_found(self.method, segments=_segments(segments, {}), mask=mask)
-
-    def _best_rotor(self, mask: np.ndarray, candidates, segments: np.ndarray):
-        """The rotor of the coarse candidates (support, hub, reach, root width) whose full-resolution
-        passes explain most of its blades, or None.
-
-        The best-supported guess goes first and is taken when its passes account for every blade (seen,
-        or inferred behind the tower). Otherwise the other guesses are refined too and one that accounts
-        for more blades wins; a tie keeps the coarse order. The coarse pass can count as blades what the
-        fine one rejects: where the hazy horizon band crossed the tower it saw four "blades" round a point
-        on the tower, which kept two, while the guess at the true hub kept two and found the third
-        behind the tower (Bebop 2 bench, random scenario 20, 2026-12-22: 75 px off before). Ranking ties
-        by the blades' size and how well they meet instead moved more hubs the wrong way than the right
-        one (60 scenarios: Bebop 2 hub p95 4.46 -> 5.20 px). A guess that finds too few blades, or blades
-        that cannot be one rotor, never wins."""
-        best = None
-        for _, hub, reach, root_width in sorted(candidates, key=lambda c: -c[0]):
-            refined = self._refine(mask, hub, reach, root_width, segments)
-            finished = self._rotor(mask, refined, segments) if refined is not None else None
-            if finished is None:
-                continue
-            if best is None or len(finished[3]) > len(best[3]):  # [3]: the blades, seen and inferred
-                best = finished
-            if len(best[3]) >= self.config.grouping.n_blades:
-                break
-        return best
-
-    def _rotor(self, segmented: np.ndarray, refined, segments: np.ndarray):
-        """The refined blades with their tips traced and the one hidden behind the tower inferred:
-        (mask, hub, blades, all_blades, hidden, residuals), or None when they cannot be one rotor."""
-        config = self.config
-        mask, hub, arms, blades, residuals = refined
-        if config.angles.trace_tip:
-            for blade in blades:
-                grouping.trace_tip(mask, blade, hub, max_turn=math.radians(config.angles.max_tip_turn_deg))
-                grouping.extend_tip_to_edges(blade, segments, hub)
-        hidden = grouping.hidden_blade(blades, arms, hub, config.grouping, config.tower)
-        if hidden is not None and not grouping.can_be_one_rotor(blades + [hidden], hub, config.grouping):
-            hidden = None  # where no rotor has its third blade
-        all_blades = blades + ([hidden] if hidden is not None else [])
-        # Blades in separate pieces of the mask as segmented (the closing at the hub bridges gaps) make a
-        # rotor only when they are the whole of it: two blobs of a cloud are two arms round a hub between
-        # them; a spinner that fails the colour test leaves a rotor's blades apart too, but all there.
-        if (len(all_blades) < config.grouping.n_blades
-                and grouping.most_joined_blades(segmented, blades) < config.grouping.min_blades_seen):
-            return None
-        return mask, hub, blades, all_blades, hidden, residuals
-
-    def _refine(self, mask: np.ndarray, hub: np.ndarray, reach: float, root_width: float, segments: np.ndarray):
-        """Full-resolution passes from one coarse candidate's hub: (mask, hub, arms, blades, residuals),
-        the mask closed around the hub, or None when they find too few blades. (The coarse pass's
-        blades alone are not trusted: on views of clouds alone they made 3 % false detections.)"""
-        config = self.config
-        if config.hub.close_factor > 0:
-            mask = close_hub(mask, hub, config.hub.close_factor * root_width)
-        refined, traced = _arm_grouping.refine_hub(
-            mask, float(hub[0]), float(hub[1]), 1.3 * reach + 20.0, lines.mask_roi(mask, 1),
-            np.asarray(segments, np.float64).reshape(-1, 4), self._fine_pass, self._hub_search,
-            trace=self.trace is not None)
-        if traced is not None:
-            self.trace.extend(("fine", np.asarray(hub), [Arm(**f) for f in arms]) for hub, arms in traced)
-        if refined is None:
-            return None
-        hub, arm_fields, blade_fields, blades_in_arms, blade_indices, residuals = refined
-        arms = [Arm(**f) for f in arm_fields]
-        blades = [arms[k] for k in blade_indices] if blades_in_arms else [Arm(**f) for f in blade_fields]
-        return mask, np.array(hub), arms, blades, residuals
 
     def _confidence(self, blades: List[Arm], hidden: Optional[Arm], residuals: np.ndarray) -> float:
         n = self.config.grouping.n_blades
@@ -273,25 +210,10 @@ def close_around(mask: np.ndarray, point: np.ndarray, size: float) -> np.ndarray
 
     Where the blade roots meet, the mask has gaps that are no part of the turbine's outline: the
     faceted spinner fails the texture test, dark seams run between the parts. Closed, the hub is one
-    blob again and the rays from it run along the blades.
+    blob again and the rays from it run along the blades. (C++, mask_morphology.cpp: cv2.morphologyEx's
+    closing bit for bit.)
     """
-    k = int(round(size)) | 1
-    if k < 3:
-        return mask
-    height, width = mask.shape[:2]
-    half = 3 * k
-    u, v = int(round(float(point[0]))), int(round(float(point[1])))
-    x0, y0, x1, y1 = max(0, u - half), max(0, v - half), min(width, u + half + 1), min(height, v + half + 1)
-    if x1 - x0 < k or y1 - y0 < k:
-        return mask
-    out = mask.copy()
-    window = mask[y0:y1, x0:x1]
-    if k <= _MAX_FAST_CLOSE_PX:  # cv2.morphologyEx's closing bit for bit, in a third of its time (mask_morphology.h)
-        out[y0:y1, x0:x1] = _segmentation_filters.close_with_ellipse(window, k)
-    else:
-        disk = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
-        out[y0:y1, x0:x1] = cv2.morphologyEx(window, cv2.MORPH_CLOSE, disk)
-    return out
+    return _arm_grouping.close_around(mask, float(point[0]), float(point[1]), float(size))
 
 
 def close_hub(mask: np.ndarray, hub: np.ndarray, size: float) -> np.ndarray:
@@ -299,17 +221,12 @@ def close_hub(mask: np.ndarray, hub: np.ndarray, size: float) -> np.ndarray:
     hole: a shiny spinner fails the colour test as a whole and can leave a hole wider than the blades'
     roots, from inside which the rays see no blade (up to 2.5 x `size`; a larger disk everywhere
     would fill the gaps between the blades too)."""
-    closed = close_around(mask, hub, size)
-    for factor in (1.5, 2.0, 2.5):
-        if mask_near(closed, hub, 1):
-            break
-        closed = close_around(mask, hub, factor * size)
-    return closed
+    return _arm_grouping.close_hub(mask, float(hub[0]), float(hub[1]), float(size))
 
 
 def mask_near(mask: np.ndarray, point: np.ndarray, radius: int) -> bool:
     """Whether the mask has a pixel within `radius` of `point` (a hub must sit on the turbine; C++,
-    hub_search.cpp, which the hub search asks of every hub it finds)."""
+    mask_morphology.cpp, which the hub search asks of every hub it finds)."""
     return _arm_grouping.mask_near(mask, float(point[0]), float(point[1]), int(radius))
 
 

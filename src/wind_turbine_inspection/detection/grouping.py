@@ -35,7 +35,6 @@ import dataclasses
 import math
 from typing import List, Optional, Tuple
 
-import cv2
 import numpy as np
 
 from wind_turbine_inspection import _arm_grouping, _arm_measurement, _line_geometry
@@ -281,22 +280,7 @@ def most_joined_blades(mask: np.ndarray, blades: List[Arm]) -> int:
     A rotor is one piece: its blades meet at the hub. Two blobs of a cloud side by side can look like
     two arms of a hub between them, but the gap between them stays (Bebop 2's bench, 2026-12-21).
     """
-    pieces = []
-    x0, y0, width, height = cv2.boundingRect(mask)
-    if width == 0 or height == 0:
-        return 0
-    _, labels = cv2.connectedComponents(mask[y0:y0 + height, x0:x0 + width], connectivity=8)
-    for blade in blades:
-        line = blade.centre_line
-        if line is None or len(line) == 0:
-            continue
-        u = np.clip(np.rint(line[:, 0]).astype(int) - x0, 0, width - 1)
-        v = np.clip(np.rint(line[:, 1]).astype(int) - y0, 0, height - 1)
-        found = labels[v, u]
-        found = found[found > 0]
-        if len(found):
-            pieces.append(int(np.bincount(found).argmax()))
-    return max(np.bincount(pieces)) if pieces else 0
+    return _arm_grouping.most_joined_blades(mask, blades)
 
 
 def tip_angle(arm: Arm, hub: np.ndarray) -> float:
@@ -358,63 +342,21 @@ def hidden_blade(blades: List[Arm], arms: List[Arm], hub: np.ndarray, config: Gr
     that neither tapers like a blade nor widens like a tower) puts the blade where the rotor's
     symmetry wants it, halfway round the widest gap. It is as long as the others (or its arm).
     """
-    if not tower_config.infer_hidden_blade or len(blades) != config.n_blades - 1 or len(blades) < 2:
-        return None
-    angles = sorted(tip_angle(b, hub) for b in blades)
-    gaps = [((angles[(i + 1) % len(angles)] - angles[i]) % TWO_PI, i) for i in range(len(angles))]
-    widest, start = max(gaps)
-    if widest < math.radians(100.0):
-        return None
-    symmetric = (angles[start] + 0.5 * widest) % TWO_PI
-    tolerance = math.radians(_HIDDEN_BLADE_TOLERANCE_DEG)
-    shortest = min(b.extent for b in blades)
-    in_gap = []  # (arm, the angle of its far end) for the towers and clutter in the widest gap
-    for arm in arms:
-        if arm.kind not in ("tower", "clutter") or arm.centre_line is None:
-            continue
-        if arm.extent < _BESIDE_EXTENT * shortest:
-            continue  # a speck at the hub hides no blade
-        far = arm.centre_line[-1]
-        angle = float(image_angle(far[0] - hub[0], far[1] - hub[1]))
-        if 0.0 < (angle - angles[start]) % TWO_PI < widest:
-            in_gap.append((arm, angle))
-    towers = [(arm, angle) for arm, angle in in_gap if arm.kind == "tower"]
-    if towers:
-        # the tower is the widest at its root (or the one straight down); another arm in the gap is the
-        # blade beside it, seen end-on from below (foreshortened, it neither tapers nor reaches far, or
-        # it widens where it meets the tower's edge), on its own axis: the view from below is not symmetric
-        if tower_config.max_tilt_deg < 90.0:
-            # a level camera (the tower's direction bounded) sees the tower straight down: a blade merged
-            # with its side widens like it and can be the wider at its root (random 26#0's Bebop 2 view:
-            # the third blade put along the tower, 17 deg off)
-            tower = min(towers, key=lambda t: abs(float(wrap_pi(t[1] - DOWN))))
-        else:
-            tower = max(towers, key=lambda t: (t[0].root_width, t[0].extent))
-        others = [t for t in in_gap if t[0] is not tower[0] and (t[0].kind == "tower" or t[0].reason in _END_ON)]
-        if others:
-            arm, direction = max(others, key=lambda t: t[0].extent)
-            reason = "a short blade beside the tower"
-        else:
-            (arm, direction), reason = tower, "inferred behind the tower"
-    else:
-        # clutter: a blade and the tower merged into one blob; the blade goes where the rotor's
-        # symmetry wants it, if the blob is near there and long enough to hide a blade
-        near = [(arm, angle) for arm, angle in in_gap
-                if abs(wrap_pi(angle - symmetric)) <= tolerance and arm.extent >= 0.5 * shortest]
-        if not near:
-            return None
-        arm = max(near, key=lambda t: t[0].extent)[0]
-        direction, reason = symmetric, "inferred beside the tower"
-    length = min(float(np.median([b.length for b in blades])), arm.length)
-    return Arm(index=-1, kind="blade", reason=reason, direction=direction, length=length,
-               tip=hub + direction_vector(direction) * length, inferred=True)
+    found = _arm_grouping.hidden_blade(blades, arms, float(hub[0]), float(hub[1]),
+                                       rotor_parameters(config, tower_config))
+    return None if found is None else Arm(**found)
 
 
-_HIDDEN_BLADE_TOLERANCE_DEG = 30.0  # clutter this far from the symmetric direction can hide a blade
-_BESIDE_EXTENT = 0.25  # an arm beside the tower this long (x the shortest blade) is the blade itself
-# why a blade seen end-on is clutter (not a band, a patchy run or something passing the hub)
-_END_ON = ("does not taper", "much shorter than the longest blade", "too short", "too wide for its length")
-_EDGE_REACH_LIMIT = 1.35  # extend_tip_to_edges: an edge reaching beyond this times the traced length is not the blade's
+def rotor_parameters(config: GroupingConfig, tower_config: TowerConfig, hub_config: Optional[HubConfig] = None,
+                     angles_config: Optional[AnglesConfig] = None) -> _arm_grouping.RotorParameters:
+    """What the rotor's completion needs (rotor_completion.h): the hub's closing (`hub_config`; none
+    without), the tips' walk (`angles_config`; none without), the hidden blade and the rotor test."""
+    return _arm_grouping.RotorParameters(
+        close_factor=hub_config.close_factor if hub_config is not None else 0.0,
+        trace_tip=angles_config.trace_tip if angles_config is not None else False,
+        max_tip_turn_rad=math.radians(angles_config.max_tip_turn_deg) if angles_config is not None else math.pi,
+        infer_hidden_blade=tower_config.infer_hidden_blade, tower_max_tilt_deg=tower_config.max_tilt_deg,
+        select=select_parameters(config), min_blades_seen=config.min_blades_seen)
 
 
 def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0, max_steps: int = 2000,
@@ -426,19 +368,11 @@ def trace_tip(mask: np.ndarray, arm: Arm, hub: np.ndarray, step_px: float = 2.0,
     in steps of `step_px`: each step looks across the current direction (as wide as the blade there
     plus a margin) for mask pixels, re-centres on them, and turns with them; it ends where the slice
     is empty or turns sharply. No library offers this ridge walk on a binary mask; it is C++
-    (src/detection/arm_measurement.cpp) with the arm measurement. A walk that turns the hub-to-tip
+    (src/detection/arm_measurement.cpp, rotor_completion.cpp) with the arm measurement. A walk that turns the hub-to-tip
     line by more than `max_turn` (rad) has left the blade (a short blade beside the tower, walked down
     the tower) and is not taken.
     """
-    if arm.tip is None or arm.inferred:
-        return
-    u, v = _arm_measurement.trace_tip(mask, float(arm.tip[0]), float(arm.tip[1]), float(hub[0]), float(hub[1]),
-                                      arm.full_direction, arm.centre_line, float(arm.far_width), step_px, max_steps)
-    turn = wrap_pi(image_angle(u - hub[0], v - hub[1]) - tip_angle(arm, hub))
-    if abs(float(turn)) > max_turn:
-        return
-    arm.tip = np.array([u, v])
-    arm.length = float(math.hypot(u - hub[0], v - hub[1]))
+    _arm_grouping.follow_tip(mask, arm, float(hub[0]), float(hub[1]), max_turn, step_px, max_steps)
 
 
 def extend_tip_to_edges(arm: Arm, segments: np.ndarray, hub: np.ndarray) -> None:
@@ -447,17 +381,8 @@ def extend_tip_to_edges(arm: Arm, segments: np.ndarray, hub: np.ndarray) -> None
     A thin tip's mask breaks up in image noise or against a cloud, and the traced tip falls 10-25 %
     short; the planner's rotor-yaw fit compares the blades' lengths, so one short blade turns the
     rotor plane the wrong way. The blade's edges, found along the whole blade, often reach the real
-    tip. An edge reaching beyond `_EDGE_REACH_LIMIT` times the traced length is something else.
+    tip. An edge reaching beyond 1.35 times the traced length is something else. (C++,
+    src/detection/rotor_completion.cpp.)
     """
-    if arm.tip is None or arm.inferred or not len(arm.segment_ids):
-        return
-    direction = np.asarray(arm.tip, np.float64) - hub
-    length = math.hypot(direction[0], direction[1])
-    if length < 1e-6:
-        return
-    unit = direction / length
-    ends = segments[arm.segment_ids].astype(np.float64).reshape(-1, 2) - hub
-    reach = float((ends @ unit).max())
-    if length < reach <= _EDGE_REACH_LIMIT * length:
-        arm.tip = hub + unit * reach
-        arm.length = reach
+    _arm_grouping.extend_tip_to_edges(arm, np.asarray(segments, np.float64).reshape(-1, 4), float(hub[0]),
+                                      float(hub[1]))
