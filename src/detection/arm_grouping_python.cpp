@@ -1,8 +1,9 @@
-// Python bindings of arm_grouping.h, arm_classification.h, rotor_shape.h and hub_search.h: the module
+// Python bindings of arm_grouping.h, arm_classification.h, rotor_shape.h, hub_search.h,
+// rotor_completion.h, python_hypot.h and mask_morphology.h's hub closing: the module
 // wind_turbine_inspection._arm_grouping, which grouping.py, rotor_shape.py and detector.py call. The
-// parameters are built once per configuration (grouping.pass_parameters, detector.py); arms go out as
-// grouping.Arm's fields, and classify_arms / select_blades also take grouping.Arm objects (by their
-// attributes).
+// parameters are built once per configuration (grouping.pass_parameters, rotor_parameters, detector.py);
+// arms go out as grouping.Arm's fields, and the single steps (classify_arms, select_blades, hidden_blade,
+// the tips, most_joined_blades) take grouping.Arm objects, read by their attributes.
 #include "wind_turbine_inspection/detection/arm_classification.h"
 #include "wind_turbine_inspection/detection/arm_grouping.h"
 #include "wind_turbine_inspection/detection/hub_search.h"

@@ -3,8 +3,9 @@
 // its blades' axes meet, until it settles.
 //
 // It was the detector's Python round the C++ passes (arm_grouping.h): per pass a few dozen small numpy
-// operations on the blades, a tenth of a detection. The arithmetic is detector.py's, step for step
-// (numpy's small means and medians summed in order, Python's max), so the hubs are the same to the bit.
+// operations on the blades, a tenth of a detection. The arithmetic is that Python's (kept as
+// test/unit/hub_search_reference.py), step for step: numpy's small means and medians summed in order,
+// Python's max, so the hubs are the same to the bit.
 //
 // Knows nothing of ROS or Python (the bindings are in arm_grouping_python.cpp).
 #pragma once
@@ -40,8 +41,8 @@ struct HubFromBlades {
   std::vector<double> residuals;  // each blade axis's distance from the hub (infinite without one)
 };
 
-// Where the blades' axes meet (detector._hub_from), with the longest tower among `arms` as one more
-// line when tower_axis_weight > 0; none with fewer than two axes.
+// Where the blades' axes meet, with the longest tower among `arms` as one more line when
+// tower_axis_weight > 0; none with fewer than two axes.
 HubFromBlades hubFromBlades(const std::vector<Arm>& blades, const std::vector<SegmentPx>& segments,
                             const std::vector<Arm>* arms, const HubSearchParameters& parameters);
 

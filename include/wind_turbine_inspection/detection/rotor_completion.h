@@ -2,10 +2,11 @@
 // passes refined, the blades' tips followed out along the mask and their edges, a blade hidden by the
 // tower inferred, and a rotor whose blades lie in separate pieces of the mask refused unless whole.
 //
-// It was the detector's Python after the search: per candidate a few dozen small numpy operations on
-// the arms. The arithmetic is the Python's, with CPython's hypot (python_hypot.h), except the tips'
-// reach along their edges: numpy took it as a matrix product (OpenBLAS, its rounding the CPU's
-// kernel's), here it is the plain sum of products, which can differ in the last bits.
+// It was the detector's Python after the search (kept as test/unit/rotor_completion_reference.py): per
+// candidate a few dozen small numpy operations on the arms. The arithmetic is that Python's, with
+// CPython's hypot (python_hypot.h), except the tips' reach along their edges: numpy took it as a matrix
+// product (OpenBLAS, rounded as the CPU's kernel does), here it is the plain sum of products, which can
+// differ in the last bits (blade lengths 1e-13 px apart).
 //
 // Knows nothing of ROS or Python (the bindings are in arm_grouping_python.cpp).
 #pragma once
@@ -86,7 +87,7 @@ std::optional<Rotor> chooseRotor(const std::vector<double>& supports, int n_blad
 
 // The candidates (hub_search.h) refined best-supported first (chooseRotor); the first whose passes account for every
 // blade (seen or inferred), else the one accounting for most (a tie: the earlier). None when no
-// candidate makes a rotor (detector._best_rotor).
+// candidate makes a rotor.
 std::optional<Rotor> bestRotor(const cv::Mat& mask, const std::vector<HubCandidate>& candidates,
                                const std::vector<SegmentPx>& segments, const GroupingParameters& fine_pass,
                                const HubSearchParameters& search, const RotorParameters& parameters,
