@@ -101,7 +101,8 @@ add_library(${PROJECT_NAME}_detection STATIC src/detection/area_shrink.cpp src/d
   src/detection/arm_grouping.cpp src/detection/arm_measurement.cpp src/detection/edge_segments.cpp
   src/detection/heap_policy.cpp src/detection/hub_search.cpp src/detection/line_geometry.cpp src/detection/mask_morphology.cpp
   src/detection/noise_estimate.cpp src/detection/polar_sampling.cpp src/detection/probabilistic_hough.cpp
-  src/detection/rotor_completion.cpp src/detection/rotor_shape.cpp src/detection/segmentation_filters.cpp)
+  src/detection/rotor_completion.cpp src/detection/rotor_shape.cpp src/detection/segmentation_filters.cpp
+  src/detection/standard_hough.cpp)
 set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})
 target_compile_options(${PROJECT_NAME}_detection PRIVATE -Wall -Wextra)

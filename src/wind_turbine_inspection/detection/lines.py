@@ -125,12 +125,12 @@ def _standard_hough(edges: np.ndarray, config: LinesConfig) -> np.ndarray:
     """The strongest rho-theta lines (near-duplicates of stronger ones dropped: HoughLines returns a
     ridge of neighbours per edge), each cut into the runs of edge pixels within 1 px of it. (The runs
     and `_refine` are C++, src/detection/edge_segments.cpp: in numpy, a dozen array operations a line
-    and a segment were three quarters of an outdoor detection.)"""
-    found = cv2.HoughLines(edges, config.rho_px, math.radians(config.theta_deg), config.threshold)
-    if found is None:
+    and a segment were three quarters of an outdoor detection. The lines are cv2.HoughLines', to the
+    bit, from src/detection/standard_hough.cpp: cv2's was the largest single cost of an outdoor frame.)"""
+    found = _edge_segments.standard_hough(edges, config.rho_px, math.radians(config.theta_deg), config.threshold)
+    if not len(found):
         return _EMPTY
-    return _edge_segments.hough_runs(edges, found.reshape(-1, 2), config.max_lines, config.max_gap_px,
-                                     config.min_length_px)
+    return _edge_segments.hough_runs(edges, found, config.max_lines, config.max_gap_px, config.min_length_px)
 
 
 def _refine(edges: np.ndarray, segments: np.ndarray) -> np.ndarray:
