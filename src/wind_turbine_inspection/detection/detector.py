@@ -231,8 +231,9 @@ def mask_near(mask: np.ndarray, point: np.ndarray, radius: int) -> bool:
 
 
 def _segments(segments: np.ndarray, owner: dict) -> Tuple[Segment, ...]:
-    return tuple(Segment(float(s[0]), float(s[1]), float(s[2]), float(s[3]), owner.get(i, -1))
-                 for i, s in enumerate(segments))
+    # tolist: the rows as Python floats at once (a float() an element was a tenth of an outdoor frame's Python)
+    return tuple(Segment(u1, v1, u2, v2, owner.get(i, -1))
+                 for i, (u1, v1, u2, v2) in enumerate(np.asarray(segments).reshape(-1, 4).tolist()))
 
 
 def _rescaled(detection: Detection, factor: float, size, offset=(0, 0), shape=None) -> Detection:
