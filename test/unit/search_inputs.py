@@ -28,8 +28,9 @@ def configs():
     }
 
 
-def drawn(seed):
-    """A rotor of three tapering blades, the tower, a cloud touching a blade and specks, in colour."""
+def drawn_mask(seed, clutter=True):
+    """(mask, hub): a binary mask of three tapering blades round a random hub at a random phase and the
+    tower, with a cloud touching a blade and specks unless not `clutter`."""
     rng = np.random.default_rng(seed)
     mask = np.zeros((360, 640), np.uint8)
     centre = np.array([rng.uniform(200, 440), rng.uniform(120, 200)])
@@ -38,11 +39,18 @@ def drawn(seed):
         draw_blade(mask, centre, phase + 2 * math.pi * k / 3, rng.uniform(90, 150), rng.uniform(10, 18), 3.0)
     draw_blade(mask, centre, 1.5 * math.pi + rng.normal(0, 0.05), 359 - centre[1], 8.0, 22.0)
     cv2.circle(mask, tuple(int(x) for x in centre), 9, 255, -1)
-    cv2.ellipse(mask, (int(rng.uniform(0, 640)), int(rng.uniform(0, 120))), (40, 14), 0, 0, 360, 255, -1)
-    for _ in range(4):
-        cv2.circle(mask, (int(rng.integers(0, 640)), int(rng.integers(0, 360))), int(rng.integers(2, 6)), 255, -1)
-    image = np.full((360, 640, 3), (90, 140, 200), np.uint8)  # sky
-    image[mask >= 128] = (235, 235, 235)
+    if clutter:
+        cv2.ellipse(mask, (int(rng.uniform(0, 640)), int(rng.uniform(0, 120))), (40, 14), 0, 0, 360, 255, -1)
+        for _ in range(4):
+            cv2.circle(mask, (int(rng.integers(0, 640)), int(rng.integers(0, 360))), int(rng.integers(2, 6)), 255, -1)
+    return np.where(mask >= 128, 255, 0).astype(np.uint8), centre
+
+
+def drawn(seed):
+    """drawn_mask's rotor in colour: white on a blue sky."""
+    mask, _ = drawn_mask(seed)
+    image = np.full((360, 640, 3), (90, 140, 200), np.uint8)
+    image[mask > 0] = (235, 235, 235)
     return image
 
 

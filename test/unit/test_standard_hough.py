@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 import cv2
+import edge_images  # test/unit's helper
 import numpy as np
 import pytest
 
@@ -22,25 +23,13 @@ def _opencv(edges, rho, theta, threshold):
     return np.zeros((0, 2), np.float32) if found is None else found.reshape(-1, 2)
 
 
-def _random_edges(rng, kind):
-    height, width = int(rng.integers(8, 260)), int(rng.integers(8, 360))
-    image = np.zeros((height, width), np.uint8)
-    if kind == "specks":
-        image[rng.random((height, width)) < rng.uniform(0.001, 0.08)] = 255
-        return image
-    for _ in range(int(rng.integers(1, 8))):
-        ends = rng.integers(-20, max(width, height) + 20, 4)
-        cv2.line(image, (int(ends[0]), int(ends[1])), (int(ends[2]), int(ends[3])), 255, int(rng.integers(1, 12)))
-    return image if kind == "lines" else cv2.Canny(cv2.GaussianBlur(image, (5, 5), 1.0), 40, 120)
-
-
 @pytest.mark.parametrize("kind", ["specks", "lines", "canny"])
 @pytest.mark.parametrize("seed", range(3))
 def test_the_lines_are_cv2_s_to_the_bit(kind, seed):
     rng = np.random.default_rng(100 * seed + len(kind))
     found = 0
     for _ in range(40):
-        edges = _random_edges(rng, kind)
+        edges = edge_images.random_edges(rng, kind)
         parameters = (float(rng.choice([1.0, 2.0, 0.7])), math.radians(float(rng.choice([0.5, 1.0, 2.0, 0.3, 3.7]))),
                       int(rng.integers(0, 60)))
         expected = _opencv(edges, *parameters)
