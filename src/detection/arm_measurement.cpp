@@ -3,6 +3,7 @@
 #include "wind_turbine_inspection/detection/arm_measurement.h"
 #include "wind_turbine_inspection/detection/angles.h"
 #include "wind_turbine_inspection/detection/principal_axis.h"
+#include "wind_turbine_inspection/detection/small_statistics.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -18,15 +19,6 @@ namespace {
 
 constexpr double kMinWidthPx = 0.3;               // a circle cutting less coverage has left the arm
 constexpr double kBulgeRatio = 1.25, kBulgePx = 1.5;  // centre points where the width bulges are not used
-
-// (the two middle order statistics by selection, not a sort: the same values in a third of the time)
-double median(std::vector<double> values) {
-  const size_t n = values.size(), upper = n / 2;
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(upper), values.end());
-  const double high = values[upper];
-  const double low = n % 2 == 1 ? high : *std::max_element(values.begin(), values.begin() + static_cast<long>(upper));
-  return 0.5 * (low + high);
-}
 
 double mean(const std::vector<double>& values, size_t first, size_t last) {
   double sum = 0.0;

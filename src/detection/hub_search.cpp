@@ -1,5 +1,7 @@
 #include "wind_turbine_inspection/detection/hub_search.h"
 
+#include "wind_turbine_inspection/detection/small_statistics.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,21 +15,6 @@ constexpr double kResidualScalePx = 4.0;  // the support falls off with the axes
 // 4.11 -> 3.98 px; 35.52 -> 35.09 M instructions a tum_sim frame)
 constexpr double kConvergedPx = 0.5;
 constexpr int kOnMaskPx = 6;              // a hub lies within this of the mask
-
-// numpy's mean of a few values: summed in order (numpy sums fewer than eight so), then divided
-double meanOf(const std::vector<double>& values) {
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  return sum / static_cast<double>(values.size());
-}
-
-// numpy's median: the middle value, or the mean of the two middle ones
-double medianOf(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  if (n % 2 == 1) return values[n / 2];
-  return (values[n / 2 - 1] + values[n / 2]) / 2.0;
-}
 
 cv::Point2d scaledPoint(const cv::Point2d& p, double factor) {
   return {(p.x + 0.5) * factor - 0.5, (p.y + 0.5) * factor - 0.5};
@@ -77,7 +64,7 @@ HubFromBlades hubFromBlades(const std::vector<Arm>& blades, const std::vector<Se
   if (tower != nullptr) {
     // the tower's axis runs up through the nacelle to the hub when the rotor faces the camera (or the
     // camera looks up from below): one more line, as strong as `tower_axis_weight` blades
-    const double weight = p.tower_axis_weight * meanOf(weights);
+    const double weight = p.tower_axis_weight * smallMean(weights);
     lines.push_back({tower->axis_point, tower->axis_direction});
     weights.push_back(weight);
     const LinesMeeting meeting = intersectLines(lines, weights, p.least_squares);
@@ -151,7 +138,7 @@ std::vector<HubCandidate> coarseCandidates(const cv::Mat& mask, const cv::Mat& s
       candidate.reach = std::max(candidate.reach, blade.reach);
       roots.push_back(blade.root_width);
     }
-    candidate.root_width = medianOf(roots);
+    candidate.root_width = median(roots);
     candidates.push_back(candidate);
     if (allBladesMeet(blades, meeting.residuals, p)) break;  // the other guesses cannot do better
   }

@@ -4,6 +4,7 @@
 #include "wind_turbine_inspection/detection/arm_measurement.h"
 #include "wind_turbine_inspection/detection/mask_morphology.h"
 #include "wind_turbine_inspection/detection/python_hypot.h"
+#include "wind_turbine_inspection/detection/small_statistics.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -26,13 +27,6 @@ constexpr double kEdgeReachLimit = 1.35;  // an edge reaching beyond this x the 
 bool endOnReason(const std::string& reason) {
   return reason == "does not taper" || reason == "much shorter than the longest blade" || reason == "too short" ||
          reason == "too wide for its length";
-}
-
-// numpy's median of a few values
-double medianOf(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2.0;
 }
 
 struct InGap {
@@ -161,7 +155,7 @@ std::optional<Arm> hiddenBlade(const std::vector<Arm>& blades, const std::vector
   hidden.kind = ArmKind::kBlade;
   hidden.reason = reason;
   hidden.direction = direction;
-  hidden.length = std::min(medianOf(lengths), arm->length);
+  hidden.length = std::min(median(lengths), arm->length);
   hidden.has_tip = true;
   hidden.tip = {hub.x + std::cos(direction) * hidden.length, hub.y + -std::sin(direction) * hidden.length};
   hidden.inferred = true;
