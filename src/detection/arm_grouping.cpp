@@ -30,7 +30,8 @@ PolarGeometry polarGeometry(const cv::Size& image, const cv::Point2d& hub, doubl
   if (!std::isfinite(hub.x) || !std::isfinite(hub.y) || !std::isfinite(disk_radius))
     throw std::invalid_argument("polar view: the hub and the disk radius must be finite");
   if (image.width <= 0 || image.height <= 0) throw std::invalid_argument("polar view: an empty mask");
-  if (!(p.ray_step_px > 0.0) || !(p.scale > 0.0)) throw std::invalid_argument("polar view: ray_step_px and scale must be positive");
+  if (!(p.ray_step_px > 0.0) || !(p.scale > 0.0))
+    throw std::invalid_argument("polar view: ray_step_px and scale must be positive");
   PolarGeometry g;
   // the corners in the order grouping.py listed them; the maximum is the same whatever the order
   g.radius = farthestCorner(0.0, 0.0, image.width - 1, image.height - 1, hub);

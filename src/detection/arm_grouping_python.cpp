@@ -92,7 +92,8 @@ Arm armOf(const py::handle& object) {
       throw std::invalid_argument("arm centre_line: expected an N x 2 array");
     for (py::ssize_t i = 0; c.size() > 0 && i < c.shape(0); ++i) arm.centre_line.emplace_back(c.at(i, 0), c.at(i, 1));
   }
-  const auto ids = object.attr("segment_ids").cast<py::array_t<py::ssize_t, py::array::c_style | py::array::forcecast>>();
+  using IdArray = py::array_t<py::ssize_t, py::array::c_style | py::array::forcecast>;
+  const auto ids = object.attr("segment_ids").cast<IdArray>();
   for (py::ssize_t i = 0; i < ids.size(); ++i) arm.segment_ids.push_back(static_cast<int>(ids.data()[i]));
   return arm;
 }
@@ -180,8 +181,9 @@ py::object tracedFields(const std::vector<detection::TracedPass>& trace) {
 }
 
 // ([(support, (u, v), reach, root_width)], the passes traced or None)
-py::tuple coarseCandidates(const ByteArray& mask, const ByteArray& small, const std::vector<std::array<double, 2>>& guesses,
-                           const DoubleArray& segments, const GroupingParameters& coarse_pass,
+py::tuple coarseCandidates(const ByteArray& mask, const ByteArray& small,
+                           const std::vector<std::array<double, 2>>& guesses, const DoubleArray& segments,
+                           const GroupingParameters& coarse_pass,
                            const detection::HubSearchParameters& parameters,
                            const std::optional<std::array<int, 4>>& small_bounds, bool trace) {
   std::vector<cv::Point2d> points;
@@ -352,7 +354,8 @@ py::tuple findRotor(const ByteArray& mask, const ByteArray& small, const std::ve
   if (rotor) {
     py::array_t<double> residuals(static_cast<py::ssize_t>(rotor->residuals.size()), rotor->residuals.data());
     // the closed mask: the input's own array when nothing was closed
-    const py::object closed = rotor->mask.data == image.data ? py::object(mask) : py::object(detection::python::toArray(rotor->mask));
+    const py::object closed =
+        rotor->mask.data == image.data ? py::object(mask) : py::object(detection::python::toArray(rotor->mask));
     result = py::make_tuple(closed, pairOf(rotor->hub), armsFields(rotor->blades),
                             rotor->hidden ? py::object(groupedArmFields(*rotor->hidden)) : py::object(py::none()),
                             residuals);
@@ -424,16 +427,18 @@ PYBIND11_MODULE(_arm_grouping, m) {
                            int n_blades) {
           if (counts.size() != supports.size()) throw std::invalid_argument("one blade count a candidate");
           std::vector<size_t> tried;
-          const auto chosen = detection::chooseRotor(supports, n_blades, [&](size_t i) -> std::optional<detection::Rotor> {
+          auto evaluate = [&](size_t i) -> std::optional<detection::Rotor> {
             tried.push_back(i);
             if (!counts[i]) return std::nullopt;
             detection::Rotor rotor;
-            rotor.hub = {static_cast<double>(i), 0.0};
+            rotor.hub = {static_cast<double>(i), 0.0};  // which candidate it is
             rotor.blades.resize(static_cast<size_t>(std::max(0, *counts[i])));
             return rotor;
-          });
-          return py::make_tuple(chosen ? py::object(py::int_(static_cast<size_t>(chosen->hub.x))) : py::object(py::none()),
-                                tried);
+          };
+          const auto chosen = detection::chooseRotor(supports, n_blades, evaluate);
+          const py::object winner =
+              chosen ? py::object(py::int_(static_cast<size_t>(chosen->hub.x))) : py::object(py::none());
+          return py::make_tuple(winner, tried);
         }, py::arg("supports"), py::arg("counts"), py::arg("n_blades"),
         "(the winner or None, the candidates tried in order): find_rotor's choice among candidates whose rotors "
         "account for `counts` blades (None: no rotor).");
@@ -451,7 +456,8 @@ PYBIND11_MODULE(_arm_grouping, m) {
         "The mask closed by an ellipse `size` px across in a window round (u, v).");
   m.def("close_hub", &closeHub, py::arg("mask"), py::arg("u"), py::arg("v"), py::arg("size"),
         "close_around, with larger ellipses while the hub is in a hole.");
-  m.def("hypot", &detection::pythonHypot, py::arg("x"), py::arg("y"), "math.hypot's value, from the C++ (python_hypot.h).");
+  m.def("hypot", &detection::pythonHypot, py::arg("x"), py::arg("y"),
+        "math.hypot's value, from the C++ (python_hypot.h).");
   m.def("mask_near", [](const ByteArray& mask, double u, double v, int radius) {
           return detection::maskNear(detection::python::borrowMask(mask, "mask"), {u, v}, radius);
         }, py::arg("mask"), py::arg("u"), py::arg("v"), py::arg("radius"),

@@ -1,5 +1,6 @@
 // Python bindings of edge_segments.h, probabilistic_hough.h, standard_hough.h and area_shrink.h: the module
-// wind_turbine_inspection._edge_segments, which lines.py calls. Segments are N x 4 float32 arrays (u1, v1, u2, v2), lines N x 2 (rho, theta).
+// wind_turbine_inspection._edge_segments, which lines.py calls. Segments are N x 4 float32 arrays
+// (u1, v1, u2, v2), lines N x 2 (rho, theta).
 #include "wind_turbine_inspection/detection/area_shrink.h"
 #include "wind_turbine_inspection/detection/edge_segments.h"
 #include "wind_turbine_inspection/detection/probabilistic_hough.h"
@@ -72,7 +73,8 @@ py::array_t<float> probabilisticHough(const ByteArray& edges, double rho_px, dou
 
 // N x 2 float32 (rho, theta), as cv2.HoughLines' N x 1 x 2 reshaped
 py::array_t<float> standardHough(const ByteArray& edges, double rho_px, double theta_rad, int threshold) {
-  const std::vector<cv::Vec2f> found = detection::standardHough(borrowMask(edges, "edges"), rho_px, theta_rad, threshold);
+  const std::vector<cv::Vec2f> found =
+      detection::standardHough(borrowMask(edges, "edges"), rho_px, theta_rad, threshold);
   py::array_t<float> out({static_cast<py::ssize_t>(found.size()), static_cast<py::ssize_t>(2)});
   auto view = out.mutable_unchecked<2>();
   for (size_t k = 0; k < found.size(); ++k) {
@@ -94,7 +96,8 @@ PYBIND11_MODULE(_edge_segments, m) {
         py::arg("min_length_px"), "Segments (N x 4 float32): the runs of edge pixels along the distinct lines.");
   m.def("refine_segments", &refineSegments, py::arg("edges"), py::arg("segments"),
         "The segments re-fitted to the edge pixels near them (N x 4 float32).");
-  m.def("standard_hough", &standardHough, py::arg("edges"), py::arg("rho_px"), py::arg("theta_rad"), py::arg("threshold"),
+  m.def("standard_hough", &standardHough, py::arg("edges"), py::arg("rho_px"), py::arg("theta_rad"),
+        py::arg("threshold"),
         "cv2.HoughLines' (rho, theta) lines, strongest first, in its order (N x 2 float32; standard_hough.h).");
   m.def("probabilistic_hough", &probabilisticHough, py::arg("edges"), py::arg("rho_px"), py::arg("theta_rad"),
         py::arg("threshold"), py::arg("min_length_px"), py::arg("max_gap_px"),

@@ -110,9 +110,9 @@ Arm scaledArm(const Arm& arm, double factor) {
 
 std::vector<HubCandidate> coarseCandidates(const cv::Mat& mask, const cv::Mat& small,
                                            const std::vector<cv::Point2d>& guesses,
-                                           const std::vector<SegmentPx>& segments, const GroupingParameters& coarse_pass,
-                                           const HubSearchParameters& p, std::optional<MaskBounds> small_bounds,
-                                           std::vector<TracedPass>* trace) {
+                                           const std::vector<SegmentPx>& segments,
+                                           const GroupingParameters& coarse_pass, const HubSearchParameters& p,
+                                           std::optional<MaskBounds> small_bounds, std::vector<TracedPass>* trace) {
   const double coarse = p.coarse_scale, factor = 1.0 / coarse;
   std::vector<HubCandidate> candidates;
   for (const cv::Point2d& guess : guesses) {

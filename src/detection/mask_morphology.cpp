@@ -70,7 +70,8 @@ std::vector<int> ellipseHalfWidths(int size) {
 
 cv::Mat closeWithEllipse(const cv::Mat& mask, int size) {
   if (mask.type() != CV_8U || mask.empty()) throw std::invalid_argument("closeWithEllipse: expected a uint8 mask");
-  if (size < 1 || size > kMaxEllipse || size % 2 == 0) throw std::invalid_argument("closeWithEllipse: the size is odd, 1..255");
+  if (size < 1 || size > kMaxEllipse || size % 2 == 0)
+    throw std::invalid_argument("closeWithEllipse: the size is odd, 1..255");
   const std::vector<int> half_widths = ellipseHalfWidths(size);
   const cv::Mat dilated = dilateByRows(mask, half_widths, [](uint8_t v) { return v != 0; });
   // the erosion is the dilation of what is unset, beyond the image nothing unset (OpenCV's border

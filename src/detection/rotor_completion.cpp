@@ -18,8 +18,9 @@ namespace detection {
 namespace {
 
 constexpr double kDown = 1.5 * kPi;  // straight down in the image (v grows)
-constexpr double kMinHiddenGap = 100.0 * (kPi / 180.0);   // the gap a hidden blade leaves, at least
-constexpr double kHiddenTolerance = 30.0 * (kPi / 180.0); // clutter this far from the symmetric direction can hide a blade
+constexpr double kMinHiddenGap = 100.0 * (kPi / 180.0);  // the gap a hidden blade leaves, at least
+// clutter this far from the symmetric direction can hide a blade
+constexpr double kHiddenTolerance = 30.0 * (kPi / 180.0);
 constexpr double kBesideExtent = 0.25;  // an arm beside the tower this long (x the shortest blade) is the blade itself
 constexpr double kEdgeReachLimit = 1.35;  // an edge reaching beyond this x the traced length is not the blade's
 
@@ -181,7 +182,8 @@ void extendTipToEdges(Arm& arm, const std::vector<SegmentPx>& segments, const cv
   double reach = -HUGE_VAL;
   for (int id : arm.segment_ids) {
     const SegmentPx& s = segments.at(static_cast<size_t>(id));
-    for (int end = 0; end < 4; end += 2) reach = std::max(reach, (s[end] - hub.x) * unit_u + (s[end + 1] - hub.y) * unit_v);
+    for (int end = 0; end < 4; end += 2)
+      reach = std::max(reach, (s[end] - hub.x) * unit_u + (s[end + 1] - hub.y) * unit_v);
   }
   if (length < reach && reach <= kEdgeReachLimit * length) {
     arm.tip = {hub.x + unit_u * reach, hub.y + unit_v * reach};

@@ -36,7 +36,8 @@ std::vector<Count> vote(const std::vector<cv::Point>& pixels, const Layout& a, c
     const __m128 fx = _mm_set1_ps(static_cast<float>(p.x)), fy = _mm_set1_ps(static_cast<float>(p.y));
     for (int n = 0; n < padded; n += 4) {
       const __m128 r = _mm_add_ps(_mm_mul_ps(fx, _mm_loadu_ps(&cosines[n])), _mm_mul_ps(fy, _mm_loadu_ps(&sines[n])));
-      const __m128i cell = _mm_add_epi32(_mm_cvtps_epi32(r), _mm_loadu_si128(reinterpret_cast<const __m128i*>(&base[n])));
+      const __m128i row = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&base[n]));
+      const __m128i cell = _mm_add_epi32(_mm_cvtps_epi32(r), row);
       _mm_storeu_si128(reinterpret_cast<__m128i*>(&cells[n]), cell);
     }
 #else
@@ -87,7 +88,8 @@ std::vector<Peak> localMaxima(const std::vector<Count>& counts, const Layout& a,
 
 std::vector<cv::Vec2f> standardHough(const cv::Mat& edges, double rho_step, double theta_step, int threshold) {
   if (edges.type() != CV_8U) throw std::invalid_argument("standardHough: expected a uint8 edge image");
-  if (!(rho_step > 0.0) || !(theta_step > 0.0)) throw std::invalid_argument("standardHough: rho and theta must be positive");
+  if (!(rho_step > 0.0) || !(theta_step > 0.0))
+    throw std::invalid_argument("standardHough: rho and theta must be positive");
   Layout a{};
   // cv::HoughLines hands HoughLinesStandard its steps as floats, and works in floats where it does
   a.rho = static_cast<float>(rho_step);

@@ -70,9 +70,10 @@ struct TracedPass {
 // one whose blades are all there and meet are not looked at.
 std::vector<HubCandidate> coarseCandidates(const cv::Mat& mask, const cv::Mat& small,
                                            const std::vector<cv::Point2d>& guesses,
-                                           const std::vector<SegmentPx>& segments, const GroupingParameters& coarse_pass,
-                                           const HubSearchParameters& parameters, std::optional<MaskBounds> small_bounds,
-                                           std::vector<TracedPass>* trace);
+                                           const std::vector<SegmentPx>& segments,
+                                           const GroupingParameters& coarse_pass,
+                                           const HubSearchParameters& parameters,
+                                           std::optional<MaskBounds> small_bounds, std::vector<TracedPass>* trace);
 
 struct RefinedHub {
   cv::Point2d hub;
