@@ -1,10 +1,8 @@
 #include "wind_turbine_inspection/detection/probabilistic_hough.h"
 
-#include <opencv2/imgproc.hpp>
+#include "wind_turbine_inspection/detection/hough_rho.h"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -106,24 +104,9 @@ class Accumulator {
   }
 
  private:
-  // each row's cell for pixel (x, y): kBlock cvRound(x cos + y sin) (float products and sum, rounded
-  // half to even as _mm_cvtps_epi32 and cvRound round) plus the row's base
+  // each row's cell for pixel (x, y): kBlock cvRound(x cos + y sin), as OpenCV rounds it, plus the row's base
   void cellsOf(int x, int y) {
-#if defined(__SSE2__)
-    const __m128 fx = _mm_set1_ps(static_cast<float>(x)), fy = _mm_set1_ps(static_cast<float>(y));
-    for (int n = 0; n < rows_; n += 4) {
-      const __m128 r = _mm_add_ps(_mm_mul_ps(fx, _mm_loadu_ps(&cos_[n])), _mm_mul_ps(fy, _mm_loadu_ps(&sin_[n])));
-      const __m128i cell = _mm_add_epi32(_mm_slli_epi32(_mm_cvtps_epi32(r), kBlockShift),
-                                         _mm_loadu_si128(reinterpret_cast<const __m128i*>(&base_[n])));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(&cells_[n]), cell);
-    }
-#else
-    const float fx = static_cast<float>(x), fy = static_cast<float>(y);
-    for (int n = 0; n < rows_; ++n) {
-      const float product_x = fx * cos_[n], product_y = fy * sin_[n];  // two roundings, then the sum's
-      cells_[n] = cvRound(product_x + product_y) * kBlock + base_[n];
-    }
-#endif
+    houghRhoCells(x, y, cos_.data(), sin_.data(), base_.data(), kBlockShift, rows_, cells_.data());
   }
 
   int rows_;

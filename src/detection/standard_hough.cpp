@@ -1,5 +1,7 @@
 #include "wind_turbine_inspection/detection/standard_hough.h"
 
+#include "wind_turbine_inspection/detection/hough_rho.h"
+
 #include <opencv2/imgproc.hpp>
 
 #if defined(__SSE2__)
@@ -26,24 +28,12 @@ struct Layout {
 template <typename Count>
 std::vector<Count> vote(const std::vector<cv::Point>& pixels, const Layout& a, const std::vector<float>& cosines,
                         const std::vector<float>& sines) {
-  const int padded = static_cast<int>(cosines.size());
+  const int padded = static_cast<int>(cosines.size());  // a multiple of four (houghRhoCells)
   std::vector<Count> counts(static_cast<size_t>(a.angles + 2) * a.stride, 0);
   std::vector<int> base(padded, 0), cells(padded);
   for (int n = 0; n < a.angles; ++n) base[n] = (n + 1) * a.stride + a.offset - a.low + 1;
   for (const cv::Point& p : pixels) {
-    // cvRound(x cos + y sin): float products and sum, rounded half to even as _mm_cvtps_epi32 rounds
-#if defined(__SSE2__)
-    const __m128 fx = _mm_set1_ps(static_cast<float>(p.x)), fy = _mm_set1_ps(static_cast<float>(p.y));
-    for (int n = 0; n < padded; n += 4) {
-      const __m128 r = _mm_add_ps(_mm_mul_ps(fx, _mm_loadu_ps(&cosines[n])), _mm_mul_ps(fy, _mm_loadu_ps(&sines[n])));
-      const __m128i row = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&base[n]));
-      const __m128i cell = _mm_add_epi32(_mm_cvtps_epi32(r), row);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(&cells[n]), cell);
-    }
-#else
-    for (int n = 0; n < a.angles; ++n)
-      cells[n] = cvRound(static_cast<float>(p.x) * cosines[n] + static_cast<float>(p.y) * sines[n]) + base[n];
-#endif
+    houghRhoCells(p.x, p.y, cosines.data(), sines.data(), base.data(), 0, a.angles, cells.data());
     for (int n = 0; n < a.angles; ++n) ++counts[cells[n]];
   }
   return counts;
