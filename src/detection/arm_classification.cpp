@@ -13,7 +13,6 @@ namespace wind_turbine_inspection {
 namespace detection {
 namespace {
 
-constexpr double kDown = 1.5 * kPi;  // straight down in the image (v grows)
 // a band through the hub (bandThroughTheHub): two arms this close to opposite, ...
 constexpr double kBandOppositeRad = 4.0 * (kPi / 180.0);
 constexpr double kBandWidthRatio = 1.4;  // ... as wide as each other within this ratio ...

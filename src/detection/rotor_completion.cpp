@@ -17,7 +17,6 @@ namespace wind_turbine_inspection {
 namespace detection {
 namespace {
 
-constexpr double kDown = 1.5 * kPi;  // straight down in the image (v grows)
 constexpr double kMinHiddenGap = 100.0 * (kPi / 180.0);  // the gap a hidden blade leaves, at least
 // clutter this far from the symmetric direction can hide a blade
 constexpr double kHiddenTolerance = 30.0 * (kPi / 180.0);

@@ -4,6 +4,7 @@ grouping.py's single steps: the reference test_hub_search.py compares the C++ wi
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -68,6 +69,18 @@ def hub_from(config, blades, segments, arms=None):
     return hub_geometry.intersect_lines(points, directions, weights, config.hub.method)
 
 
+def scaled(arm, factor: float):
+    """The arm's geometry in an image `factor` times larger (pixel centres kept): grouping.Arm.scaled."""
+    def point(p):
+        return None if p is None else (p + 0.5) * factor - 0.5
+
+    return dataclasses.replace(
+        arm, length=arm.length * factor, extent=arm.extent * factor, reach=arm.reach * factor,
+        tip=point(arm.tip), axis_point=point(arm.axis_point), hub_offset=arm.hub_offset * factor,
+        root_width=arm.root_width * factor, far_width=arm.far_width * factor,
+        centre_line=point(arm.centre_line), edge_length=arm.edge_length * factor)
+
+
 def coarse_candidates(config, coarse_selection, mask, small, guesses, segments):
     """[(support, hub, reach, root width)] as detector._detect's loop over the guesses made them."""
     grouping_config = config.grouping
@@ -84,7 +97,7 @@ def coarse_candidates(config, coarse_selection, mask, small, guesses, segments):
         blades = grouping.select_blades(arms, hub_small, coarse_selection)
         if len(blades) < 2:
             continue
-        blades = [b.scaled(1.0 / coarse) for b in blades]
+        blades = [scaled(b, 1.0 / coarse) for b in blades]
         refined, residuals = hub_from(config, blades, segments)
         if refined is None or not mask_near(mask, refined, 6):
             continue

@@ -15,17 +15,15 @@ import numpy as np
 from wind_turbine_inspection import _arm_measurement, _segmentation_filters
 from wind_turbine_inspection.detection import grouping
 from wind_turbine_inspection.detection.config import GroupingConfig, TowerConfig
-from wind_turbine_inspection.detection.grouping import (
-    DOWN,
-    TWO_PI,
-    Arm,
-    direction_vector,
-    image_angle,
-    tip_angle,
-    wrap_pi,
-)
+from wind_turbine_inspection.detection.grouping import TWO_PI, Arm, image_angle, tip_angle, wrap_pi
 
 _MAX_FAST_CLOSE_PX = 255
+DOWN = 1.5 * math.pi  # straight down in the image (v grows)
+
+
+def direction_vector(angle: float) -> np.ndarray:
+    return np.array([math.cos(angle), -math.sin(angle)])
+
 
 
 _HIDDEN_BLADE_TOLERANCE_DEG = 30.0  # clutter this far from the symmetric direction can hide a blade

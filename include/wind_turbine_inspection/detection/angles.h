@@ -9,6 +9,7 @@ namespace detection {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kDown = 1.5 * kPi;  // our angle of straight down in the image (v grows)
 
 // numpy's float remainder: the sign of the divisor
 inline double floatRemainder(double a, double b) {

@@ -41,7 +41,6 @@ from wind_turbine_inspection import _arm_grouping, _arm_measurement, _line_geome
 from wind_turbine_inspection.detection.config import AnglesConfig, GroupingConfig, HubConfig, TowerConfig
 
 TWO_PI = 2.0 * math.pi
-DOWN = 1.5 * math.pi  # straight down in the image (v grows)
 
 
 def wrap_pi(angle):
@@ -57,10 +56,6 @@ def image_angle(du, dv):
     if isinstance(du, float) and isinstance(dv, float):
         return math.atan2(-dv, du) % TWO_PI
     return np.arctan2(-np.asarray(dv, dtype=np.float64), np.asarray(du, dtype=np.float64)) % TWO_PI
-
-
-def direction_vector(angle: float) -> np.ndarray:
-    return np.array([math.cos(angle), -math.sin(angle)])
 
 
 @dataclasses.dataclass
@@ -93,17 +88,6 @@ class Arm:
 
     def score(self) -> float:
         return self.length * (0.5 + self.fill) + 0.25 * self.edge_length
-
-    def scaled(self, factor: float) -> Arm:
-        """This arm's geometry in an image `factor` times larger (pixel centres kept)."""
-        def point(p):
-            return None if p is None else (p + 0.5) * factor - 0.5
-
-        return dataclasses.replace(
-            self, length=self.length * factor, extent=self.extent * factor, reach=self.reach * factor,
-            tip=point(self.tip), axis_point=point(self.axis_point), hub_offset=self.hub_offset * factor,
-            root_width=self.root_width * factor, far_width=self.far_width * factor,
-            centre_line=point(self.centre_line), edge_length=self.edge_length * factor)
 
 
 @dataclasses.dataclass
