@@ -1,5 +1,7 @@
 #include "wind_turbine_inspection/detection/segmentation_filters.h"
 
+#include "wind_turbine_inspection/detection/lab_conversion.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -324,27 +326,28 @@ __attribute__((optimize("no-tree-vectorize"))) void testByValue(const uint8_t* _
 }
 
 // L and one other channel of cv::COLOR_RGB2Lab for every 8-bit colour (L in the low byte), indexed by
-// (R << 16 | G << 8 | B): made once per process by OpenCV itself (2^24 colours, 256 conversions of
-// 64 K pixels), so a lookup gives its bits. OpenCV's 8-bit L*a*b* conversion is not vectorised in
-// this build: 17 ns a pixel, a fifth of an outdoor detection; one lookup of both channels is a few,
-// the sky's neighbouring colours sharing cache lines (two tables, one a channel, cost a quarter more).
+// (R << 16 | G << 8 | B), made once per process (lab_conversion.h: OpenCV's bits, 0.06 s). One lookup
+// a pixel, though the 32 MB table misses the cache for the rarer colours, costs less than converting
+// the rows (three linear-light lookups, two cube roots and the arithmetic: labChannel 1.2-1.3 ms a
+// 640 x 360 crop against 0.8; two tables, one a channel, cost a quarter more).
 const std::vector<uint16_t>& labTable(int channel) {
   static std::once_flag made[3];
   static std::vector<uint16_t> tables[3];
   std::call_once(made[channel], [channel] {
     std::vector<uint16_t>& table = tables[channel];
     table.resize(size_t{1} << 24);
-    cv::Mat colours(256, 256, CV_8UC3), lab;
+    const std::array<uint16_t, 256>& linear = labFixedPoint().linear;
+    std::array<uint16_t, 256> red, green, blue;
+    std::array<uint8_t, 256> lightness, chroma;
+    for (int b = 0; b < 256; ++b) blue[b] = linear[b];
     for (int r = 0; r < 256; ++r) {
+      red.fill(linear[r]);
       for (int g = 0; g < 256; ++g) {
-        cv::Vec3b* row = colours.ptr<cv::Vec3b>(g);
-        for (int b = 0; b < 256; ++b) row[b] = cv::Vec3b(static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b));
-      }
-      cv::cvtColor(colours, lab, cv::COLOR_RGB2Lab);
-      uint16_t* out = table.data() + (static_cast<size_t>(r) << 16);
-      for (int g = 0; g < 256; ++g) {
-        const cv::Vec3b* row = lab.ptr<cv::Vec3b>(g);
-        for (int b = 0; b < 256; ++b) out[g << 8 | b] = static_cast<uint16_t>(row[b][0] | row[b][channel] << 8);
+        green.fill(linear[g]);
+        labFromLinear(red.data(), green.data(), blue.data(), 256, channel, lightness.data(), chroma.data());
+        const uint8_t* other = channel == 0 ? lightness.data() : chroma.data();
+        uint16_t* out = table.data() + (static_cast<size_t>(r) << 16 | static_cast<size_t>(g) << 8);
+        for (int b = 0; b < 256; ++b) out[b] = static_cast<uint16_t>(lightness[b] | other[b] << 8);
       }
     }
   });
@@ -482,34 +485,42 @@ void labChannel(const cv::Mat& rgb, int presmooth, int channel, const cv::Mat& i
   const std::vector<uint16_t>& table = labTable(channel);
   std::unique_ptr<SmallBoxSum> sums;
   if (smooth) sums = std::make_unique<SmallBoxSum>(rgb, presmooth);
-  const std::vector<uint8_t> mean = meanTable(window);
+  const MeanDivisor divisor(window);
+  const std::vector<uint8_t> mean = divisor.exact ? std::vector<uint8_t>() : meanTable(window);
   plane.create(rgb.size(), CV_8U);
   // four partial histograms a channel: the sky's run of one level would otherwise wait on each
   // increment of the same counter
   std::vector<int> partial(4 * 256, 0), partial_lightness(4 * 256, 0);
-  std::vector<uint32_t> colours(rgb.cols);
+  const int cols = rgb.cols;
+  // the row's (mean) levels side by side, and one byte more: each pixel's colour is read as four bytes
+  std::vector<uint8_t> levels(3 * static_cast<size_t>(cols) + 1);
   for (int y = 0; y < rgb.rows; ++y) {
-    const uint8_t* raw = rgb.ptr<uint8_t>(y);
-    const uint16_t* summed = smooth ? sums->next() : nullptr;
-    uint32_t* __restrict colour = colours.data();
-    for (int x = 0; x < rgb.cols; ++x) {
-      if (smooth) {
-        colour[x] = static_cast<uint32_t>(mean[summed[3 * x]]) << 16 |
-                    static_cast<uint32_t>(mean[summed[3 * x + 1]]) << 8 | mean[summed[3 * x + 2]];
+    if (smooth) {
+      const uint16_t* summed = sums->next();
+      if (divisor.exact) {
+        meansOf(summed, 3 * cols, divisor, levels.data());  // SIMD (looked up, labChannel took 15 % longer)
       } else {
-        colour[x] = static_cast<uint32_t>(raw[3 * x]) << 16 | static_cast<uint32_t>(raw[3 * x + 1]) << 8 | raw[3 * x + 2];
+        for (int i = 0; i < 3 * cols; ++i) levels[i] = mean[summed[i]];
       }
+    } else {
+      std::copy(rgb.ptr<uint8_t>(y), rgb.ptr<uint8_t>(y) + 3 * cols, levels.begin());
     }
     // raw pointers: through the vectors every store might move their data (aliasing), and the
     // table's address and the row's length were loaded again for each pixel
+    const uint8_t* __restrict level = levels.data();
     uint8_t* __restrict out = plane.ptr<uint8_t>(y);
     const uint16_t* __restrict looked_up = table.data();
     int* __restrict counts = partial.data();
     int* __restrict lightness_counts = partial_lightness.data();
-    const int cols = rgb.cols;
     const uint8_t* __restrict ignored = ignore.empty() ? nullptr : ignore.ptr<uint8_t>(y);
     for (int x = 0; x < cols; ++x) {
-      const uint16_t both = looked_up[colour[x]];
+      // R, G, B and the next byte, read as one word: R << 16 | G << 8 | B is its big-endian value >> 8
+      uint32_t word;
+      std::memcpy(&word, level + 3 * x, 4);
+#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+      word = __builtin_bswap32(word);
+#endif
+      const uint16_t both = looked_up[word >> 8];
       const uint8_t value = static_cast<uint8_t>(both >> 8);
       out[x] = value;
       const int counted = ignored == nullptr || ignored[x] == 0;  // (0: counted nowhere)

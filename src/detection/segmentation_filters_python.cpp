@@ -2,6 +2,7 @@
 // wind_turbine_inspection._segmentation_filters, which segmentation.py and detector.py call. Inputs are
 // borrowed (a non-contiguous view is copied once by pybind11); results come back as new uint8 arrays.
 #include "wind_turbine_inspection/detection/heap_policy.h"
+#include "wind_turbine_inspection/detection/lab_conversion.h"
 #include "wind_turbine_inspection/detection/mask_morphology.h"
 #include "wind_turbine_inspection/detection/noise_estimate.h"
 #include "wind_turbine_inspection/detection/segmentation_filters.h"
@@ -12,6 +13,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -42,6 +44,13 @@ py::tuple labChannel(const ByteArray& rgb, int presmooth, int channel, const std
   detection::labChannel(image, presmooth, channel, ignored, plane, histogram, lightness);
   return py::make_tuple(toArray(plane), py::array_t<int>(static_cast<py::ssize_t>(histogram.size()), histogram.data()),
                         py::array_t<int>(static_cast<py::ssize_t>(lightness.size()), lightness.data()));
+}
+
+py::array_t<uint8_t> rgbToLab(const ByteArray& rgb, bool vectorised) {
+  const cv::Mat lab = detection::rgbToLab(borrowRgb(rgb, "rgb"), vectorised);
+  py::array_t<uint8_t> out({static_cast<py::ssize_t>(lab.rows), static_cast<py::ssize_t>(lab.cols), py::ssize_t{3}});
+  for (int y = 0; y < lab.rows; ++y) std::copy(lab.ptr<uint8_t>(y), lab.ptr<uint8_t>(y) + 3 * lab.cols, out.mutable_data(y, 0, 0));
+  return out;
 }
 
 py::array_t<uint8_t> smoothPixels(const ByteArray& rgb, int size, double max_step) {
@@ -97,8 +106,10 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         "(mask, neutral or None): HSV thresholds after a box filter; neutral: blue - red <= max_blue_excess.");
   m.def("lab_channel", &labChannel, py::arg("rgb"), py::arg("presmooth"), py::arg("channel"),
         py::arg("ignore") = py::none(),
-        "(plane, histogram, L's histogram): one channel of cv2.COLOR_RGB2Lab after a box filter, looked up; "
+        "(plane, histogram, L's histogram): one channel of cv2.COLOR_RGB2Lab after a box filter; "
         "the pixels set in `ignore` are left out of the histograms.");
+  m.def("rgb_to_lab", &rgbToLab, py::arg("rgb"), py::arg("vectorised") = true,
+        "cv2.COLOR_RGB2Lab's bytes by OpenCV's fixed point (lab_conversion.h); vectorised False: pixel by pixel.");
   m.def("smooth_pixels", &smoothPixels, py::arg("rgb"), py::arg("size"), py::arg("max_step"),
         "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
   m.def("smooth_pixels_where", &smoothPixelsWhere, py::arg("rgb"), py::arg("where"), py::arg("size"),

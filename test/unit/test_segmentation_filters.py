@@ -239,7 +239,8 @@ def test_the_channel_histogram_and_the_glow_are_opencvs(images):
 @pytest.mark.parametrize("presmooth,channel", [(3, 2), (0, 2), (5, 1), (3, 0)])
 def test_the_lab_channel_is_opencvs(images, presmooth, channel):
     """lab_channel (one channel of the 8-bit L*a*b* conversion after the box filter, looked up in a
-    table OpenCV made): cv2.blur and cv2.cvtColor's bits, with both histograms."""
+    table of every colour made by OpenCV's fixed point, lab_conversion.h): cv2.blur and cv2.cvtColor's
+    bits, with both histograms."""
     for image in images:
         smoothed = cv2.blur(image, (presmooth, presmooth)) if presmooth > 1 else image
         lab = cv2.cvtColor(smoothed, cv2.COLOR_RGB2LAB)

@@ -27,8 +27,8 @@ The per-pixel filters of the simulator's path (the box filter with the HSV thres
 test, the texture test, the speckle filter) are C++ (src/detection/segmentation_filters.cpp): as
 chains of cv2 calls they were nearly half of a detection's time, mostly memory traffic. They give
 the cv2 chains' masks bit for bit (test_segmentation_filters.py holds those chains as references).
-So does the outdoor path's box filter and L*a*b* channel (`lab_channel`: OpenCV's own conversion of
-every 8-bit colour, tabled once per process), with the glow test and the removal of small pieces.
+So does the outdoor path's box filter and L*a*b* channel (`lab_channel`: OpenCV's fixed-point conversion
+of every 8-bit colour, tabled once per process), with the glow test and the removal of small pieces.
 """
 
 from __future__ import annotations
@@ -201,7 +201,7 @@ def _otsu_on_one_lab_channel(config: SegmentationConfig) -> bool:
 
 
 def prepare(config: SegmentationConfig) -> None:
-    """Make now what the first segmentation would (the L*a*b* tables: about a second), so that no
+    """Make now what the first segmentation would (the L*a*b* table: 0.06 s), so that no
     frame's detection pays for it."""
     if _otsu_on_one_lab_channel(config):
         _filters.lab_channel(np.zeros((1, 1, 3), np.uint8), 0, config.otsu_channel)
