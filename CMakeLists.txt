@@ -99,9 +99,10 @@ target_compile_options(${PROJECT_NAME}_slam PRIVATE -Wall -Wextra)
 # space's package folder, beside the generated msg and srv modules.
 add_library(${PROJECT_NAME}_detection STATIC src/detection/area_shrink.cpp src/detection/arm_classification.cpp
   src/detection/arm_grouping.cpp src/detection/arm_measurement.cpp src/detection/edge_segments.cpp
-  src/detection/heap_policy.cpp src/detection/hub_search.cpp src/detection/lab_conversion.cpp src/detection/line_geometry.cpp src/detection/mask_morphology.cpp
-  src/detection/noise_estimate.cpp src/detection/polar_sampling.cpp src/detection/probabilistic_hough.cpp
-  src/detection/rotor_completion.cpp src/detection/rotor_shape.cpp src/detection/segmentation_filters.cpp
+  src/detection/heap_policy.cpp src/detection/hub_search.cpp src/detection/lab_conversion.cpp
+  src/detection/line_geometry.cpp src/detection/mask_morphology.cpp src/detection/noise_estimate.cpp
+  src/detection/polar_sampling.cpp src/detection/probabilistic_hough.cpp src/detection/rotor_completion.cpp
+  src/detection/rotor_shape.cpp src/detection/segmentation_filters.cpp src/detection/segmentation_statistics.cpp
   src/detection/standard_hough.cpp)
 set_target_properties(${PROJECT_NAME}_detection PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(${PROJECT_NAME}_detection ${OpenCV_LIBS})

@@ -6,6 +6,7 @@
 #include "wind_turbine_inspection/detection/mask_morphology.h"
 #include "wind_turbine_inspection/detection/noise_estimate.h"
 #include "wind_turbine_inspection/detection/segmentation_filters.h"
+#include "wind_turbine_inspection/detection/segmentation_statistics.h"
 
 #include "python_arrays.h"
 
@@ -91,6 +92,19 @@ py::array_t<uint8_t> closeWithEllipse(const ByteArray& mask, int size) {
   return toArray(detection::closeWithEllipse(borrowMask(mask, "mask"), size));
 }
 
+py::tuple otsuOfHistogram(const py::array_t<double, py::array::c_style | py::array::forcecast>& histogram) {
+  if (histogram.ndim() != 1 || histogram.shape(0) != 256) throw std::invalid_argument("otsu_of_histogram: expected 256 counts");
+  std::array<double, 256> counts;
+  std::copy(histogram.data(), histogram.data() + 256, counts.begin());
+  const detection::OtsuSplit split = detection::otsuOfHistogram(counts);
+  return py::make_tuple(static_cast<double>(split.threshold), split.separation);
+}
+
+py::tuple commonestBorderColour(const ByteArray& rgb) {
+  const detection::BorderColour colour = detection::commonestBorderColour(borrowRgb(rgb, "rgb"));
+  return py::make_tuple(py::make_tuple(colour.rgb[0], colour.rgb[1], colour.rgb[2]), colour.count, colour.pixels);
+}
+
 double noiseSigma(const ByteArray& rgb, int step, int block, double quantile) {
   return detection::noiseSigma(borrowRgb(rgb, "rgb"), step, block, quantile);
 }
@@ -110,6 +124,10 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         "the pixels set in `ignore` are left out of the histograms.");
   m.def("rgb_to_lab", &rgbToLab, py::arg("rgb"), py::arg("vectorised") = true,
         "cv2.COLOR_RGB2Lab's bytes by OpenCV's fixed point (lab_conversion.h); vectorised False: pixel by pixel.");
+  m.def("otsu_of_histogram", &otsuOfHistogram, py::arg("histogram"),
+        "(threshold, separation): Otsu's split of 256 counts, the low class <= threshold (segmentation_statistics.h).");
+  m.def("commonest_border_colour", &commonestBorderColour, py::arg("rgb"),
+        "((r, g, b), count, pixels): the commonest colour of the image's first and last rows and columns.");
   m.def("smooth_pixels", &smoothPixels, py::arg("rgb"), py::arg("size"), py::arg("max_step"),
         "255 where the grey level's mean step over `size` pixels in one of four directions is <= max_step.");
   m.def("smooth_pixels_where", &smoothPixelsWhere, py::arg("rgb"), py::arg("where"), py::arg("size"),

@@ -13,16 +13,17 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Optional, Tuple
+from typing import NamedTuple, Optional, Tuple
 
 import numpy as np
 
 TWO_PI = 2.0 * math.pi
 
 
-@dataclasses.dataclass(frozen=True)
-class Segment:
-    """An image line segment from (u1, v1) to (u2, v2); `blade` is the blade index it supports, -1 if none."""
+class Segment(NamedTuple):
+    """An image line segment from (u1, v1) to (u2, v2); `blade` is the blade index it supports, -1 if none.
+    (A named tuple, immutable: a frozen dataclass's construction, a detection's fifty of them, was a
+    twentieth of an outdoor frame's Python.)"""
 
     u1: float
     v1: float

@@ -55,24 +55,11 @@ def otsu_threshold(channel: np.ndarray) -> Tuple[float, float]:
 
 
 def otsu_of_histogram(hist: np.ndarray) -> Tuple[float, float]:
-    """Otsu's (threshold, separation) from a 256-level histogram."""
-    hist = np.asarray(hist, np.float64)
-    total = hist.sum()
-    if total <= 0:
-        return 0.0, 0.0
-    levels = np.arange(256, dtype=np.float64)
-    weight_low = np.cumsum(hist)
-    sum_low = np.cumsum(hist * levels)
-    weight_high = total - weight_low
-    mean_low = np.divide(sum_low, weight_low, out=np.zeros(256), where=weight_low > 0)
-    mean_high = np.divide(sum_low[-1] - sum_low, weight_high, out=np.zeros(256), where=weight_high > 0)
-    between = weight_low * weight_high * (mean_low - mean_high) ** 2
-    between[(weight_low == 0) | (weight_high == 0)] = -1.0
-    k = int(np.argmax(between))
-    if between[k] <= 0:
-        return float(k), 0.0
-    # levels <= k are the low class (cv2.THRESH_BINARY keeps values > k)
-    return float(k), float(mean_high[k] - mean_low[k])
+    """Otsu's (threshold, separation) from a 256-level histogram: levels <= threshold are the low class
+    (cv2.THRESH_BINARY keeps values > it), separation the distance of the class means (0: no split).
+    C++ (segmentation_statistics.cpp; its numpy, a tenth of a millisecond a frame, is kept in
+    test/unit/segmentation_statistics_reference.py)."""
+    return _filters.otsu_of_histogram(hist)
 
 
 def thresholds_for(converted: np.ndarray, config: SegmentationConfig,
@@ -108,14 +95,13 @@ def border_fill(rgb: np.ndarray, tolerance: int, grow_px: int, min_share: float 
     three blades 66 %, shrunk to 0.6: 50.9 % detected)."""
     if tolerance < 0:
         return None
-    border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]]).astype(np.int32)
-    codes = border[:, 0] << 16 | border[:, 1] << 8 | border[:, 2]
-    values, counts = np.unique(codes, return_counts=True)
-    k = int(np.argmax(counts))
-    colour = np.array([values[k] >> 16, (values[k] >> 8) & 255, values[k] & 255])
+    # the border's commonest colour (C++, segmentation_statistics.cpp: numpy's np.unique of the border
+    # was most of this function's time on the photos that have no fill)
+    commonest, count, pixels = _filters.commonest_border_colour(rgb)
+    colour = np.array(commonest)
     # a fill is a neutral grey (black, a letterbox's 114 or 128), never white: a flat sky or clipped
     # white at the border is the scene
-    if counts[k] < min_share * len(codes) or colour.min() >= 250 or colour.max() - colour.min() > 8:
+    if count < min_share * pixels or colour.min() >= 250 or colour.max() - colour.min() > 8:
         return None
     low = tuple(int(c) for c in np.clip(colour - tolerance, 0, 255))
     high = tuple(int(c) for c in np.clip(colour + tolerance, 0, 255))
