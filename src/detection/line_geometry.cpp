@@ -49,6 +49,19 @@ double floorDivide(double a, double b) {
 
 double length(const SegmentPx& s) { return std::hypot(s[2] - s[0], s[3] - s[1]); }
 
+}  // namespace
+
+bool withinDistance(double dx, double dy, double radius) {
+  // hypot is within an ulp of the distance, dx^2 + dy^2 within a few of its square: beyond 1e-12 of
+  // r^2 either way the squares decide as hypot would; nearer (and for NaN), hypot itself
+  const double squared = dx * dx + dy * dy, limit = radius * radius;
+  if (squared < limit * (1.0 - 1e-12)) return true;
+  if (squared > limit * (1.0 + 1e-12)) return false;
+  return std::hypot(dx, dy) <= radius;
+}
+
+namespace {
+
 struct Intersection {
   cv::Point2d point;
   double weight;
@@ -209,7 +222,7 @@ std::vector<cv::Point2d> voteHubs(const std::vector<SegmentPx>& all_segments, co
       double total = 0.0;
       cv::Point2d moved(0.0, 0.0);
       for (const Intersection& x : found) {
-        if (std::hypot(x.point.x - centre.x, x.point.y - centre.y) <= radius) {
+        if (withinDistance(x.point.x - centre.x, x.point.y - centre.y, radius)) {
           total += x.weight;
           moved += x.weight * x.point;
         }

@@ -111,6 +111,8 @@ py::list assignSegments(const DoubleArray& segments, const std::array<double, 2>
 
 PYBIND11_MODULE(_line_geometry, m) {
   m.doc() = "Where the detector's lines meet: hub vote, segments per arm, edge axes, axes' meeting point.";
+  m.def("within_distance", &detection::withinDistance, py::arg("dx"), py::arg("dy"), py::arg("radius"),
+        "Whether the C library's hypot(dx, dy) <= radius (line_geometry.h).");
   m.def("vote_hubs", &voteHubs, py::arg("segments"), py::arg("mask"), py::arg("min_cross_deg"), py::arg("cell_px"),
         py::arg("count"), py::arg("separation_px"), py::arg("near_px"),
         "Hub guesses [(u, v)], best first, from the segments' pairwise intersections on the mask.");

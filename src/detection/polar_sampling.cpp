@@ -78,20 +78,38 @@ inline uint8_t bilinearSample(const cv::Mat& image, float x, float y) {
   return static_cast<uint8_t>((sum + 512) >> 10);
 }
 
+// The rays' directions: the cosines and sines of warpPolar's row angles, our row k its row -k.
+// Kept for the last ray count of the thread (every view of a detection has the same): made for each
+// view, they were a fiftieth of an outdoor frame.
+struct RayDirections {
+  int rays = 0;
+  std::vector<double> cos, sin;
+};
+
+const RayDirections& rayDirections(int rays) {
+  thread_local RayDirections directions;
+  if (directions.rays == rays) return directions;
+  directions.cos.resize(rays);
+  directions.sin.resize(rays);
+  const double angle_step = CV_2PI / rays;
+  for (int k = 0; k < rays; ++k) {
+    const int phi = k == 0 ? 0 : rays - k;  // our row k is OpenCV's row -k
+    directions.cos[k] = std::cos(angle_step * phi);
+    directions.sin[k] = std::sin(angle_step * phi);
+  }
+  directions.rays = rays;
+  return directions;
+}
+
 // cv::warpPolar's samples for a few of its rows and a range of its columns (its own map arithmetic:
 // float radii, double products, float coordinates, then remap's bilinear sample).
 class PolarMap {
  public:
   PolarMap(const cv::Point2d& hub, double radius, int columns, int rays)
-      : centre_(static_cast<float>(hub.x), static_cast<float>(hub.y)), radii_(columns), cos_(rays), sin_(rays) {
+      : centre_(static_cast<float>(hub.x), static_cast<float>(hub.y)), radii_(columns),
+        cos_(rayDirections(rays).cos), sin_(rayDirections(rays).sin) {
     const double radius_step = radius / columns;
     for (int c = 0; c < columns; ++c) radii_[c] = static_cast<float>(c * radius_step);
-    const double angle_step = CV_2PI / rays;
-    for (int k = 0; k < rays; ++k) {
-      const int phi = k == 0 ? 0 : rays - k;  // our row k is OpenCV's row -k
-      cos_[k] = std::cos(angle_step * phi);
-      sin_[k] = std::sin(angle_step * phi);
-    }
   }
 
   // samples of our row `row` (counter-clockwise; OpenCV's row -row) over columns [from, to), into
@@ -167,7 +185,8 @@ class PolarMap {
  private:
   cv::Point2f centre_;
   std::vector<float> radii_;
-  std::vector<double> cos_, sin_;
+  const std::vector<double>& cos_;  // rayDirections' (the thread's, unchanged while this map samples)
+  const std::vector<double>& sin_;
 };
 
 void checkGeometry(const cv::Mat& mask, double radius, int columns, int rays, int start, int gap) {

@@ -5,6 +5,8 @@ replaced (line_geometry_reference.py) on random and simulator inputs, against kn
 refusing bad arrays."""
 
 import copy
+import ctypes
+import ctypes.util
 import dataclasses
 import math
 
@@ -47,6 +49,31 @@ def test_the_hub_vote_is_the_numpy_vote(seed):
         assert len(fast) == len(slow)
         if fast:
             np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-9)
+
+
+def test_within_distance_decides_as_the_c_librarys_hypot():
+    """withinDistance (the vote's centroids) against libm's hypot <= radius: random offsets, offsets on
+    the circle and an ulp or two off it either way, huge, tiny and NaN ones."""
+    libm = ctypes.CDLL(ctypes.util.find_library("m"))
+    libm.hypot.restype = ctypes.c_double
+    libm.hypot.argtypes = (ctypes.c_double, ctypes.c_double)
+    rng = np.random.default_rng(8)
+    cases = []
+    for radius in rng.uniform(0.5, 200.0, 2000):
+        angle = rng.uniform(0, 2 * math.pi)
+        on = (radius * math.cos(angle), radius * math.sin(angle))
+        cases.append((*on, radius))
+        for steps in (1, 2, 3):
+            cases.append((np.nextafter(on[0], math.copysign(math.inf, on[0])) if steps != 2 else on[0],
+                          on[1] if steps == 1 else np.nextafter(on[1], -math.copysign(math.inf, on[1])), radius))
+        cases.append((*rng.uniform(-300, 300, 2), radius))
+    cases += [(3.0, 4.0, 5.0), (1e200, 1e200, 1.0), (1e-300, 0.0, 1e-3), (math.nan, 0.0, 1.0), (math.inf, 1.0, 1.0)]
+    inside = 0
+    for dx, dy, radius in cases:
+        expected = libm.hypot(dx, dy) <= radius
+        assert _line_geometry.within_distance(dx, dy, radius) == expected, (dx, dy, radius)
+        inside += expected
+    assert 0 < inside < len(cases)
 
 
 def test_the_vote_finds_a_drawn_hub_and_nothing_without_segments():

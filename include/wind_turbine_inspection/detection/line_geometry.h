@@ -32,6 +32,11 @@ struct HubVoteParameters {
   double near_px = 4.0;         // an intersection within this of the mask votes
 };
 
+// Whether std::hypot(dx, dy) <= radius (radius > 0), as hypot decides it, but with hypot only where the
+// squares are too close to tell (the vote's centroids asked it of every intersection three times a
+// guess: hypot was a fiftieth of an outdoor frame)
+bool withinDistance(double dx, double dy, double radius);
+
 // Hub guesses, best first (at most `count`); none without two segments crossing on the mask.
 // Only the first 120 segments vote (the vote is quadratic in them): pass the longest first.
 std::vector<cv::Point2d> voteHubs(const std::vector<SegmentPx>& segments, const cv::Mat& mask,
