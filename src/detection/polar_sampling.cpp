@@ -109,7 +109,7 @@ class PolarMap {
       : centre_(static_cast<float>(hub.x), static_cast<float>(hub.y)), radii_(columns),
         cos_(rayDirections(rays).cos), sin_(rayDirections(rays).sin) {
     const double radius_step = radius / columns;
-    for (int c = 0; c < columns; ++c) radii_[c] = static_cast<float>(c * radius_step);
+    for (int c = 0; c < columns; ++c) radii_[c] = static_cast<float>(c * radius_step);  // (kept as double)
   }
 
   // samples of our row `row` (counter-clockwise; OpenCV's row -row) over columns [from, to), into
@@ -117,7 +117,7 @@ class PolarMap {
   // image, bilinearSample's arithmetic lane by lane; one at a time elsewhere
   void sample(const cv::Mat& mask, int row, int from, int to, PolarImage& view) const {
     const double cx = centre_.x, cy = centre_.y, cp = cos_[row], sp = sin_[row];
-    const float* radii = radii_.data();
+    const double* radii = radii_.data();
     uint8_t* __restrict samples = view.samples.ptr<uint8_t>(row);
     uint8_t* __restrict binary = view.binary.ptr<uint8_t>(row);
     auto one = [&](int c) {
@@ -135,9 +135,12 @@ class PolarMap {
     const __m128i whole = _mm_set1_epi16(32), half = _mm_set1_epi32(512);
     const uint8_t* data = mask.data;
     const size_t step = mask.step[0];
-    for (; c + 4 <= to; c += 4) {
-      const __m128 r = _mm_loadu_ps(radii + c);
-      const __m128d low = _mm_cvtps_pd(r), high = _mm_cvtps_pd(_mm_movehl_ps(r, r));
+    // a sample's top-left neighbour's offset y0 * step + x0 by one _mm_madd_epi16 of (x0, y0) with
+    // (1, step): both within 16 bits inside the image, when a row is shorter than 2^15 bytes
+    const bool offsets_in_16_bits = step < 32768 && mask.rows < 32768;
+    const __m128i offset_weights = _mm_set1_epi32(static_cast<int>(1u | static_cast<uint32_t>(step) << 16));
+    for (; offsets_in_16_bits && c + 4 <= to; c += 4) {
+      const __m128d low = _mm_loadu_pd(radii + c), high = _mm_loadu_pd(radii + c + 2);
       const __m128 x = _mm_movelh_ps(_mm_cvtpd_ps(_mm_add_pd(_mm_mul_pd(low, vcp), vcx)),
                                      _mm_cvtpd_ps(_mm_add_pd(_mm_mul_pd(high, vcp), vcx)));
       const __m128 y = _mm_movelh_ps(_mm_cvtpd_ps(_mm_add_pd(_mm_mul_pd(low, vsp), vcy)),
@@ -150,12 +153,12 @@ class PolarMap {
         for (int k = 0; k < 4; ++k) one(c + k);
         continue;
       }
-      alignas(16) int xs[4], ys[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(xs), x0);
-      _mm_store_si128(reinterpret_cast<__m128i*>(ys), y0);
+      alignas(16) int offsets[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(offsets),
+                      _mm_madd_epi16(_mm_or_si128(x0, _mm_slli_epi32(y0, 16)), offset_weights));
       uint64_t top = 0, bottom = 0;  // each sample's two upper and two lower neighbours, 16 bits a pair
       for (int k = 0; k < 4; ++k) {
-        const uint8_t* pixel = data + static_cast<size_t>(ys[k]) * step + xs[k];
+        const uint8_t* pixel = data + offsets[k];
         uint16_t upper, lower;
         std::memcpy(&upper, pixel, 2);
         std::memcpy(&lower, pixel + step, 2);
@@ -184,7 +187,7 @@ class PolarMap {
 
  private:
   cv::Point2f centre_;
-  std::vector<float> radii_;
+  std::vector<double> radii_;  // warpPolar's float radii, held as doubles: its products are double
   const std::vector<double>& cos_;  // rayDirections' (the thread's, unchanged while this map samples)
   const std::vector<double>& sin_;
 };
