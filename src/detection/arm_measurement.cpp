@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
@@ -174,7 +175,7 @@ std::vector<double> rayOffsets(const PolarImage& view, const std::vector<int>& r
 // per radius (column) j < n, the coverage-weighted mean of the rays' offsets: the arm's centre there.
 // The sums run along the rows of `cover` (rows x columns), each column's in the order of its rays as
 // a column at a time would add them: down the columns they were most of an arm's measurement.
-std::vector<double> centreOffsets(const std::vector<double>& offsets, const std::vector<float>& cover,
+std::vector<double> centreOffsets(const std::vector<double>& offsets, const float* cover,
                                   const std::vector<float>& total, int columns, size_t n) {
   std::vector<double> weighted(n, 0.0);
   for (size_t i = 0; i < offsets.size(); ++i) {
@@ -193,7 +194,7 @@ struct CrossSections {
 };
 
 CrossSections crossSections(const PolarImage& view, const std::vector<double>& centres,
-                            const std::vector<float>& cover, const std::vector<double>& rho,
+                            const float* cover, const std::vector<double>& rho,
                             const std::vector<double>& widths, int columns, size_t nrows, size_t n) {
   CrossSections out{std::vector<double>(n), std::vector<double>(n)};
   // each radius's first and last half-covered ray, then the gaps between them (row by row, as above)
@@ -289,7 +290,9 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
   const int columns = region.cols;
   const size_t nrows = rows.size();
   const float inv255 = static_cast<float>(1.0 / 255.0);
-  std::vector<float> cover(nrows * columns);
+  // every element written below: not zeroed first (zeroing it was a tenth of the arms' measurement)
+  const std::unique_ptr<float[]> cover_buffer(new float[nrows * columns]);
+  float* cover = cover_buffer.get();
   std::vector<float> total(columns, 0.0f);
   for (size_t i = 0; i < nrows; ++i) {
     const uint8_t* sample = view.samples.ptr<uint8_t>(rows[i]) + first;
