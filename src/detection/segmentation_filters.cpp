@@ -354,6 +354,40 @@ const std::vector<uint16_t>& labTable(int channel) {
   return tables[channel];
 }
 
+// labChannel's lookup of a row: each pixel's channel and L from `table` by its (mean) levels (side by
+// side, with a byte after the last), the channel into `out` and both into four partial histograms
+// each (level + 256 k), the pixels set in `ignored` counted in neither. Four pixels a step, each with
+// its own partial: the pixel's partial was most of a pixel's arithmetic. Raw restrict pointers: through
+// the vectors every store might move their data (aliasing), and the table's address and the row's
+// length were loaded again for each pixel.
+template <bool kIgnore>
+void lookUpRow(const uint8_t* __restrict level, int cols, const uint16_t* __restrict table,
+               const uint8_t* __restrict ignored, uint8_t* __restrict out, int* __restrict counts,
+               int* __restrict lightness_counts) {
+  auto one = [&](int x, int partial) {
+    // R, G, B and the next byte, read as one word: R << 16 | G << 8 | B is its big-endian value >> 8
+    uint32_t word;
+    std::memcpy(&word, level + 3 * x, 4);
+#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    word = __builtin_bswap32(word);
+#endif
+    const uint16_t both = table[word >> 8];
+    const uint8_t value = static_cast<uint8_t>(both >> 8);
+    out[x] = value;
+    const int counted = kIgnore ? ignored[x] == 0 : 1;  // (0: counted nowhere)
+    counts[partial << 8 | value] += counted;
+    lightness_counts[partial << 8 | (both & 0xff)] += counted;
+  };
+  int x = 0;
+  for (; x + 4 <= cols; x += 4) {
+    one(x, 0);
+    one(x + 1, 1);
+    one(x + 2, 2);
+    one(x + 3, 3);
+  }
+  for (; x < cols; ++x) one(x, x & 3);
+}
+
 // The histogram of four partial ones (level + 256 k: counting consecutive pixels into four sets of
 // counters keeps a run of one level from waiting on each increment of the same counter)
 std::vector<int> foldPartials(const std::vector<int>& partial) {
@@ -505,27 +539,13 @@ void labChannel(const cv::Mat& rgb, int presmooth, int channel, const cv::Mat& i
     } else {
       std::copy(rgb.ptr<uint8_t>(y), rgb.ptr<uint8_t>(y) + 3 * cols, levels.begin());
     }
-    // raw pointers: through the vectors every store might move their data (aliasing), and the
-    // table's address and the row's length were loaded again for each pixel
-    const uint8_t* __restrict level = levels.data();
-    uint8_t* __restrict out = plane.ptr<uint8_t>(y);
-    const uint16_t* __restrict looked_up = table.data();
-    int* __restrict counts = partial.data();
-    int* __restrict lightness_counts = partial_lightness.data();
-    const uint8_t* __restrict ignored = ignore.empty() ? nullptr : ignore.ptr<uint8_t>(y);
-    for (int x = 0; x < cols; ++x) {
-      // R, G, B and the next byte, read as one word: R << 16 | G << 8 | B is its big-endian value >> 8
-      uint32_t word;
-      std::memcpy(&word, level + 3 * x, 4);
-#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-      word = __builtin_bswap32(word);
-#endif
-      const uint16_t both = looked_up[word >> 8];
-      const uint8_t value = static_cast<uint8_t>(both >> 8);
-      out[x] = value;
-      const int counted = ignored == nullptr || ignored[x] == 0;  // (0: counted nowhere)
-      counts[(x & 3) << 8 | value] += counted;
-      lightness_counts[(x & 3) << 8 | (both & 0xff)] += counted;
+    const uint8_t* ignored = ignore.empty() ? nullptr : ignore.ptr<uint8_t>(y);
+    if (ignored == nullptr) {
+      lookUpRow<false>(levels.data(), cols, table.data(), nullptr, plane.ptr<uint8_t>(y), partial.data(),
+                       partial_lightness.data());
+    } else {
+      lookUpRow<true>(levels.data(), cols, table.data(), ignored, plane.ptr<uint8_t>(y), partial.data(),
+                      partial_lightness.data());
     }
   }
   histogram = foldPartials(partial);
