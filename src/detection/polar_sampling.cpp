@@ -165,6 +165,14 @@ class PolarMap {
         top |= static_cast<uint64_t>(upper) << (16 * k);
         bottom |= static_cast<uint64_t>(lower) << (16 * k);
       }
+      // all 16 neighbours set, or none: every weighting gives 255 (0); most blocks of a ray lie inside
+      // an arm or beyond it, and the weights were a third of a block's instructions
+      if ((top & bottom) == ~uint64_t{0} || (top | bottom) == 0) {
+        const uint32_t bytes = top == 0 ? 0u : 0xFFFFFFFFu, bits = bytes & 0x01010101u;
+        std::memcpy(samples + c, &bytes, 4);
+        std::memcpy(binary + c, &bits, 4);
+        continue;
+      }
       // across: p0 (32 - fx) + p1 fx, both rows; then down: upper (32 - fy) + lower fy (<= 261120)
       const __m128i fx = _mm_packs_epi32(_mm_and_si128(sx, fraction), zero);
       const __m128i fy = _mm_packs_epi32(_mm_and_si128(sy, fraction), zero);
