@@ -2,6 +2,7 @@
 // the Python and C++ results agree to rounding (the unit tests hold the method's behaviour).
 #include "wind_turbine_inspection/detection/arm_measurement.h"
 #include "wind_turbine_inspection/detection/angles.h"
+#include "wind_turbine_inspection/detection/mask_morphology.h"
 #include "wind_turbine_inspection/detection/principal_axis.h"
 #include "wind_turbine_inspection/detection/small_statistics.h"
 
@@ -95,6 +96,7 @@ std::optional<Line> robustLine(const std::vector<double>& xs, const std::vector<
   std::vector<char> keep(n, 1);
   std::optional<Line> result;
   std::vector<double> distance(n), kept;
+  kept.reserve(n);
   for (int round = 0; round <= rounds; ++round) {
     const int count = static_cast<int>(std::count(keep.begin(), keep.end(), 1));
     if (count < 3) break;
@@ -130,6 +132,7 @@ std::optional<std::pair<double, double>> widthTrend(const std::vector<double>& r
   std::vector<char> keep(n, 1);
   std::optional<std::pair<double, double>> fit;
   std::vector<double> residual(n), kept;
+  kept.reserve(n);
   for (int round = 0; round < rounds; ++round) {
     const long count = std::count(keep.begin(), keep.end(), 1);
     if (count < 3) break;
@@ -261,6 +264,8 @@ struct Trend {
 // the width's robust trend out to `end`, over the radii where the arm has width
 Trend widthTrendTo(const std::vector<double>& rho, const std::vector<double>& widths, size_t end, double scale) {
   std::vector<double> r, w;
+  r.reserve(end);
+  w.reserve(end);
   for (size_t j = 0; j < end; ++j) {
     if (widths[j] > kMinWidthPx * scale) {
       r.push_back(rho[j]);
@@ -285,8 +290,7 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
   const double scale = p.scale;
   const cv::Point2d hub(view.hub_u, view.hub_v);
   // the region grown by one sample keeps the partial coverage of the edges (sub-pixel)
-  cv::Mat grown;
-  cv::dilate(region, grown, cv::Mat::ones(3, 3, CV_8U));
+  const cv::Mat grown = dilate3x3(region);
   const int columns = region.cols;
   const size_t nrows = rows.size();
   const float inv255 = static_cast<float>(1.0 / 255.0);
@@ -361,6 +365,7 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
   for (size_t j = 0; trend.fitted && j < end; ++j)
     ok[j] = ok[j] && widths[j] <= kBulgeRatio * std::max(trend.at(rho[j]), 0.0) + kBulgePx * scale;
   std::vector<double> px, py, pw, pr;
+  for (auto* points : {&px, &py, &pw, &pr}) points->reserve(end);
   for (size_t j = 0; j < end; ++j) {
     if (ok[j]) {
       px.push_back(cx[j]);
@@ -394,6 +399,7 @@ void measure(ArmMeasurement& arm, const PolarImage& view, const std::vector<int>
   std::vector<double> weights(points);
   for (size_t i = 0; i < points; ++i) weights[i] = std::sqrt(pw[i]);
   std::vector<double> rx, ry, rw;
+  for (auto* root : {&rx, &ry, &rw}) root->reserve(points);
   double root_min = HUGE_VAL, root_max = -HUGE_VAL;
   for (size_t i = 0; i < points; ++i) {
     if (pr[i] <= view.disk_radius + p.root_fraction * extent) {

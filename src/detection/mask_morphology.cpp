@@ -126,6 +126,42 @@ bool maskNear(const cv::Mat& mask, const cv::Point2d& point, int radius) {
   return cv::countNonZero(mask(cv::Rect(x0, y0, x1 - x0, y1 - y0))) > 0;
 }
 
+cv::Mat dilate3x3(const cv::Mat& mask) {
+  if (mask.type() != CV_8U) throw std::invalid_argument("dilate3x3: expected a uint8 image");
+  cv::Mat out(mask.size(), CV_8U);
+  if (mask.empty()) return out;
+  const int rows = mask.rows, cols = mask.cols;
+  // each row's maxima of three along it (the row's ends: of two, or the pixel alone), then of three rows
+  std::vector<uint8_t> across(3 * static_cast<size_t>(cols));
+  auto acrossRow = [&](int y) -> const uint8_t* {
+    uint8_t* __restrict m = across.data() + static_cast<size_t>(y % 3) * cols;
+    const uint8_t* __restrict in = mask.ptr<uint8_t>(y);
+    if (cols == 1) {
+      m[0] = in[0];
+      return m;
+    }
+    m[0] = std::max(in[0], in[1]);
+    for (int x = 1; x + 1 < cols; ++x) m[x] = std::max(in[x - 1], std::max(in[x], in[x + 1]));
+    m[cols - 1] = std::max(in[cols - 2], in[cols - 1]);
+    return m;
+  };
+  const uint8_t* previous = nullptr;
+  const uint8_t* current = acrossRow(0);
+  for (int y = 0; y < rows; ++y) {
+    const uint8_t* next = y + 1 < rows ? acrossRow(y + 1) : nullptr;
+    uint8_t* __restrict o = out.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      uint8_t v = current[x];
+      if (previous != nullptr) v = std::max(v, previous[x]);
+      if (next != nullptr) v = std::max(v, next[x]);
+      o[x] = v;
+    }
+    previous = current;
+    current = next;
+  }
+  return out;
+}
+
 cv::Vec4i maskBounds(const cv::Mat& mask, int margin) {
   const cv::Rect box = cv::boundingRect(mask);
   if (box.width == 0 || box.height == 0) return {0, 0, 0, 0};

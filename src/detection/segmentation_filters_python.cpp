@@ -88,6 +88,8 @@ py::tuple horizontalRuns(const ByteArray& mask, int run) {
                         py::array_t<int>(static_cast<py::ssize_t>(runs.size()), runs.data()));
 }
 
+py::array_t<uint8_t> dilate3x3(const ByteArray& mask) { return toArray(detection::dilate3x3(borrowMask(mask, "mask"))); }
+
 py::array_t<uint8_t> closeWithEllipse(const ByteArray& mask, int size) {
   return toArray(detection::closeWithEllipse(borrowMask(mask, "mask"), size));
 }
@@ -144,6 +146,8 @@ PYBIND11_MODULE(_segmentation_filters, m) {
         "The mask without its 8-connected pieces of fewer than min_area pixels.");
   m.def("noise_sigma", &noiseSigma, py::arg("rgb"), py::arg("step"), py::arg("block"),
         py::arg("quantile"), "The noise sigma of an RGB uint8 image's grey level, in grey levels (noise_estimate.h).");
+  m.def("dilate3x3", &dilate3x3, py::arg("mask"),
+        "cv2.dilate(mask, np.ones((3, 3), np.uint8)) of a uint8 image (mask_morphology.h).");
   m.def("close_with_ellipse", &closeWithEllipse, py::arg("mask"), py::arg("size"),
         "cv2.morphologyEx(mask, MORPH_CLOSE, the (size x size) ellipse) of a 0 / 255 mask, bit for bit (size odd).");
   m.def("horizontal_runs", &horizontalRuns, py::arg("mask"), py::arg("run"),

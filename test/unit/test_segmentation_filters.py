@@ -387,6 +387,21 @@ def test_the_sim_segmentation_is_the_cv2_chains(images):
     assert 0 < refused < len(images)
 
 
+def test_the_3x3_dilation_is_opencvs():
+    """dilate3x3 (the arms' windows grown by a sample) against cv2.dilate: windows from 1 x 1 up, of
+    0 and 1, 0 and 255, and any levels."""
+    rng = np.random.default_rng(21)
+    for _ in range(300):
+        height, width = int(rng.integers(1, 40)), int(rng.integers(1, 40))
+        levels = rng.choice([1, 255, 256])
+        window = (rng.random((height, width)) < rng.uniform(0.02, 0.9)).astype(np.uint8) * min(levels, 255)
+        if levels == 256:
+            window = rng.integers(0, 256, (height, width), dtype=np.uint8)
+        expected = cv2.dilate(window, np.ones((3, 3), np.uint8))
+        assert np.array_equal(filters.dilate3x3(window), expected), (height, width, levels)
+    assert filters.dilate3x3(np.zeros((0, 5), np.uint8)).shape == (0, 5)
+
+
 def test_the_closing_with_an_ellipse_is_opencvs(images):
     """The hub's closing (detector.close_around) against cv2.morphologyEx: random specks and blobs, the
     sample images' masks and windows cut from them at the image border, discs from 1 to 101 px."""

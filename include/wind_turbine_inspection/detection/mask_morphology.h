@@ -37,6 +37,11 @@ cv::Mat closeAround(const cv::Mat& mask, const cv::Point2d& point, double size);
 // spinner that fails the colour test can leave a hole wider than the blades' roots (detector.close_hub).
 cv::Mat closeHub(const cv::Mat& mask, const cv::Point2d& hub, double size);
 
+// cv::dilate(mask, out, cv::Mat::ones(3, 3, CV_8U)) of a uint8 image (any levels): each pixel the
+// largest of its 3 x 3 neighbourhood within the image (OpenCV's default border adds nothing). The arms'
+// windows are small (tens of rows): OpenCV's filter set-up was most of each call.
+cv::Mat dilate3x3(const cv::Mat& mask);
+
 // Whether the mask has a pixel within `radius` (a square) of `point`: false off the image or not finite.
 bool maskNear(const cv::Mat& mask, const cv::Point2d& point, int radius);
 
