@@ -37,7 +37,8 @@ Fixed makeTables() {
   const softfloat linear_scale(255 * (1 << Fixed::kLinearShift));
   for (int level = 0; level < 256; ++level) {
     const softdouble x = softfloat(level) / level_scale;
-    const softfloat linear = x <= knee ? x / slope : cv::pow((x + offset) / (softdouble::one() + offset), power);
+    const softfloat linear =
+        x <= knee ? x / slope : cv::pow((x + offset) / (softdouble::one() + offset), power);
     t.linear[level] = static_cast<uint16_t>(cvRound(linear_scale * linear));
   }
   // f(t) = t^(1/3) above (6/29)^3, 841/108 t + 16/116 below; t = i / 2040 in single precision
@@ -51,7 +52,8 @@ Fixed makeTables() {
     t.cube_root[i] = static_cast<uint16_t>(cvRound(root_scale * f));
   }
   // sRGB's linear RGB -> XYZ, each row over the D65 white's component
-  const double to_xyz[9] = {0.412453, 0.357580, 0.180423, 0.212671, 0.715160, 0.072169, 0.019334, 0.119193, 0.950227};
+  const double to_xyz[9] = {0.412453, 0.357580, 0.180423, 0.212671, 0.715160,
+                            0.072169, 0.019334, 0.119193, 0.950227};
   const double white[3] = {0.950456, 1.0, 1.088754};
   const softdouble xyz_scale(1 << Fixed::kXyzShift);
   for (int i = 0; i < 9; ++i) t.xyz[i] = cvRound(xyz_scale * softdouble(to_xyz[i]) / softdouble(white[i / 3]));
@@ -88,25 +90,30 @@ struct LinearPairs {
 // cube-root indices packed, then looked up one by one (SSE2 has no gather)
 inline __m128i cubeRoots(const Fixed& t, const LinearPairs& p, int row) {
   const int* c = t.xyz.data() + 3 * row;
-  const __m128i rg = _mm_set1_epi32(static_cast<int>(static_cast<uint16_t>(c[0]) | static_cast<uint32_t>(c[1]) << 16));
-  const __m128i b1 = _mm_set1_epi32(static_cast<int>(static_cast<uint16_t>(c[2]) | 1u << (Fixed::kXyzShift - 1 + 16)));
+  auto pair = [](int low, int high) {  // two 16-bit lanes of one 32-bit lane
+    return _mm_set1_epi32(static_cast<int>(static_cast<uint32_t>(low) | static_cast<uint32_t>(high) << 16));
+  };
+  const __m128i rg = pair(c[0], c[1]), b1 = pair(c[2], 1 << (Fixed::kXyzShift - 1));
   __m128i half[2];
   for (int k = 0; k < 2; ++k)
-    half[k] = _mm_srai_epi32(_mm_add_epi32(_mm_madd_epi16(p.rg[k], rg), _mm_madd_epi16(p.b1[k], b1)), Fixed::kXyzShift);
+    half[k] = _mm_srai_epi32(_mm_add_epi32(_mm_madd_epi16(p.rg[k], rg), _mm_madd_epi16(p.b1[k], b1)),
+                             Fixed::kXyzShift);
   const __m128i index = _mm_packs_epi32(half[0], half[1]);
   const uint16_t* root = t.cube_root.data();
-  return _mm_setr_epi16(static_cast<int16_t>(root[_mm_extract_epi16(index, 0)]), static_cast<int16_t>(root[_mm_extract_epi16(index, 1)]),
-                        static_cast<int16_t>(root[_mm_extract_epi16(index, 2)]), static_cast<int16_t>(root[_mm_extract_epi16(index, 3)]),
-                        static_cast<int16_t>(root[_mm_extract_epi16(index, 4)]), static_cast<int16_t>(root[_mm_extract_epi16(index, 5)]),
-                        static_cast<int16_t>(root[_mm_extract_epi16(index, 6)]), static_cast<int16_t>(root[_mm_extract_epi16(index, 7)]));
+  auto at = [&](int i) { return static_cast<int16_t>(root[i]); };
+  return _mm_setr_epi16(at(_mm_extract_epi16(index, 0)), at(_mm_extract_epi16(index, 1)),
+                        at(_mm_extract_epi16(index, 2)), at(_mm_extract_epi16(index, 3)),
+                        at(_mm_extract_epi16(index, 4)), at(_mm_extract_epi16(index, 5)),
+                        at(_mm_extract_epi16(index, 6)), at(_mm_extract_epi16(index, 7)));
 }
 
 // (v lo16, v hi16) pairs as 32-bit values, plus `add`, descaled by the cube root's shift, saturated to
 // bytes (the low eight of the result)
 inline __m128i descaledBytes(__m128i low16, __m128i high16, int add) {
   const __m128i offset = _mm_set1_epi32(add + (1 << (Fixed::kCubeRootShift - 1)));
-  const __m128i a = _mm_srai_epi32(_mm_add_epi32(_mm_unpacklo_epi16(low16, high16), offset), Fixed::kCubeRootShift);
-  const __m128i b = _mm_srai_epi32(_mm_add_epi32(_mm_unpackhi_epi16(low16, high16), offset), Fixed::kCubeRootShift);
+  const int shift = Fixed::kCubeRootShift;
+  const __m128i a = _mm_srai_epi32(_mm_add_epi32(_mm_unpacklo_epi16(low16, high16), offset), shift);
+  const __m128i b = _mm_srai_epi32(_mm_add_epi32(_mm_unpackhi_epi16(low16, high16), offset), shift);
   return _mm_packus_epi16(_mm_packs_epi32(a, b), _mm_setzero_si128());
 }
 
@@ -141,16 +148,19 @@ void labFromLinear(const uint16_t* red, const uint16_t* green, const uint16_t* b
     const __m128i l = descaledBytes(_mm_mullo_epi16(fy, scale), _mm_mulhi_epu16(fy, scale), kLightnessShift);
     _mm_storel_epi64(reinterpret_cast<__m128i*>(lightness + x), l);
     if (chroma == 0) continue;
-    const __m128i c = chroma == 1 ? chromaBytes(cubeRoots(t, p, 0), fy, kAScale) : chromaBytes(fy, cubeRoots(t, p, 2), kBScale);
+    const __m128i c =
+        chroma == 1 ? chromaBytes(cubeRoots(t, p, 0), fy, kAScale) : chromaBytes(fy, cubeRoots(t, p, 2), kBScale);
     _mm_storel_epi64(reinterpret_cast<__m128i*>(chroma_out + x), c);
   }
 #endif
   uint8_t unused = 0;
-  for (; x < count; ++x) labPixel(t, red[x], green[x], blue[x], chroma, lightness[x], chroma == 0 ? unused : chroma_out[x]);
+  for (; x < count; ++x)
+    labPixel(t, red[x], green[x], blue[x], chroma, lightness[x], chroma == 0 ? unused : chroma_out[x]);
 }
 
 cv::Mat rgbToLab(const cv::Mat& rgb, bool vectorised) {
-  if (rgb.type() != CV_8UC3 || rgb.empty()) throw std::invalid_argument("rgbToLab: expected an RGB uint8 image");
+  if (rgb.type() != CV_8UC3 || rgb.empty())
+    throw std::invalid_argument("rgbToLab: expected an RGB uint8 image");
   const Fixed& t = labFixedPoint();
   cv::Mat lab(rgb.size(), CV_8UC3);
   const int cols = rgb.cols;

@@ -328,8 +328,8 @@ __attribute__((optimize("no-tree-vectorize"))) void testByValue(const uint8_t* _
 // L and one other channel of cv::COLOR_RGB2Lab for every 8-bit colour (L in the low byte), indexed by
 // (R << 16 | G << 8 | B), made once per process (lab_conversion.h: OpenCV's bits, 0.06 s). One lookup
 // a pixel, though the 32 MB table misses the cache for the rarer colours, costs less than converting
-// the rows (three linear-light lookups, two cube roots and the arithmetic: labChannel 1.2-1.3 ms a
-// 640 x 360 crop against 0.8; two tables, one a channel, cost a quarter more).
+// the rows (three linear-light lookups, two cube roots and the arithmetic: labChannel took 1.2-1.3 ms
+// a 640 x 360 crop, the lookup then 0.8; two tables, one a channel, cost a quarter more).
 const std::vector<uint16_t>& labTable(int channel) {
   static std::once_flag made[3];
   static std::vector<uint16_t> tables[3];

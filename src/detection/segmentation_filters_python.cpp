@@ -50,7 +50,8 @@ py::tuple labChannel(const ByteArray& rgb, int presmooth, int channel, const std
 py::array_t<uint8_t> rgbToLab(const ByteArray& rgb, bool vectorised) {
   const cv::Mat lab = detection::rgbToLab(borrowRgb(rgb, "rgb"), vectorised);
   py::array_t<uint8_t> out({static_cast<py::ssize_t>(lab.rows), static_cast<py::ssize_t>(lab.cols), py::ssize_t{3}});
-  for (int y = 0; y < lab.rows; ++y) std::copy(lab.ptr<uint8_t>(y), lab.ptr<uint8_t>(y) + 3 * lab.cols, out.mutable_data(y, 0, 0));
+  for (int y = 0; y < lab.rows; ++y)
+    std::copy(lab.ptr<uint8_t>(y), lab.ptr<uint8_t>(y) + 3 * lab.cols, out.mutable_data(y, 0, 0));
   return out;
 }
 
@@ -88,14 +89,17 @@ py::tuple horizontalRuns(const ByteArray& mask, int run) {
                         py::array_t<int>(static_cast<py::ssize_t>(runs.size()), runs.data()));
 }
 
-py::array_t<uint8_t> dilate3x3(const ByteArray& mask) { return toArray(detection::dilate3x3(borrowMask(mask, "mask"))); }
+py::array_t<uint8_t> dilate3x3(const ByteArray& mask) {
+  return toArray(detection::dilate3x3(borrowMask(mask, "mask")));
+}
 
 py::array_t<uint8_t> closeWithEllipse(const ByteArray& mask, int size) {
   return toArray(detection::closeWithEllipse(borrowMask(mask, "mask"), size));
 }
 
 py::tuple otsuOfHistogram(const py::array_t<double, py::array::c_style | py::array::forcecast>& histogram) {
-  if (histogram.ndim() != 1 || histogram.shape(0) != 256) throw std::invalid_argument("otsu_of_histogram: expected 256 counts");
+  if (histogram.ndim() != 1 || histogram.shape(0) != 256)
+    throw std::invalid_argument("otsu_of_histogram: expected 256 counts");
   std::array<double, 256> counts;
   std::copy(histogram.data(), histogram.data() + 256, counts.begin());
   const detection::OtsuSplit split = detection::otsuOfHistogram(counts);

@@ -39,7 +39,8 @@ OtsuSplit otsuOfHistogram(const std::array<double, 256>& histogram) {
 }
 
 BorderColour commonestBorderColour(const cv::Mat& rgb) {
-  if (rgb.type() != CV_8UC3 || rgb.empty()) throw std::invalid_argument("commonestBorderColour: expected an RGB uint8 image");
+  if (rgb.type() != CV_8UC3 || rgb.empty())
+    throw std::invalid_argument("commonestBorderColour: expected an RGB uint8 image");
   std::vector<uint32_t> codes;
   codes.reserve(2 * static_cast<size_t>(rgb.cols + rgb.rows));
   auto add = [&](int y, int x) {
@@ -63,7 +64,8 @@ BorderColour commonestBorderColour(const cv::Mat& rgb) {
     }
     i = j;
   }
-  best.rgb = {static_cast<int>(commonest >> 16), static_cast<int>(commonest >> 8 & 255), static_cast<int>(commonest & 255)};
+  best.rgb = {static_cast<int>(commonest >> 16), static_cast<int>(commonest >> 8 & 255),
+              static_cast<int>(commonest & 255)};
   return best;
 }
 

@@ -26,7 +26,7 @@ struct LabFixedPoint {
   std::array<int, 9> xyz{};  // rows X / Xn, Y, Z / Zn (D65 white), columns linear R, G, B; << 12, rounded
 };
 
-// The tables, made once per process (a few microseconds)
+// The tables, made once per process
 const LabFixedPoint& labFixedPoint();
 
 // L* of `count` pixels, and a* (chroma 1) or b* (chroma 2) into `chroma_out` (chroma 0: L* only, and

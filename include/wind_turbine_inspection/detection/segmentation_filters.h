@@ -31,9 +31,10 @@ void hsvInRange(const cv::Mat& rgb, int presmooth, const std::array<int, 3>& low
                 int max_blue_excess, cv::Mat& mask, cv::Mat& neutral);
 
 // Channel `channel` of cv::COLOR_RGB2Lab after a box filter of `presmooth` pixels (<= 1: none), as
-// cv::blur then cv::cvtColor give it (OpenCV's fixed point, lab_conversion.h), with its histogram and
-// the histogram of L (channel 0), the two Otsu's threshold and the lightness rule read. (segmentation.segment's outdoor path: one channel is all its bounds test.)
-// The pixels set in `ignore` (empty: none) are left out of both histograms.
+// cv::blur then cv::cvtColor give it (looked up in a table of every colour made by OpenCV's fixed
+// point, lab_conversion.h), with its histogram and the histogram of L (channel 0), the two Otsu's
+// threshold and the lightness rule read. (segmentation.segment's outdoor path: one channel is all its
+// bounds test.) The pixels set in `ignore` (empty: none) are left out of both histograms.
 void labChannel(const cv::Mat& rgb, int presmooth, int channel, const cv::Mat& ignore, cv::Mat& plane,
                 std::vector<int>& histogram, std::vector<int>& lightness_histogram);
 
