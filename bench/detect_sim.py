@@ -4,7 +4,8 @@ pose, for the tum_sim (640x360) and Bebop 2 (856x480) cameras; negatives look aw
 
 Targets (issue 4): detection >= 99 % of views with the whole rotor in view, hub median <= 2 px and
 p95 <= 5 px, blade angle median <= 0.5 deg, false detections <= 1 %, <= 5 ms per frame (median, one
-core). The exit status is 1 if a target is missed.
+core: the issue asks it of a 640 x 360 frame, so the Bebop 2's 856 x 480 views are held to more; a
+miss says the frames' size). The exit status is 1 if a target is missed.
 
     .build/ws/devel/env.sh .build/venv/bin/python bench/detect_sim.py --scenarios 40 --out .build/bench
     ... bench/detect_sim.py --scenarios 10 --overlays .build/bench/sim   (overlays of the misses)
@@ -139,13 +140,14 @@ def main(argv=None) -> int:
     results, failures, rows = {}, [], []
     for drone in args.drones.split(","):
         adapter = load_adapter(drone)
-        scores, skipped = [], 0
+        scores, skipped, sizes = [], 0, set()
         last_report = time.monotonic()
         names = ["paper_sim"] + [f"random:{seed}" for seed in range(args.scenarios)]
         for n, name in enumerate(names):
             scenario = load_scenario(name) if name == "paper_sim" else random_scenario(int(name.split(":")[1]))
             world = build_world(scenario)
             camera = scenario_camera(adapter.default_camera(), scenario.camera)
+            sizes.add(f"{camera.width}x{camera.height}")
             # built only for a view the --frames folder lacks: building it is most of a cached run
             renderer = functools.cache(functools.partial(SceneRenderer, scenario, camera, world))
             for k, (pose, positive) in enumerate(views(world, adapter.camera_mount(), rng, args.views)):
@@ -175,6 +177,7 @@ def main(argv=None) -> int:
                 last_report = time.monotonic()
         summary = summarise(scores)
         summary["partial_views_skipped"] = skipped
+        summary["frame_sizes"] = sorted(sizes)
         results[drone] = summary
         print(f"detect_sim {drone}: {summary['positives']} views, {summary['negatives']} negatives: detected "
               f"{100 * summary['detection_rate']:.1f} %, hub median {summary['hub_median_px']:.2f} px, p95 "
@@ -183,7 +186,8 @@ def main(argv=None) -> int:
         for key, (sense, bound) in TARGETS.items():
             value = summary[key]
             if not (math.isfinite(value) and (value >= bound if sense == ">=" else value <= bound)):
-                failures.append(f"{drone}: {key} {value:.3f} (target {sense} {bound})")
+                at = f", {' and '.join(summary['frame_sizes'])} frames" if key == "ms_median" else ""
+                failures.append(f"{drone}: {key} {value:.3f} (target {sense} {bound}{at})")
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
         (args.out / "detect_sim.json").write_text(json.dumps(
