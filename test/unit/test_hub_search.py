@@ -27,8 +27,7 @@ def images():
 def test_the_search_is_python_s_to_the_bit(name, images):
     config = search_inputs.configs()[name]
     detector = TurbineDetector(config)
-    coarse_selection = (config.grouping if config.grouping.min_foreshortening > 0.0
-                        else dataclasses.replace(config.grouping, rotor_shape=False))
+    coarse_selection = detector_module.coarse_selection(config.grouping)
     refined_count = 0
     for image in images:
         mask, segments, guesses, small = search_inputs.inputs(config, image)

@@ -43,8 +43,7 @@ def images():
 def test_the_rotor_is_python_s(name, images):
     config = search_inputs.configs()[name]
     detector = TurbineDetector(config)
-    coarse_selection = (config.grouping if config.grouping.min_foreshortening > 0.0
-                        else dataclasses.replace(config.grouping, rotor_shape=False))
+    coarse_selection = detector_module.coarse_selection(config.grouping)
     rotors = hidden = 0
     for image in images:
         mask, segments, guesses, small = search_inputs.inputs(config, image)

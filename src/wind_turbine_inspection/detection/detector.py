@@ -66,20 +66,13 @@ class TurbineDetector:
         # not faulted in afresh each frame (heap_policy.h: 630 page faults a detection, 2 ms of a 2.9
         # ms negative view, on this machine)
         _segmentation_filters.keep_freed_memory()
-        # The coarse pass's grouping. Its half-size view's blade directions are a few degrees rough: a
-        # rotor seen from below the hub (blades near a half-plane; the photos' labels go down to 0.008)
-        # fails the rotor test by those degrees there, which moved the photos' hubs (median 2.83 -> 3.12
-        # px as they are); held to a bound on the view, the test's margin is wide (the simulator's
-        # rotors are all over 0.87)
         config = self.config
-        coarse_selection = (config.grouping if config.grouping.min_foreshortening > 0.0
-                            else dataclasses.replace(config.grouping, rotor_shape=False))
         # each pass's parameters, built once: the coarse pass on the mask shrunk by `coarse_scale`, its
         # radial test as wide as the first guess's uncertainty
         coarse = config.grouping.coarse_scale
         self._coarse_pass = grouping.pass_parameters(config.grouping, config.hub, config.angles, config.tower,
                                                      scale=coarse, slack_px=config.grouping.first_disk_px * coarse,
-                                                     select_config=coarse_selection)
+                                                     select_config=coarse_selection(config.grouping))
         self._fine_pass = grouping.pass_parameters(config.grouping, config.hub, config.angles, config.tower)
         # the rotor made of the search's best candidate (src/detection/rotor_completion.cpp)
         self._rotor = grouping.rotor_parameters(config.grouping, config.tower, config.hub, config.angles)
@@ -205,6 +198,17 @@ class TurbineDetector:
         return float(min(1.0, max(0.0, value)))
 
 
+def coarse_selection(grouping_config):
+    """The coarse pass's blade selection. Its half-size view's blade directions are a few degrees
+    rough: a rotor seen from below the hub (blades near a half-plane; the photos' labels go down to
+    0.008) fails the rotor test by those degrees there, which moved the photos' hubs (median 2.83 ->
+    3.12 px as they are); the test is kept only when held to a bound on the view, whose margin is wide
+    (the simulator's rotors are all over 0.87)."""
+    if grouping_config.min_foreshortening > 0.0:
+        return grouping_config
+    return dataclasses.replace(grouping_config, rotor_shape=False)
+
+
 def close_around(mask: np.ndarray, point: np.ndarray, size: float) -> np.ndarray:
     """The mask closed (disk of diameter `size`) in a window around `point`, unchanged elsewhere.
 
@@ -240,8 +244,6 @@ def _rescaled(detection: Detection, factor: float, size, offset=(0, 0), shape=No
     """A detection made on a resized image (or a resized box of one), in the input image's pixels:
     `factor` input pixels a work pixel, `size` (rows, columns) what the work image covers in the input,
     from `offset` (x, y); `shape` the input's (rows, columns), `size` when not given."""
-    import dataclasses
-
     shape = size if shape is None else shape
     dx, dy = offset
 
