@@ -1,4 +1,7 @@
-"""Random edge images the Hough tests hold the C++ to cv2 on (a helper module, not a test)."""
+"""Random edge images the Hough tests hold the C++ to cv2 on, and random steps for them (a helper
+module, not a test)."""
+
+import math
 
 import cv2
 import numpy as np
@@ -16,3 +19,9 @@ def random_edges(rng, kind):
         ends = rng.integers(-20, max(width, height) + 20, 4)
         cv2.line(image, (int(ends[0]), int(ends[1])), (int(ends[2]), int(ends[3])), 255, int(rng.integers(1, 12)))
     return image if kind == "lines" else cv2.Canny(cv2.GaussianBlur(image, (5, 5), 1.0), 40, 120)
+
+
+def random_steps(rng):
+    """(rho in px, theta in rad): the Hough transform's steps, drawn as the detector's configurations
+    and odd ones take them."""
+    return float(rng.choice([1.0, 2.0, 0.7])), math.radians(float(rng.choice([0.5, 1.0, 2.0, 0.3, 3.7])))

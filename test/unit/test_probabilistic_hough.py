@@ -34,8 +34,8 @@ def test_the_segments_are_cv2_s_to_the_bit(kind, seed):
     found = 0
     for _ in range(40):
         edges = edge_images.random_edges(rng, kind)
-        parameters = (float(rng.choice([1.0, 2.0, 0.7])), math.radians(float(rng.choice([0.5, 1.0, 2.0, 0.3, 3.7]))),
-                      int(rng.integers(1, 40)), float(rng.uniform(0, 40)), float(rng.uniform(0, 8)))
+        parameters = (*edge_images.random_steps(rng), int(rng.integers(1, 40)), float(rng.uniform(0, 40)),
+                      float(rng.uniform(0, 8)))
         expected = _opencv(edges, *parameters)
         np.testing.assert_array_equal(_ours(edges, *parameters), expected)
         found += len(expected)
