@@ -107,7 +107,7 @@ class PolarMap {
  public:
   PolarMap(const cv::Point2d& hub, double radius, int columns, int rays)
       : centre_(static_cast<float>(hub.x), static_cast<float>(hub.y)), radii_(columns),
-        cos_(rayDirections(rays).cos), sin_(rayDirections(rays).sin) {
+        directions_(rayDirections(rays)) {
     const double radius_step = radius / columns;
     for (int c = 0; c < columns; ++c) radii_[c] = static_cast<float>(c * radius_step);  // (kept as double)
   }
@@ -116,7 +116,7 @@ class PolarMap {
   // view.samples / view.binary: with SSE2 four at a time where all four have their neighbours in the
   // image, bilinearSample's arithmetic lane by lane; one at a time elsewhere
   void sample(const cv::Mat& mask, int row, int from, int to, PolarImage& view) const {
-    const double cx = centre_.x, cy = centre_.y, cp = cos_[row], sp = sin_[row];
+    const double cx = centre_.x, cy = centre_.y, cp = directions_.cos[row], sp = directions_.sin[row];
     const double* radii = radii_.data();
     uint8_t* __restrict samples = view.samples.ptr<uint8_t>(row);
     uint8_t* __restrict binary = view.binary.ptr<uint8_t>(row);
@@ -196,8 +196,7 @@ class PolarMap {
  private:
   cv::Point2f centre_;
   std::vector<double> radii_;  // warpPolar's float radii, held as doubles: its products are double
-  const std::vector<double>& cos_;  // rayDirections' (the thread's, unchanged while this map samples)
-  const std::vector<double>& sin_;
+  const RayDirections& directions_;  // the thread's (rayDirections), unchanged while this map samples
 };
 
 void checkGeometry(const cv::Mat& mask, double radius, int columns, int rays, int start, int gap) {
